@@ -1,0 +1,34 @@
+"""Fast, vectorized float64 implementation of every object and algorithm of the paper."""
+
+from numerics.density import (
+    PAPER_DENSITY_NAMES,
+    AssumptionReport,
+    Density,
+    beta,
+    from_callable,
+    paper_density,
+    triangular,
+    truncated_normal,
+    uniform,
+)
+
+__all__ = [
+    "PAPER_DENSITY_NAMES",
+    "AssumptionReport",
+    "Density",
+    "beta",
+    "from_callable",
+    "paper_density",
+    "triangular",
+    "truncated_normal",
+    "uniform",
+]
+
+from numerics.population import HessianParts, b_sing, cost, grad, hessian, hessian_parts, pole_position
+from numerics.quadrature import pole_integral
+
+__all__ += ["HessianParts", "b_sing", "cost", "grad", "hessian", "hessian_parts", "pole_position", "pole_integral"]
+
+from numerics.optimum import KStarResult, NewtonResult, k_star, newton_pv, stationary_interval
+
+__all__ += ["KStarResult", "NewtonResult", "k_star", "newton_pv", "stationary_interval"]

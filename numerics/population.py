@@ -1,0 +1,213 @@
+r"""Population-level objects of sections 2--3: J, J_eps, the PV gradient and the finite-part Hessian.
+
+With ``v(b, K) = 1 + bK``, ``h(b) = b rho(b)`` and ``g(b) = 2 b rho(b) + b^2 rho'(b)``:
+
+* ``cost``      J(K) = ∫ rho log|v| db  (eq. cost_param);  J_eps(K) = ∫ rho ½ log(v² + eps²) db  (eq. reg_cost)
+* ``grad``      dJ/dK = PV ∫ b rho / v db  (eq. grad, prop:non-lebesgue-gradient(b));
+                dJ_eps/dK = ∫ rho b v / (v² + eps²) db  (prop:properties-J-epsilon(a))
+* ``hessian``   B_eps(K) + I_eps(K)  (thm:hessian-decomposition, eqs. hess_B, hess_I); at eps = 0 the
+                Hadamard finite part eq. (hess_Kstar) when the pole is inside, the ordinary second
+                derivative otherwise (the same integration by parts, no singularity)
+* ``hessian_parts``  B_eps, I_eps and the raw integral ∫ rho b² (eps² − v²)/(v² + eps²)² db (eq. hess_raw)
+
+All integrals go through :func:`numerics.quadrature.pole_integral` (the parity shell).  K may be
+a float or an array; the result has the same shape (a float for a scalar K).
+
+Example
+-------
+>>> import numerics
+>>> d1 = numerics.paper_density("D1")
+>>> round(numerics.grad(d1, -1.0), 12)     # uniform, pole at the centre: PV = -1
+-1.0
+>>> numerics.cost(d1, -1.0) <= numerics.cost(d1, -1.0, eps=1e-3)   # J <= J_eps
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional, Union
+
+import numpy as np
+
+from numerics.density import Density
+from numerics.quadrature import one_plus_cK, pole_integral
+from numerics.validation import check_eps, check_gain
+
+__all__ = ["cost", "grad", "hessian", "hessian_parts", "HessianParts", "b_sing", "pole_position"]
+
+ArrayLike = Union[float, np.ndarray]
+
+
+def _check_density(rho: object) -> Density:
+    if not isinstance(rho, Density):
+        raise ValueError(f"rho must be a numerics.Density (see numerics.uniform, beta, ...), got {type(rho).__name__}")
+    return rho
+
+
+def _gains(K: ArrayLike) -> tuple[np.ndarray, tuple[int, ...], bool]:
+    arr = check_gain(K)
+    return arr.ravel(), arr.shape, arr.ndim == 0
+
+
+def _shape(x: np.ndarray, shape: tuple[int, ...], scalar: bool) -> ArrayLike:
+    return float(x[0]) if scalar else x.reshape(shape)
+
+
+def b_sing(K: ArrayLike) -> ArrayLike:
+    """The moving singularity b_sing(K) = -1/K (eq. bsing)."""
+    arr, shape, scalar = _gains(K)
+    return _shape(-1.0 / arr, shape, scalar)
+
+
+def pole_position(rho: Density, K: np.ndarray) -> np.ndarray:
+    """Where the pole sits: -1 below/left of the support, 0 inside, +1 right, 2 on an endpoint, 3 on a kink.
+
+    Uses the error-free distances (1 + cK)/K so that a pole 1e-15 inside is seen as inside.
+    """
+    K = np.asarray(K, dtype=float)
+    d_lo = -one_plus_cK(rho.lo, K) / K
+    d_hi = one_plus_cK(rho.hi, K) / K
+    pos = np.where(d_lo < 0, -1, np.where(d_hi < 0, 1, 0))
+    pos = np.where((d_lo == 0) | (d_hi == 0), 2, pos)
+    for c in rho.kinks:
+        pos = np.where((pos == 0) & (one_plus_cK(c, K) == 0), 3, pos)
+    return pos
+
+
+def _f_h(rho: Density):
+    return lambda b: b * rho.pdf(b)
+
+
+def _f_g(rho: Density):
+    return lambda b: 2.0 * b * rho.pdf(b) + b * b * rho.dpdf(b)
+
+
+def _integral(rho: Density, f, K: np.ndarray, kernel: str, eps: float) -> np.ndarray:
+    return pole_integral(f, K, rho.lo, rho.hi, rho.kinks, kernel, eps, rho.endpoint_singular)  # type: ignore[arg-type]
+
+
+def cost(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
+    """J(K) (eps = 0, eq. cost_param) or J_eps(K) (eps > 0, eq. reg_cost).
+
+    >>> import numerics
+    >>> round(numerics.cost(numerics.paper_density("D1"), -1.0), 12)   # ∫_{0.5}^{1.5} log|1-b| db
+    -1.693147180560
+    """
+    rho = _check_density(rho)
+    eps = check_eps(eps)
+    k, shape, scalar = _gains(K)
+    val = _integral(rho, rho.pdf, k, "log" if eps == 0.0 else "reglog", eps)
+    return _shape(val, shape, scalar)
+
+
+def grad(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
+    """dJ/dK as the Cauchy principal value (eps = 0) or dJ_eps/dK (eps > 0).
+
+    At eps = 0 with the pole exactly on an endpoint e the derivative exists only
+    when rho(e) = 0 (else ∫ |phi_K| diverges logarithmically at the edge): ValueError otherwise.
+    """
+    rho = _check_density(rho)
+    eps = check_eps(eps)
+    k, shape, scalar = _gains(K)
+    if eps == 0.0:
+        pos = pole_position(rho, k)
+        edge = pos == 2
+        if np.any(edge):
+            e = -1.0 / k[edge]
+            bad = rho.pdf(np.where(np.abs(e - rho.lo) < np.abs(e - rho.hi), rho.lo, rho.hi)) != 0
+            if np.any(bad):
+                kb = k[edge][bad][0]
+                raise ValueError(
+                    f"K = {kb!r} puts the pole b_sing = -1/K on the support endpoint {-1.0 / kb!r} where rho > 0: "
+                    "dJ/dK diverges there (valid range: poles strictly inside (b_min, b_max), or outside it)"
+                )
+    val = _integral(rho, _f_h(rho), k, "pv" if eps == 0.0 else "reg", eps)
+    return _shape(val, shape, scalar)
+
+
+@dataclass(frozen=True)
+class HessianParts:
+    """The two terms of Theorem 3.3 and the raw integral they decompose.
+
+    boundary: B_eps(K) (eq. hess_B);  integral: I_eps(K) (eq. hess_I, a PV at eps = 0);
+    raw: eq. (hess_raw) — ``None`` at eps = 0 with the pole inside (the integral diverges there).
+    The raw form suffers a cancellation of relative size ~ 1e-16/eps (its kernel has mass
+    ~1/eps of both signs); B_eps + I_eps does not.
+    """
+
+    boundary: ArrayLike
+    integral: ArrayLike
+    raw: Optional[ArrayLike]
+
+    @property
+    def total(self) -> ArrayLike:
+        return self.boundary + self.integral  # type: ignore[operator]
+
+
+def _boundary_term(rho: Density, k: np.ndarray, eps: float) -> np.ndarray:
+    out = np.zeros_like(k)
+    for e, sgn in ((rho.hi, 1.0), (rho.lo, -1.0)):
+        v = one_plus_cK(e, k)
+        r = float(rho.pdf(np.array(e)))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            term = r * e * e * v / (v * v + eps * eps)
+        # pole on this endpoint with rho(e) = 0: the limit of rho b^2 v/v^2 is g(e)/K (checked = 0 by caller)
+        term = np.where((v == 0) & (eps == 0.0), 0.0, term)
+        out += sgn * term
+    return out / k
+
+
+def _check_hessian_exists(rho: Density, k: np.ndarray) -> None:
+    pos = pole_position(rho, k)
+    if np.any(pos == 3):
+        kb = k[pos == 3][0]
+        raise ValueError(
+            f"K = {kb!r} puts the pole on a kink of rho (b = {-1.0 / kb!r}) where g = 2b rho + b^2 rho' jumps: "
+            "the finite-part Hessian does not exist there (valid range: poles off the kinks, or eps > 0)"
+        )
+    if np.any(pos == 2):
+        g = _f_g(rho)
+        for kb in k[pos == 2]:
+            e = rho.lo if abs(-1.0 / kb - rho.lo) < abs(-1.0 / kb - rho.hi) else rho.hi
+            if rho.pdf(np.array(e)) != 0 or g(np.array(e)) != 0:
+                raise ValueError(
+                    f"K = {kb!r} puts the pole on the support endpoint {e!r}: the finite-part Hessian "
+                    "diverges there (valid range: poles strictly inside (b_min, b_max), or outside it, or eps > 0)"
+                )
+
+
+def hessian_parts(rho: Density, K: ArrayLike, eps: float) -> HessianParts:
+    """B_eps(K), I_eps(K) of Theorem 3.3 and the raw integral of eq. (hess_raw)."""
+    rho = _check_density(rho)
+    eps = check_eps(eps)
+    k, shape, scalar = _gains(K)
+    if eps == 0.0:
+        _check_hessian_exists(rho, k)
+    B = _boundary_term(rho, k, eps)
+    I = -_integral(rho, _f_g(rho), k, "pv" if eps == 0.0 else "reg", eps) / k
+    raw: Optional[ArrayLike]
+    if eps == 0.0 and np.any(np.isin(pole_position(rho, k), (0, 2, 3))):
+        raw = None
+    else:
+        raw = _shape(_integral(rho, lambda b: b * b * rho.pdf(b), k, "raw", eps), shape, scalar)
+    return HessianParts(_shape(B, shape, scalar), _shape(I, shape, scalar), raw)
+
+
+def hessian(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
+    """d²J_eps/dK² = B_eps + I_eps (Theorem 3.3); at eps = 0 the Hadamard finite part, eq. (hess_Kstar).
+
+    >>> import numerics
+    >>> d1 = numerics.paper_density("D1")
+    >>> h = numerics.hessian(d1, -1.0)
+    >>> abs(h - numerics.hessian(d1, -1.0, eps=1e-9)) < 1e-6     # continuity at eps = 0
+    True
+    """
+    rho = _check_density(rho)
+    eps = check_eps(eps)
+    k, shape, scalar = _gains(K)
+    if eps == 0.0:
+        _check_hessian_exists(rho, k)
+    B = _boundary_term(rho, k, eps)
+    I = -_integral(rho, _f_g(rho), k, "pv" if eps == 0.0 else "reg", eps) / k
+    return _shape(B + I, shape, scalar)

@@ -1,0 +1,104 @@
+"""Input validation shared by every public function of :mod:`numerics`.
+
+Every user mistake becomes a ``ValueError`` that names the parameter, the
+offending value and the valid range -- never a silent NaN and never a
+traceback from deep inside numpy.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "check_finite_array",
+    "check_gain",
+    "check_eps",
+    "check_positive",
+    "check_int_at_least",
+    "check_open_unit",
+]
+
+
+def _show(value: Any) -> str:
+    arr = np.asarray(value)
+    if arr.ndim == 0:
+        return repr(arr.item())
+    bad = arr.ravel()[:4]
+    return f"array of shape {arr.shape} (first values {bad.tolist()})"
+
+
+def check_finite_array(name: str, value: Any) -> np.ndarray:
+    """Return ``value`` as a float64 array, or raise if any entry is NaN or inf."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a real number or array of real numbers, got {value!r}") from exc
+    if not np.all(np.isfinite(arr)):
+        idx = np.flatnonzero(~np.isfinite(arr.ravel()))[0]
+        raise ValueError(
+            f"{name} must be finite (valid range: finite reals), got {arr.ravel()[idx]!r} "
+            f"in {_show(arr)}"
+        )
+    return arr
+
+
+def check_gain(value: Any, name: str = "K") -> np.ndarray:
+    """Gains must be finite and nonzero (``b_sing = -1/K`` and the Hessian's ``1/K`` need K != 0)."""
+    arr = check_finite_array(name, value)
+    if np.any(arr == 0.0):
+        raise ValueError(
+            f"{name} = 0 is not allowed: b_sing(K) = -1/K and the 1/K of Theorem 3.3 need a "
+            f"nonzero gain (valid range: finite reals except 0), got {_show(arr)}"
+        )
+    return arr
+
+
+def check_eps(value: Any, name: str = "eps", allow_zero: bool = True) -> float:
+    """The regularization parameter: a finite float, ``eps >= 0`` (or ``> 0``)."""
+    try:
+        eps = float(value)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a real number, got {value!r}") from exc
+    if not math.isfinite(eps):
+        raise ValueError(f"{name} must be finite (valid range: {'[0, inf)' if allow_zero else '(0, inf)'}), got {eps!r}")
+    if eps < 0.0 or (eps == 0.0 and not allow_zero):
+        rng = "[0, inf)" if allow_zero else "(0, inf)"
+        raise ValueError(f"{name} must lie in {rng}, got {eps!r}")
+    return eps
+
+
+def check_positive(name: str, value: Any) -> float:
+    """A finite, strictly positive float."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a real number, got {value!r}") from exc
+    if not math.isfinite(x) or x <= 0.0:
+        raise ValueError(f"{name} must be a finite positive number (valid range: (0, inf)), got {x!r}")
+    return x
+
+
+def check_open_unit(name: str, value: Any) -> float:
+    """A float in the open interval (0, 1)."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a real number, got {value!r}") from exc
+    if not (math.isfinite(x) and 0.0 < x < 1.0):
+        raise ValueError(f"{name} must lie in the open interval (0, 1), got {x!r}")
+    return x
+
+
+def check_int_at_least(name: str, value: Any, minimum: int = 1) -> int:
+    """An integer ``>= minimum`` (sample sizes, batch sizes, iteration counts)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        else:
+            raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum} (valid range: [{minimum}, inf)), got {value!r}")
+    return int(value)

@@ -1,0 +1,1 @@
+"""The independent half of the suite: sympy identities, mpmath constants, Arb enclosures."""

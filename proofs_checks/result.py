@@ -1,0 +1,40 @@
+"""The record every check returns, consumed by the tests and by ``verify``."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any, Optional, Union
+
+__all__ = ["CheckResult"]
+
+Value = Union[float, int, str, None]
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """One check of one claim of the paper.
+
+    name: stable identifier (e.g. ``"identity.frullani"``).
+    ref: where the paper states it (section, label, equation).
+    reference: the value obtained by the independent method (sympy, mpmath, Arb).
+    value: the value numerics computes in float64 (or the other side of the identity).
+    error: |value - reference| (absolute or relative, as ``error_kind`` says), or None.
+    tolerance: the agreement demanded, with ``reason``.
+    passed: whether ``error <= tolerance`` (or the identity simplified to 0).
+    method: how ``reference`` was obtained.
+    """
+
+    name: str
+    ref: str
+    reference: Value
+    value: Value
+    error: Optional[float]
+    tolerance: Optional[float]
+    passed: bool
+    method: str
+    reason: str = ""
+    error_kind: str = "abs"
+    detail: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)

@@ -1,0 +1,128 @@
+"""Cached access to the code under test (numerics) and the independent references
+(proofs_checks.mp_reference, proofs_checks.arb_enclosures, the proofs_checks run_all suites).
+
+Every accessor caches in the :class:`~verify.registry.AuditContext`, so a quantity shared by
+several claims (K* of D2, the Arb balls, a run_all() list) is computed once per audit.
+A source that does not exist yet raises NotImplementedError naming it (-> verdict "error").
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import importlib
+import inspect
+from typing import Any, Callable, Optional
+
+from verify.registry import AuditContext, Recomputed
+
+__all__ = [
+    "DENSITIES",
+    "need",
+    "density",
+    "mp_density",
+    "kstar",
+    "mp_kstar",
+    "arb",
+    "local_constants",
+    "check_results",
+    "wrap_checks",
+    "fnum",
+]
+
+DENSITIES = ("D1", "D2", "D3", "D4")
+
+
+def need(module: str, attr: Optional[str] = None) -> Any:
+    """Import ``module`` (and return ``attr`` of it); NotImplementedError if not available yet."""
+    try:
+        mod = importlib.import_module(module)
+    except ModuleNotFoundError as exc:
+        if exc.name and module.startswith(exc.name):
+            raise NotImplementedError(f"{module} is not available yet") from exc
+        raise
+    if attr is None:
+        return mod
+    if not hasattr(mod, attr):
+        raise NotImplementedError(f"{module}.{attr} is not available yet")
+    return getattr(mod, attr)
+
+
+def fnum(x: Any) -> float:
+    """float() of an mpf / arb midpoint string / numpy scalar."""
+    return float(x)
+
+
+def density(ctx: AuditContext, name: str) -> Any:
+    return ctx.cached(("density", name), lambda: need("numerics", "paper_density")(name))
+
+
+def mp_density(ctx: AuditContext, name: str) -> Any:
+    return ctx.cached(("mp_density", name), lambda: need("proofs_checks.mp_reference", "mp_density")(name))
+
+
+def kstar(ctx: AuditContext, name: str) -> Any:
+    """numerics.k_star(rho) (the code under test)."""
+    return ctx.cached(("kstar", name), lambda: need("numerics", "k_star")(density(ctx, name)))
+
+
+def mp_kstar(ctx: AuditContext, name: str) -> Any:
+    """proofs_checks.mp_reference.k_star at ctx.mp_dps (subtraction PV quadrature + Anderson-Bjorck)."""
+    return ctx.cached(("mp_kstar", name, ctx.mp_dps), lambda: need("proofs_checks.mp_reference", "k_star")(mp_density(ctx, name), dps=ctx.mp_dps))
+
+
+def arb(ctx: AuditContext, name: str) -> Any:
+    """proofs_checks.arb_enclosures.enclosures(name): certified Arb balls of K*, H*, J*."""
+    return ctx.cached(("arb", name), lambda: need("proofs_checks.arb_enclosures", "enclosures")(name))
+
+
+def local_constants(ctx: AuditContext, name: str, delta: float, eps0: float = 0.0) -> Any:
+    fn = need("numerics", "local_constants")
+    return ctx.cached(("local_constants", name, delta, eps0), lambda: fn(density(ctx, name), delta, eps0=eps0))
+
+
+def _call_run_all(fn: Callable[..., Any], ctx: AuditContext) -> Any:
+    params = inspect.signature(fn).parameters
+    kw: dict[str, Any] = {}
+    if "quick" in params:
+        kw["quick"] = ctx.quick
+    if "mode" in params:
+        kw["mode"] = ctx.mode
+    if "dps" in params:
+        kw["dps"] = ctx.mp_dps
+    if "seed" in params:
+        kw["seed"] = ctx.seed
+    return fn(**kw)
+
+
+def check_results(ctx: AuditContext, module: str) -> list[Any]:
+    """proofs_checks.<module>.run_all() (cached): a list of CheckResult."""
+    return ctx.cached(("run_all", module), lambda: list(_call_run_all(need(f"proofs_checks.{module}", "run_all"), ctx)))
+
+
+def _matches(r: Any, names: tuple[str, ...], refs: tuple[str, ...]) -> bool:
+    nm = str(getattr(r, "name", ""))
+    rf = str(getattr(r, "ref", ""))
+    if any(fnmatch.fnmatchcase(nm, p) for p in names):
+        return True
+    return any(s.lower() in rf.lower() for s in refs)
+
+
+def wrap_checks(module: str, names: tuple[str, ...] = (), refs: tuple[str, ...] = ()) -> Callable[[AuditContext], Recomputed]:
+    """A recompute that passes when every CheckResult of proofs_checks.<module> whose name matches
+    one of the fnmatch ``names`` (or whose ref contains one of ``refs``) passed; error if none match."""
+
+    def recompute(ctx: AuditContext) -> Recomputed:
+        res = [r for r in check_results(ctx, module) if _matches(r, names, refs)]
+        if not res:
+            raise NotImplementedError(f"no check in proofs_checks.{module} matches names={list(names)} refs={list(refs)}")
+        failed = [r for r in res if not r.passed]
+        methods = {f"{r.name}": (float(r.error) if isinstance(r.error, (int, float)) else str(r.passed)) for r in res[:8]}
+        if failed:
+            det = "; ".join(f"{r.name}: {getattr(r, 'detail', '') or getattr(r, 'reason', '')} (error {r.error}, tol {r.tolerance})" for r in failed[:3])
+            return Recomputed(value=False, methods=methods, passed=False, detail=f"{len(failed)}/{len(res)} checks failed: {det}")
+        worst = max((float(r.error) for r in res if isinstance(r.error, (int, float))), default=None)
+        how = sorted({str(r.method) for r in res})[:3]
+        return Recomputed(value=True, methods=methods, passed=True,
+                          detail=f"{len(res)} check(s) of proofs_checks.{module} passed" + (f" (largest error {worst:.2g})" if worst is not None else "") + f"; methods: {'; '.join(how)}.")
+
+    return recompute
