@@ -32,3 +32,7 @@ __all__ += ["HessianParts", "b_sing", "cost", "grad", "hessian", "hessian_parts"
 from numerics.optimum import KStarResult, NewtonResult, k_star, newton_pv, stationary_interval
 
 __all__ += ["KStarResult", "NewtonResult", "k_star", "newton_pv", "stationary_interval"]
+
+from numerics.constants import LocalConstants, bias_coefficient, local_constants, pole_margin, sigma_star_sq_bound
+
+__all__ += ["LocalConstants", "bias_coefficient", "local_constants", "pole_margin", "sigma_star_sq_bound"]

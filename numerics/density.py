@@ -101,6 +101,10 @@ class Density:
     endpoint_singular: tuple[bool, bool] = (False, False)
     family: str = "callable"
     params: tuple[float, ...] = ()
+    #: the length on which rho varies; quadrature panels are no longer than this
+    scale: float = math.inf
+    #: rho is a polynomial of this degree between its kinks (None: not a polynomial)
+    poly_degree: Optional[int] = None
 
     # ------------------------------------------------------------------ basic
     @property
@@ -120,6 +124,14 @@ class Density:
         if np.any(inside):
             out[inside] = self._pdf(b[inside])
         return out
+
+    def pdf_inside(self, b: np.ndarray) -> np.ndarray:
+        """rho(b) for points the caller guarantees lie in ``[lo, hi]`` (no masking: the quadrature's fast path)."""
+        return self._pdf(b)
+
+    def dpdf_inside(self, b: np.ndarray) -> np.ndarray:
+        """rho'(b) for points the caller guarantees lie in ``[lo, hi]``."""
+        return self._dpdf(b)
 
     def dpdf(self, b: np.ndarray | float) -> np.ndarray:
         """rho'(b), vectorized; zero outside ``[lo, hi]``; the right derivative at a kink."""
@@ -222,6 +234,8 @@ def uniform(lo: float, hi: float, name: Optional[str] = None) -> Density:
         _cdf=lambda b: dist.cdf(b),
         family="uniform",
         params=(),
+        scale=hi - lo,
+        poly_degree=0,
     )
 
 
@@ -240,9 +254,19 @@ def beta(a: float, b: float, lo: float, hi: float, name: Optional[str] = None) -
     lognorm = scipy.special.betaln(a, b) + math.log(L)
     dist = scipy.stats.beta(a, b, loc=lo, scale=L)
 
+    c0 = math.exp(-lognorm)
+    ia, ib = a - 1.0, b - 1.0
+    int_powers = ia.is_integer() and ib.is_integer() and ia <= 16 and ib <= 16
+
+    def _pow(x: np.ndarray, k: float) -> np.ndarray:
+        if int_powers:
+            return x ** int(k) if k != 1.0 else x  # integer power: repeated multiplication
+        return x**k
+
     def pdf(x: np.ndarray) -> np.ndarray:
         t = np.clip((x - lo) / L, 0.0, 1.0)
-        return np.exp(-lognorm) * t ** (a - 1.0) * (1.0 - t) ** (b - 1.0)
+        out = c0 * _pow(t, ia) if ia != 0.0 else np.full_like(t, c0)
+        return out * _pow(1.0 - t, ib) if ib != 0.0 else out
 
     def dpdf(x: np.ndarray) -> np.ndarray:
         t = np.clip((x - lo) / L, 0.0, 1.0)
@@ -269,6 +293,8 @@ def beta(a: float, b: float, lo: float, hi: float, name: Optional[str] = None) -
         endpoint_singular=(not float(a - 1.0).is_integer(), not float(b - 1.0).is_integer()),
         family="beta",
         params=(a, b),
+        scale=L / max(1.0, (a + b - 2.0) / 6.0),
+        poly_degree=int(a + b - 2.0) if int_powers else None,
     )
 
 
@@ -300,6 +326,7 @@ def truncated_normal(mu: float, sigma: float, lo: float, hi: float, name: Option
         _cdf=lambda x: dist.cdf(x),
         family="truncnorm",
         params=(mu, sigma),
+        scale=min(hi - lo, 1.5 * sigma),
     )
 
 
@@ -336,6 +363,8 @@ def triangular(lo: float, apex: float, hi: float, name: Optional[str] = None) ->
         smoothness=0.0 if interior else SMOOTH,
         family="triangular",
         params=(apex,),
+        scale=hi - lo,
+        poly_degree=1,
     )
 
 
@@ -453,6 +482,7 @@ def from_callable(
         endpoint_singular=(smoothness is None, smoothness is None),
         family="callable",
         params=(),
+        scale=(hi - lo) / 16.0,
     )
 
 

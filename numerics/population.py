@@ -75,16 +75,18 @@ def pole_position(rho: Density, K: np.ndarray) -> np.ndarray:
     return pos
 
 
+# The quadrature only evaluates f at nodes inside [b_min, b_max], so the unmasked fast path is safe.
 def _f_h(rho: Density):
-    return lambda b: b * rho.pdf(b)
+    return lambda b: b * rho.pdf_inside(b)
 
 
 def _f_g(rho: Density):
-    return lambda b: 2.0 * b * rho.pdf(b) + b * b * rho.dpdf(b)
+    return lambda b: b * (2.0 * rho.pdf_inside(b) + b * rho.dpdf_inside(b))
 
 
-def _integral(rho: Density, f, K: np.ndarray, kernel: str, eps: float) -> np.ndarray:
-    return pole_integral(f, K, rho.lo, rho.hi, rho.kinks, kernel, eps, rho.endpoint_singular)  # type: ignore[arg-type]
+def _integral(rho: Density, f, K: np.ndarray, kernel: str, eps: float, extra_degree: int = 0) -> np.ndarray:
+    deg = None if rho.poly_degree is None else rho.poly_degree + extra_degree
+    return pole_integral(f, K, rho.lo, rho.hi, rho.kinks, kernel, eps, rho.endpoint_singular, rho.scale, deg)  # type: ignore[arg-type]
 
 
 def cost(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
@@ -97,7 +99,7 @@ def cost(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
     rho = _check_density(rho)
     eps = check_eps(eps)
     k, shape, scalar = _gains(K)
-    val = _integral(rho, rho.pdf, k, "log" if eps == 0.0 else "reglog", eps)
+    val = _integral(rho, rho.pdf_inside, k, "log" if eps == 0.0 else "reglog", eps)
     return _shape(val, shape, scalar)
 
 
@@ -122,7 +124,7 @@ def grad(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
                     f"K = {kb!r} puts the pole b_sing = -1/K on the support endpoint {-1.0 / kb!r} where rho > 0: "
                     "dJ/dK diverges there (valid range: poles strictly inside (b_min, b_max), or outside it)"
                 )
-    val = _integral(rho, _f_h(rho), k, "pv" if eps == 0.0 else "reg", eps)
+    val = _integral(rho, _f_h(rho), k, "pv" if eps == 0.0 else "reg", eps, 1)
     return _shape(val, shape, scalar)
 
 
@@ -185,12 +187,12 @@ def hessian_parts(rho: Density, K: ArrayLike, eps: float) -> HessianParts:
     if eps == 0.0:
         _check_hessian_exists(rho, k)
     B = _boundary_term(rho, k, eps)
-    I = -_integral(rho, _f_g(rho), k, "pv" if eps == 0.0 else "reg", eps) / k
+    I = -_integral(rho, _f_g(rho), k, "pv" if eps == 0.0 else "reg", eps, 1) / k
     raw: Optional[ArrayLike]
     if eps == 0.0 and np.any(np.isin(pole_position(rho, k), (0, 2, 3))):
         raw = None
     else:
-        raw = _shape(_integral(rho, lambda b: b * b * rho.pdf(b), k, "raw", eps), shape, scalar)
+        raw = _shape(_integral(rho, lambda b: b * b * rho.pdf_inside(b), k, "raw", eps), shape, scalar)
     return HessianParts(_shape(B, shape, scalar), _shape(I, shape, scalar), raw)
 
 
@@ -209,5 +211,5 @@ def hessian(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
     if eps == 0.0:
         _check_hessian_exists(rho, k)
     B = _boundary_term(rho, k, eps)
-    I = -_integral(rho, _f_g(rho), k, "pv" if eps == 0.0 else "reg", eps) / k
+    I = -_integral(rho, _f_g(rho), k, "pv" if eps == 0.0 else "reg", eps, 1) / k
     return _shape(B + I, shape, scalar)

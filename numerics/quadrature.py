@@ -183,8 +183,13 @@ def _integrand(f: Callable[[np.ndarray], np.ndarray], kern: Callable[[np.ndarray
 
 
 def _segment(mode: str, phi_for: Callable[[np.ndarray], Callable[[np.ndarray], np.ndarray]],
-             a: np.ndarray, b: np.ndarray, gl: bool = False, gr: bool = False) -> np.ndarray:
-    """int_a^b phi dt for the rows with b > a (others contribute 0); mode 'plain' or 'log'."""
+             a: np.ndarray, b: np.ndarray, gl: bool = False, gr: bool = False, lam: float = math.inf) -> np.ndarray:
+    """int_a^b phi dt for the rows with b > a (others contribute 0).
+
+    mode 'plain': composite Gauss--Legendre in t with panels no longer than ``lam`` (the length
+    scale on which f varies).  mode 'log': u = log t with unit panels on [a, min(b, lam)] (the
+    1/t-type behaviour near the pole), then plain panels of length <= lam up to b.
+    """
     res = np.zeros(a.shape)
     rows = b > a
     if not np.any(rows):
@@ -192,17 +197,123 @@ def _segment(mode: str, phi_for: Callable[[np.ndarray], Callable[[np.ndarray], n
     phi = phi_for(rows)
     a_r, b_r = a[rows], b[rows]
     if mode == "plain":
-        x, w = composite_rule(2, PANEL_NODES, gl, gr)
         length = b_r - a_r
+        panels = max(2, int(math.ceil(float(np.max(length)) / lam))) if math.isfinite(lam) else 2
+        x, w = composite_rule(panels, PANEL_NODES, gl, gr)
         t = a_r[:, None] + length[:, None] * x[None, :]
         res[rows] = length * (phi(t) @ w)
-    else:
-        u0, u1 = np.log(a_r), np.log(b_r)
+        return res
+    c = np.clip(lam, a_r, b_r) if math.isfinite(lam) else b_r
+    m_log = c > a_r
+    if np.any(m_log):
+        u0, u1 = np.log(a_r), np.log(c)
         length = u1 - u0
         panels = max(1, int(math.ceil(float(np.max(length)) / LOG_PANEL)))
         x, w = composite_rule(panels, PANEL_NODES, gl, gr)
         t = np.exp(u0[:, None] + length[:, None] * x[None, :])
-        res[rows] = length * ((phi(t) * t) @ w)
+        res[rows] += length * ((phi(t) * t) @ w)
+    m_pl = b_r > c
+    if np.any(m_pl):
+        length = b_r - c
+        panels = max(2, int(math.ceil(float(np.max(length)) / lam)))
+        x, w = composite_rule(panels, PANEL_NODES, False, gr)
+        t = c[:, None] + length[:, None] * x[None, :]
+        res[rows] += length * (phi(t) @ w)
+    return res
+
+
+def _plain_bucketed(phi_for, a: np.ndarray, b: np.ndarray, lam: float, m: int) -> np.ndarray:
+    """int_a^b phi with m-node Gauss--Legendre panels no longer than lam, rows grouped by panel count."""
+    res = np.zeros(a.shape)
+    length = b - a
+    live = length > 0
+    if not np.any(live):
+        return res
+    counts = np.ones(a.shape, dtype=int) if not math.isfinite(lam) else np.maximum(1, np.ceil(length / lam).astype(int))
+    uniq = np.unique(counts[live])
+    if uniq.size == 1 and bool(np.all(live)):
+        # one bucket holding every row: no fancy indexing
+        x, w = composite_rule(int(uniq[0]), m)
+        return length * (phi_for(slice(None))(a[:, None] + length[:, None] * x[None, :]) @ w)
+    for P in uniq:
+        rows = live & (counts == P)
+        phi = phi_for(rows)
+        x, w = composite_rule(int(P), m)
+        t = a[rows][:, None] + length[rows][:, None] * x[None, :]
+        res[rows] = length[rows] * (phi(t) @ w)
+    return res
+
+
+def _pv_inside_fast(f, K: np.ndarray, bs: np.ndarray, r: np.ndarray, D: np.ndarray, side: np.ndarray,
+                    kinks: tuple[float, ...], lam: float, m: int, log_panel: float) -> np.ndarray:
+    r"""PV of f/(1+bK) with the pole inside, for f smooth between its kinks (eps = 0 fast path).
+
+    Paired shell [0, r]:  (1/K) ∫ [f(b_s+s) - f(b_s-s)]/s ds   (bounded integrand: Gauss--Legendre).
+    Remainder [r, D] on side σ, when no kink separates it from the pole: the subtraction
+    (σ/K)[f(b_s) log(t1/r) + ∫_r^{t1} (f(b_s+σt) - f(b_s))/t dt], again a bounded integrand.
+    Slots beyond a kink keep the logarithmic map (their integrand has a δ/s term).
+    """
+    kc, bc, sc = K[:, None], bs[:, None], side[:, None]
+
+    def pair_for(rows):
+        k_, b_ = kc[rows], bc[rows]
+        return lambda s: (f(b_ + s) - f(b_ - s)) / (k_ * s)
+
+    def one_for(rows):
+        k_, b_, s_ = kc[rows], bc[rows], sc[rows]
+        return lambda t: f(b_ + s_ * t) / (k_ * s_ * t)
+
+    total = np.zeros(K.shape)
+    pb = np.stack([np.zeros_like(r), *[np.clip(np.abs(c - bs), 0.0, r) for c in kinks], r], axis=1)
+    if kinks:
+        pb = np.sort(pb, axis=1)
+    total += _plain_bucketed(pair_for, pb[:, 0], pb[:, 1], lam, m)
+    for j in range(1, pb.shape[1] - 1):
+        total += _log_rule_rows(pair_for, pb[:, j], pb[:, j + 1], log_panel)
+    ub = np.stack([r, *[np.clip(np.abs(c - bs), r, D) for c in kinks], D], axis=1)
+    if kinks:
+        ub = np.sort(ub, axis=1)
+    # is there a kink strictly between the pole and b_s + side * r ?
+    blocked = np.zeros(K.shape, dtype=bool)
+    for c in kinks:
+        off = (c - bs) * side
+        blocked |= (off > 0) & (off <= r)
+    free = ~blocked
+    if np.any(free):
+        f0 = f(bs)
+
+        def sub_for(rows):
+            b_, s_, f_ = bc[rows], sc[rows], f0[rows][:, None]
+            return lambda t: (f(b_ + s_ * t) - f_) / t
+
+        t1 = np.where(free, ub[:, 1], r) if kinks else ub[:, 1]
+        part = _plain_bucketed(sub_for, r, t1, lam, m)
+        with np.errstate(divide="ignore"):
+            part = part + (np.where(free, f0 * np.log(t1 / r), 0.0) if kinks else f0 * np.log(t1 / r))
+        total += side * part / K
+    if np.any(blocked):
+        total += _log_rule_rows(one_for, np.where(blocked, ub[:, 0], 0.0), np.where(blocked, ub[:, 1], 0.0), log_panel)
+    for j in range(1, ub.shape[1] - 1):
+        total += _log_rule_rows(one_for, ub[:, j], ub[:, j + 1], log_panel)
+    return total
+
+
+def _log_rule_rows(phi_for, a: np.ndarray, b: np.ndarray, log_panel: float) -> np.ndarray:
+    """int_a^b phi dt in u = log t (rows with b > a > 0), panels of length log_panel, grouped by count."""
+    res = np.zeros(a.shape)
+    live = (b > a) & (a > 0)
+    if not np.any(live):
+        return res
+    length = np.zeros(a.shape)
+    length[live] = np.log(b[live]) - np.log(a[live])
+    counts = np.maximum(1, np.ceil(length / log_panel).astype(int))
+    for P in np.unique(counts[live]):
+        rows = live & (counts == P)
+        phi = phi_for(rows)
+        x, w = composite_rule(int(P), PANEL_NODES)
+        u = np.log(a[rows])[:, None] + length[rows][:, None] * x[None, :]
+        t = np.exp(u)
+        res[rows] = length[rows] * ((phi(t) * t) @ w)
     return res
 
 
@@ -226,6 +337,8 @@ def pole_integral(
     kernel: KernelName,
     eps: float = 0.0,
     endpoint_singular: tuple[bool, bool] = (False, False),
+    scale: float = math.inf,
+    poly_degree: int | None = None,
 ) -> np.ndarray:
     r"""Integrate ``f(b) * k(1 + bK)`` over ``[lo, hi]`` for every gain in ``K`` (1-d array, K != 0).
 
@@ -234,9 +347,12 @@ def pole_integral(
     exactly on an endpoint is integrated as an improper integral from the pole
     (the caller decides whether it exists).  ``kinks`` are interior points
     where ``f`` is not smooth; ``endpoint_singular`` flags endpoints where
-    ``f`` is not analytic.
+    ``f`` is not analytic; ``scale`` is the length on which ``f`` varies (panels are no longer);
+    ``poly_degree``: ``f`` is a polynomial of this degree between its kinks (Gauss--Legendre is
+    then exact with ceil(degree/2) + 1 nodes on the bounded pieces of the principal value).
     """
     K = np.asarray(K, dtype=float)
+    lam = float(scale)
     out = np.zeros(K.shape)
     kern = KERNELS[kernel]
     bs = -1.0 / K
@@ -260,6 +376,20 @@ def pole_integral(
         r = np.minimum(left, right)
         D = np.maximum(left, right)
         side = np.where(left <= right, 1.0, -1.0)  # direction of the unpaired remainder
+        if kernel == "pv" and eps == 0.0 and not any_sing:
+            if poly_degree is None:
+                m_fast, log_panel = PANEL_NODES, LOG_PANEL
+            else:
+                m_fast = max(2, (poly_degree + 1) // 2 + 1)
+                log_panel = min(4.0, 8.0 / max(poly_degree, 1))
+            out[inside] = _pv_inside_fast(f, Ki, bi, r, D, side, kinks, lam, m_fast, log_panel)
+            inside = np.zeros_like(inside)
+    if np.any(inside):
+        Ki, bi = K[inside], bs[inside]
+        left, right = d_lo[inside], d_hi[inside]
+        r = np.minimum(left, right)
+        D = np.maximum(left, right)
+        side = np.where(left <= right, 1.0, -1.0)
         pair = family(True, Ki, bi, side)
         # paired shell [0, r], split at the kinks' distances from the pole
         pb = np.sort(np.stack([np.zeros_like(r), *[np.clip(np.abs(c - bi), 0.0, r) for c in kinks], r], axis=1), axis=1)
@@ -270,16 +400,16 @@ def pole_integral(
             gr = any_sing and j == nslot - 1  # f(b_s - r) or f(b_s + r) is a support endpoint
             if j == 0:
                 cut = _near_cut(kernel, eps, Ki, b)
-                total += _segment("plain", pair, np.zeros_like(cut), cut, False, gr and kernel == "pv" and eps == 0.0)
-                total += _segment("log", pair, cut, b, False, gr)
+                total += _segment("plain", pair, np.zeros_like(cut), cut, False, gr and kernel == "pv" and eps == 0.0, lam=lam)
+                total += _segment("log", pair, cut, b, False, gr, lam=lam)
             else:
-                total += _segment("log", pair, np.maximum(a, b * T_FLOOR), b, False, gr)
+                total += _segment("log", pair, np.maximum(a, b * T_FLOOR), b, False, gr, lam=lam)
         # unpaired remainder t in [r, D] on side `side`
         one = family(False, Ki, bi, side)
         ub = np.sort(np.stack([r, *[np.clip(np.abs(c - bi), r, D) for c in kinks], D], axis=1), axis=1)
         nslot = ub.shape[1] - 1
         for j in range(nslot):
-            total += _segment("log", one, ub[:, j], ub[:, j + 1], False, any_sing and j == nslot - 1)
+            total += _segment("log", one, ub[:, j], ub[:, j + 1], False, any_sing and j == nslot - 1, lam=lam)
         out[inside] = total
 
     # --------------------------------------------------------- pole outside
@@ -296,14 +426,15 @@ def pole_integral(
             acc = np.zeros_like(Kn)
             nslot = br.shape[1] - 1
             for j in range(nslot):
-                acc += _segment("log", one, br[:, j], br[:, j + 1], any_sing and j == 0, any_sing and j == nslot - 1)
+                acc += _segment("log", one, br[:, j], br[:, j + 1], any_sing and j == 0, any_sing and j == nslot - 1, lam=lam)
             res[near] = acc
         if np.any(~near):
             kc = Ko[~near][:, None]
             pts = (lo, *kinks, hi)
             acc = np.zeros(kc.shape[0])
             for j, (a, b) in enumerate(zip(pts[:-1], pts[1:])):
-                x, w = composite_rule(2, PANEL_NODES, endpoint_singular[0] and j == 0, endpoint_singular[1] and j == len(pts) - 2)
+                npan = max(2, int(math.ceil((b - a) / lam))) if math.isfinite(lam) else 2
+                x, w = composite_rule(npan, PANEL_NODES, endpoint_singular[0] and j == 0, endpoint_singular[1] and j == len(pts) - 2)
                 bb = a + (b - a) * x
                 acc += (b - a) * ((f(bb)[None, :] * kern(1.0 + kc * bb[None, :], eps)) @ w)
             res[~near] = acc
@@ -322,8 +453,8 @@ def pole_integral(
             gr = any_sing and j == nslot - 1
             if j == 0:
                 cut = b * T_FLOOR if eps == 0.0 else np.maximum(np.minimum(b, 0.5 * eps / np.abs(Ke)), b * T_FLOOR)
-                acc += _segment("plain", one, np.zeros_like(cut), cut)
+                acc += _segment("plain", one, np.zeros_like(cut), cut, lam=lam)
                 a = cut
-            acc += _segment("log", one, np.maximum(a, b * T_FLOOR), b, False, gr)
+            acc += _segment("log", one, np.maximum(a, b * T_FLOOR), b, False, gr, lam=lam)
         out[on_edge] = acc
     return out

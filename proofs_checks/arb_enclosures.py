@@ -79,8 +79,8 @@ Example
 -------
 >>> from proofs_checks.arb_enclosures import enclosures
 >>> e = enclosures("D1")
->>> e.k_star_mid[:8], e.k_star_rad <= 1e-20
-('-0.83500', True)
+>>> e.k_star_rad <= 1e-20, bool(e.grad_lo < 0), bool(e.grad_hi > 0), bool(e.hessian > 0)
+(True, True, True, True)
 """
 
 from __future__ import annotations
@@ -618,11 +618,22 @@ def check_numerics(name: str, numerics_result: Optional[object] = None) -> list[
         import numerics  # comparison step only: the enclosures never use numerics
 
         numerics_result = numerics.k_star(numerics.paper_density(e.name))
+    dens = arb_density(e.name)
+    k_float = float(getattr(numerics_result, "k_star"))
+    with flint.ctx.workprec(PREC):
+        # the same objects at numerics' own float K*: separates evaluation error from root error
+        try:
+            at_own_k = {"hessian": dens.hessian(arb(k_float)), "j_star": dens.cost(arb(k_float))}
+        except ValueError:
+            at_own_k = {}
     out = []
     for q, ref in _QUANTITIES:
         value = float(getattr(numerics_result, q))
         ball = getattr(e, q)
         dist = ball_distance_ulp(value, ball)
+        extra = ""
+        if q in at_own_k:
+            extra = f"; {ball_distance_ulp(value, at_own_k[q]):.2f} ulp from the exact value at numerics' float K*"
         out.append(
             CheckResult(
                 name=f"arb.{e.name}.{q}.numerics",
@@ -635,7 +646,7 @@ def check_numerics(name: str, numerics_result: Optional[object] = None) -> list[
                 method=e.method,
                 reason="float64 result should be correct up to a few roundings (4 ulp)",
                 error_kind="ulp",
-                detail=f"ball radius {getattr(e, f'{q}_rad'):.3g}; ulp(value)={math.ulp(value):.3g}",
+                detail=f"ball radius {getattr(e, f'{q}_rad'):.3g}; ulp(value)={math.ulp(value):.3g}{extra}",
             )
         )
     return out

@@ -161,6 +161,14 @@ class MpDensity:
     def breakpoints(self) -> tuple[mpf, ...]:
         return (self.lo, *self.kinks, self.hi)
 
+    @property
+    def endpoint_singular(self) -> bool:
+        """rho' has an (integrable) algebraic singularity at an endpoint: Beta with a or b non-integer."""
+        if self.family != "beta":
+            return False
+        with mpmath.workdps(30):
+            return any(_num(p) != mpmath.floor(_num(p)) for p in self.params)
+
     def cache_key(self) -> tuple:
         return (self.family, tuple(_key(p) for p in self.params), _key(self.lo_), _key(self.hi_))
 
@@ -225,7 +233,10 @@ def _pow(x: mpf, e: mpf) -> mpf:
     if e == 0:
         return mpf(1)
     if x == 0:
-        return mpf(0) if e > 0 else mpmath.inf
+        # e < 0 only for rho' of a Beta with a or b in (1, 2): an integrable endpoint
+        # singularity.  The endpoint itself is never a quadrature node except by
+        # rounding (a tanh-sinh node closer than one ulp), where its weight is negligible.
+        return mpf(0)
     return x**e
 
 
@@ -381,6 +392,13 @@ def _round(x: mpf, dps: int) -> mpf:
         return +x
 
 
+def _wd(rho: "MpDensity", dps: int) -> int:
+    """Working digits for ``dps`` output digits: GUARD_DPS more, and doubled for a density with an
+    algebraic endpoint singularity of rho' (Beta with a or b non-integer), where tanh-sinh nodes that
+    round onto the endpoint cost about half the working digits."""
+    return (2 * dps if rho.endpoint_singular else dps) + GUARD_DPS
+
+
 def _extra_guard(eps: mpf) -> int:
     if eps == 0:
         return 0
@@ -402,7 +420,7 @@ def _cost_eps(rho: MpDensity, k: mpf, e: mpf) -> mpf:
 
 def cost(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mpf:
     """J(K) (eq. cost_param) at ``eps = 0``, J_eps(K) (eq. reg_cost) otherwise."""
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         k, e = _gain(K), _eps(eps)
         val = _cost0(rho, k) if e == 0 else _cost_eps(rho, k, e)
     return _round(val, dps)
@@ -426,6 +444,8 @@ def _pv_over_pole(rho: MpDensity, f: Callable[[mpf], mpf], c: mpf) -> mpf:
     fc = f(c)
 
     def q(b: mpf) -> mpf:
+        if b == c:  # a tanh-sinh node within one ulp of c: its weight is below the working precision
+            return mpf(0)
         return (f(b) - fc) / (b - c)
 
     return _quad(q, _points(rho, (c,))) + fc * mpmath.log((hi - c) / (c - lo))
@@ -440,7 +460,7 @@ def pv_integral(rho: MpDensity, f: Callable[[mpf], mpf], K: Exact, dps: int = DE
     (the integral diverges logarithmically).  ``f`` must accept mpf and be
     continuous at b_s.
     """
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         val = _pv_K(rho, f, _gain(K))
     return _round(val, dps)
 
@@ -477,9 +497,9 @@ def _grad_eps(rho: MpDensity, k: mpf, e: mpf) -> mpf:
 def grad(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mpf:
     """dJ/dK as the principal value (eq. pv_foc, by subtraction) at ``eps = 0``;
     dJ_eps/dK = int rho b (1+bK)/((1+bK)^2+eps^2) db (Prop 3.2(a)) for ``eps > 0``."""
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         k, e = _gain(K), _eps(eps)
-    with mpmath.workdps(dps + GUARD_DPS + _extra_guard(e)):
+    with mpmath.workdps(_wd(rho, dps) + _extra_guard(e)):
         val = _grad0(rho, k) if e == 0 else _grad_eps(rho, k, e)
     return _round(val, dps)
 
@@ -559,27 +579,27 @@ def _hess0(rho: MpDensity, k: mpf) -> mpf:
 
 def boundary_term(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mpf:
     """B_eps(K) = (1/K)[rho b^2 v/(v^2+eps^2)]_{b_min}^{b_max}, eq. (hess_B); ``eps = 0`` gives B_0."""
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         val = _boundary(rho, _gain(K), _eps(eps))
     return _round(val, dps)
 
 
 def integral_term(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mpf:
     """I_eps(K) = -(1/K) int g v/(v^2+eps^2) db, eq. (hess_I); at ``eps = 0`` the PV I_0 (by subtraction)."""
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         k, e = _gain(K), _eps(eps)
-    with mpmath.workdps(dps + GUARD_DPS + _extra_guard(e)):
+    with mpmath.workdps(_wd(rho, dps) + _extra_guard(e)):
         val = _integral0(rho, k) if e == 0 else _integral_eps(rho, k, e)
     return _round(val, dps)
 
 
 def hessian_eps_raw(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> mpf:
     """d^2J_eps/dK^2 = int rho b^2 (eps^2 - v^2)/(v^2+eps^2)^2 db, eq. (hess_raw); ``eps > 0``."""
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         k, e = _gain(K), _eps(eps)
         if not e > 0:
             raise ValueError(f"eps must lie in (0, inf) for the raw Hessian, got {eps!r}")
-    with mpmath.workdps(dps + GUARD_DPS + 2 * _extra_guard(e)):
+    with mpmath.workdps(_wd(rho, dps) + 2 * _extra_guard(e)):
         val = _hess_raw(rho, k, e)
     return _round(val, dps)
 
@@ -587,10 +607,10 @@ def hessian_eps_raw(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS
 def hessian(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mpf:
     """Hadamard finite-part d^2J/dK^2 = B_0 + I_0 (eq. hess_Kstar form) at ``eps = 0``;
     d^2J_eps/dK^2 by the raw integral eq. (hess_raw) for ``eps > 0``."""
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         k, e = _gain(K), _eps(eps)
     if e == 0:
-        with mpmath.workdps(dps + GUARD_DPS):
+        with mpmath.workdps(_wd(rho, dps)):
             val = _hess0(rho, k)
         return _round(val, dps)
     return hessian_eps_raw(rho, K, eps, dps)
@@ -603,10 +623,7 @@ class MpHessianParts:
     boundary: mpf
     integral: mpf
     raw: Optional[mpf]
-
-    @property
-    def total(self) -> mpf:
-        return self.boundary + self.integral
+    total: mpf  # B_eps + I_eps, summed at the working precision
 
 
 def hessian_parts(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> MpHessianParts:
@@ -614,7 +631,11 @@ def hessian_parts(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) 
     with mpmath.workdps(30):
         e = _eps(eps)
     raw = hessian_eps_raw(rho, K, eps, dps) if e > 0 else None
-    return MpHessianParts(boundary_term(rho, K, eps, dps), integral_term(rho, K, eps, dps), raw)
+    bnd = boundary_term(rho, K, eps, dps + 5)
+    itg = integral_term(rho, K, eps, dps + 5)
+    with mpmath.workdps(dps + 5):
+        tot = bnd + itg
+    return MpHessianParts(_round(bnd, dps), _round(itg, dps), raw, _round(tot, dps))
 
 
 def hessian_by_diff(rho: MpDensity, K: Exact, dps: int = DEFAULT_DPS) -> mpf:
@@ -623,7 +644,7 @@ def hessian_by_diff(rho: MpDensity, K: Exact, dps: int = DEFAULT_DPS) -> mpf:
     An independent route to the Hadamard finite-part Hessian: no g, no boundary
     term, no integration by parts -- only the PV gradient (by subtraction) at K +- h.
     """
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         k = _gain(K)
         val = mpmath.diff(lambda x: _grad0(rho, x), k)
     return _round(val, dps)
@@ -664,7 +685,7 @@ def _k_star_cached(key: tuple, rho: MpDensity, dps: int) -> MpKStar:
     if not brackets:
         raise ValueError(f"no sign change of the PV gradient in (-1/b_min, -1/b_max) for {rho.name}")
     roots = []
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         for a, b in brackets:
             if a == b:
                 roots.append(mpf(a))
@@ -704,9 +725,9 @@ class MpKEpsStar:
 @lru_cache(maxsize=256)
 def _k_eps_cached(key: tuple, rho: MpDensity, eps_key, dps: int) -> MpKEpsStar:
     ks = k_star(rho, dps)
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         e = _eps(eps_key)
-    with mpmath.workdps(dps + GUARD_DPS + _extra_guard(e)):
+    with mpmath.workdps(_wd(rho, dps) + _extra_guard(e)):
         e = _eps(eps_key)
         k0 = ks.k_star
         # Newton on dJ_eps/dK with the raw d^2J_eps/dK^2 (both by direct quadrature)
@@ -736,11 +757,11 @@ def k_eps_star(rho: MpDensity, eps: Exact, dps: int = DEFAULT_DPS) -> MpKEpsStar
 # ============================================================== psi moments (Theorem 4.1)
 def psi_moments(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> tuple[mpf, mpf]:
     """(E[psi], E[psi^2]) for psi = B(1+BK)/((1+BK)^2+eps^2) (section 4.1), by quadrature."""
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         k, e = _gain(K), _eps(eps)
         if not e > 0:
             raise ValueError(f"eps must lie in (0, inf), got {eps!r}")
-    with mpmath.workdps(dps + GUARD_DPS + 2 * _extra_guard(e)):
+    with mpmath.workdps(_wd(rho, dps) + 2 * _extra_guard(e)):
         bs = -1 / k
         pts = _points(rho, _peak_points(rho, bs, e / abs(k)))
         e2 = e * e
@@ -763,7 +784,7 @@ def variance_psi(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -
 # ============================================================== prop:non-lebesgue-gradient
 def abs_gradient_truncated(rho: MpDensity, K: Exact, h: Exact, dps: int = DEFAULT_DPS) -> mpf:
     """int_{|b - b_s| > h} |phi_K(b)| db, phi_K = rho b/(1+bK) (Prop 2.4(a)); b_s must be interior."""
-    with mpmath.workdps(dps + GUARD_DPS):
+    with mpmath.workdps(_wd(rho, dps)):
         k, hh = _gain(K), _num(h)
         bs = -1 / k
         lo, hi = rho.lo, rho.hi

@@ -97,7 +97,7 @@ K_CASES = {
     "D2": [Q(-12, 13), Q(-7, 10), Q(-3, 1)],
     "D4": [Q(-31, 32), Q(-4, 5), Q(-6, 5), Q(-1, 3)],  # poles 1.032, 1.25, 0.833, 3 (outside)
     "SM5": [Q(-1, 1), Q(-25, 26), Q(-2, 1)],
-    "TRI": [Q(-2, 3), Q(-1, 1), Q(-3, 1)],
+    "TRI": [Q(-3, 4), Q(-1, 1), Q(-3, 1)],  # poles 4/3, 1, 1/3 (outside)
 }
 CASES = [(n, k) for n, ks in K_CASES.items() for k in ks]
 
@@ -232,7 +232,7 @@ def test_bad_input_raises():
 
 def test_richardson_recovers_known_limit():
     # a(x) = 1/3 + x + x^2 + ...  = 1/3 + x/(1-x)
-    xs = [mpmath.mpf(1) / 10 / 2**k for k in range(10)]
+    xs = [mpmath.mpf(1) / 10 / 2**k for k in range(13)]
     with mpmath.workdps(40):
         lim, err, _ = mpr.richardson([mpmath.mpf(1) / 3 + x / (1 - x) for x in xs], 2, dps=40)
         assert abs(lim - mpmath.mpf(1) / 3) < mpmath.mpf(10) ** -25

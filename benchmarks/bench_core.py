@@ -1,0 +1,113 @@
+"""Throughput of numerics.grad / numerics.hessian (eps = 0) against a per-gain QUADPACK loop.
+
+    python -m benchmarks.bench_core [--gains 10000] [--baseline-gains 2000]
+
+For each paper density the same gains (poles drawn uniformly inside the support, 1e-3 away
+from the ends) are evaluated by the vectorized parity-shell quadrature and by a Python loop of
+``scipy.integrate.quad(..., weight="cauchy", wvar=b_sing)`` (QUADPACK QAWC; the pieces without
+the pole by plain ``quad``), with fast scalar pdfs written with ``math``.  The Hessian baseline is
+eq. (hess_Kstar): the boundary term plus QAWC on g = 2b rho + b^2 rho'.  Both run at
+epsabs = 1e-14, epsrel = 1e-13; the printed max difference between the two shows they agree
+at that accuracy.  The ratio is (baseline time per gain) / (vectorized time per gain), measured
+in the same run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+import scipy.integrate
+
+import numerics
+
+C3 = 1.0 / (0.3 * math.sqrt(2 * math.pi) * (math.erf(0.5 / (0.3 * math.sqrt(2))) ))
+
+
+def scalar_pdfs(name):
+    """(rho, rho') as fast scalar functions for the QUADPACK baseline."""
+    if name == "D1":
+        return (lambda b: 1.0), (lambda b: 0.0)
+    if name == "D2":
+        return (lambda b: 6.0 * (b - 0.5) * (1.5 - b)), (lambda b: 6.0 * (2.0 - 2.0 * b))
+    if name == "D3":
+        return (lambda b: C3 * math.exp(-((b - 1.0) ** 2) / 0.18)), (lambda b: -(b - 1.0) / 0.09 * C3 * math.exp(-((b - 1.0) ** 2) / 0.18))
+    if name == "D4":
+        return (lambda b: 4.0 * (b - 0.5) if b < 1.0 else 4.0 * (1.5 - b)), (lambda b: 4.0 if b < 1.0 else -4.0)
+    raise ValueError(name)
+
+
+def pieces(rho):
+    return list(zip(rho.breakpoints[:-1], rho.breakpoints[1:]))
+
+
+def quad_pv(F, rho, bs):
+    """PV int F(b)/(b - bs) db over the support, split at the kinks."""
+    total = 0.0
+    for a, b in pieces(rho):
+        if a < bs < b:
+            total += scipy.integrate.quad(F, a, b, weight="cauchy", wvar=bs, epsabs=1e-14, epsrel=1e-13, limit=200)[0]
+        else:
+            total += scipy.integrate.quad(lambda x: F(x) / (x - bs), a, b, epsabs=1e-14, epsrel=1e-13, limit=200)[0]
+    return total
+
+
+def baseline_grad(rho, name, K):
+    p, _ = scalar_pdfs(name)
+    return np.array([quad_pv(lambda b: b * p(b), rho, -1.0 / k) / k for k in K])
+
+
+def baseline_hessian(rho, name, K):
+    p, dp = scalar_pdfs(name)
+    out = []
+    for k in K:
+        B = (p(rho.hi) * rho.hi**2 / (1 + rho.hi * k) - p(rho.lo) * rho.lo**2 / (1 + rho.lo * k)) / k
+        I = -quad_pv(lambda b: 2 * b * p(b) + b * b * dp(b), rho, -1.0 / k) / (k * k)
+        out.append(B + I)
+    return np.array(out)
+
+
+def timed(fn, *args, repeat=3):
+    best = math.inf
+    out = None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn(*args)
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--gains", type=int, default=10_000)
+    ap.add_argument("--baseline-gains", type=int, default=2_000, help="gains for the (slow) QUADPACK loop; its time is per gain")
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    print(f"{'density':8s} {'quantity':9s} {'vectorized us/gain':>19s} {'quad loop us/gain':>18s} {'ratio':>7s} {'max |diff|':>11s}")
+    worst = math.inf
+    for name in ("D1", "D2", "D3", "D4"):
+        rho = numerics.paper_density(name)
+        rng = np.random.default_rng(np.random.SeedSequence(args.seed))
+        L = rho.hi - rho.lo
+        poles = rng.uniform(rho.lo + 1e-3 * L, rho.hi - 1e-3 * L, args.gains)
+        for c in rho.kinks:  # keep poles off the kink (no finite-part Hessian there)
+            poles = np.where(np.abs(poles - c) < 1e-6, poles + 2e-6, poles)
+        K = -1.0 / poles
+        Kb = K[: args.baseline_gains]
+        for qty, vec, base in (("grad", numerics.grad, baseline_grad), ("hessian", numerics.hessian, baseline_hessian)):
+            tv, yv = timed(vec, rho, K)
+            tb, yb = timed(base, rho, name, Kb, repeat=1)
+            per_v = tv / K.size * 1e6
+            per_b = tb / Kb.size * 1e6
+            diff = float(np.max(np.abs(yv[: Kb.size] - yb) / np.maximum(1.0, np.abs(yb))))
+            ratio = per_b / per_v
+            worst = min(worst, ratio)
+            print(f"{name:8s} {qty:9s} {per_v:19.3f} {per_b:18.3f} {ratio:7.1f} {diff:11.2e}")
+    print(f"minimum ratio over D1-D4: {worst:.1f} (target >= 20)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

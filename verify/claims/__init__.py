@@ -1,0 +1,23 @@
+"""The claim modules, one per paper section group; :func:`collect` returns every claim.
+
+* :mod:`verify.claims.sec6_numerics` -- section 6 Setup, figures, rem:A3-generic, def:stab_reg, lem:strict-cusp-optimum
+* :mod:`verify.claims.supplement_numerics` -- SM5, SM6 numbers
+* :mod:`verify.claims.theory` -- closed forms / identities / inequalities of sections 2-4, appendices, SM1, SM3, SM4
+* :mod:`verify.claims.rates` -- tab:complexity_bounds_matched rows and every exponent of sections 4-5 and SM2
+* :mod:`verify.claims.algorithms` -- alg:density-known-pg, alg:density-unknown-pg, and the proofs_checks suites
+"""
+
+from __future__ import annotations
+
+import importlib
+
+__all__ = ["MODULES", "collect"]
+
+MODULES = ("sec6_numerics", "supplement_numerics", "theory", "rates", "algorithms")
+
+
+def collect() -> list:
+    out = []
+    for m in MODULES:
+        out.extend(importlib.import_module(f"verify.claims.{m}").claims())
+    return out

@@ -1,0 +1,123 @@
+"""Algorithms 1-2 (parameter rules and their budget arithmetic) and the proofs_checks suites.
+
+The budget claims check that each parameter rule of alg:density-known-pg / alg:density-unknown-pg
+delivers the share of eta the proof assigns to it, on a grid of constants (exact arithmetic where
+the rule is a ceiling).  The ``checks.*`` claims wrap every CheckResult of the proofs_checks
+modules (one claim per module, and one per paper label the checks cite).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import sympy
+
+from verify.claims import _sources as src
+from verify.claims._build import grid, numerics_kstar
+from verify.registry import AuditContext, Claim, Recomputed
+
+__all__ = ["claims"]
+
+CONST_GRID = (1e-3, 0.37, 1.0, 6.9, 31.3, 1e3)  # constants spanning six decades (mu0, L0, sigma^2, C_sigma, Delta)
+ETA_GRID = (1e-6, 1e-4, 1e-2, 0.3)
+
+
+def _n_budget(share: int, factor: float, with_R: bool):
+    """N = ceil(factor * C/(mu0 [R] eta)) gives C/(2 mu0 [R] N) <= eta/share."""
+
+    def recompute(ctx: AuditContext) -> Recomputed:
+        worst = 0.0
+        for C, mu, eta in itertools.product(CONST_GRID, CONST_GRID, ETA_GRID):
+            for R in ((0.05, 0.21) if with_R else (1.0,)):
+                N = math.ceil(factor * C / (mu * R * eta))
+                worst = max(worst, (C / (2 * mu * R * N)) / (eta / share))
+        return Recomputed(value=worst, methods={"float64 grid": worst}, detail=f"max over {len(CONST_GRID) ** 2 * len(ETA_GRID)} constant/eta combinations of (variance floor)/(eta/{share}).")
+
+    return recompute
+
+
+def _nstar_budget(share: int):
+    """n* = ceil((L0/mu0) log(share*Delta/eta)) gives (1 - mu0/L0)^n* Delta <= eta/share."""
+
+    def recompute(ctx: AuditContext) -> Recomputed:
+        worst = 0.0
+        for mu, L, D, eta in itertools.product(CONST_GRID, CONST_GRID, CONST_GRID, ETA_GRID):
+            if mu > L or share * D <= eta:
+                continue
+            n = math.ceil(L / mu * math.log(share * D / eta))
+            worst = max(worst, math.exp(n * math.log1p(-mu / L)) * D / (eta / share) if mu < L else 0.0)
+        return Recomputed(value=worst, methods={"float64 grid": worst}, detail=f"max of gamma^n* Delta/(eta/{share}) over the grid (uses (1-x)^n <= e^(-nx)).")
+
+    return recompute
+
+
+def _eps_budget(share: int):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        eta, C = sympy.symbols("eta C", positive=True)
+        ok = sympy.simplify(C * (eta / (share * C)) - eta / share) == 0
+        return Recomputed(value=float(ok), methods={"sympy": str(ok)}, passed=bool(ok), detail=f"C_b * eta/({share} C_b) - eta/{share} simplifies to 0.")
+
+    return recompute
+
+
+def _unrolled(ctx: AuditContext) -> Recomputed:
+    g, n, s2, L, mu, N = sympy.symbols("gamma n sigma2 L0 mu0 N", positive=True)
+    geo = sympy.summation(g ** sympy.Symbol("k"), (sympy.Symbol("k"), 0, sympy.oo))
+    expr = sympy.simplify((s2 / (2 * L * N)) * geo.subs(g, 1 - mu / L).rewrite(sympy.Piecewise))
+    val = sympy.simplify(sympy.piecewise_fold(expr).args[0][0] if isinstance(expr, sympy.Piecewise) else expr)
+    ok = sympy.simplify(val - s2 / (2 * mu * N)) == 0
+    return Recomputed(value=float(ok), methods={"sympy": str(val)}, passed=bool(ok),
+                      detail="sum_k gamma^k sigma^2/(2 L0 N) with gamma = 1 - mu0/L0 equals sigma^2/(2 mu0 N).")
+
+
+def _delta_init(ctx: AuditContext) -> Recomputed:
+    k, _ = numerics_kstar(ctx, "D2")
+    rho = src.density(ctx, "D2")
+    delta = 0.14
+    Ks = grid(k, delta, 281)
+    H = np.asarray(src.need("numerics", "hessian")(rho, Ks))
+    L0 = float(H.max())
+    J = np.asarray(src.need("numerics", "cost")(rho, Ks))
+    gap = float(J.max() - J.min())
+    return Recomputed(value=gap - L0 * delta ** 2 / 2, methods={"numerics": gap - L0 * delta ** 2 / 2},
+                      detail=f"D2, N_0.14: max Delta_init = {gap:.4g} <= L0 delta^2/2 = {L0 * delta ** 2 / 2:.4g}.")
+
+
+def claims() -> list[Claim]:
+    a1, a2 = "alg:density-known-pg", "alg:density-unknown-pg"
+
+    def ineq(id, ref, st, fn, bound, rel, sec="sec5"):
+        return Claim(id=id, ref=ref, statement=st, kind="inequality", section=sec, paper_value=bound, relation=rel, recompute=fn)
+
+    out = [
+        Claim(id=f"{a1}.eps_rule", ref=f"{a1}; thm:sample-complexity-density-known", statement="eps = eta/(3 C_b) makes the regularization bias C_b eps equal eta/3.",
+              kind="algorithm", section="sec5", recompute=_eps_budget(3)),
+        ineq(f"{a1}.batch_rule", f"{a1}; thm:sample-complexity-density-known", "N = ceil(3 sigma^2/(2 mu0 eta)) makes the variance floor sigma^2/(2 mu0 N) <= eta/3.", _n_budget(3, 1.5, False), 1.0, "<="),
+        ineq(f"{a1}.iteration_rule", f"{a1}; thm:sample-complexity-density-known", "n* = ceil((L0/mu0) log(3 Delta/eta)) makes gamma^n* Delta <= eta/3.", _nstar_budget(3), 1.0, "<="),
+        ineq(f"{a1}.delta_init_bound", f"{a1} (comment); thm:total-sample-complexity-pl-basin", "Delta_init <= L0 delta^2/2 on N_delta (D2, delta = 0.14).", _delta_init, 0.0, "<="),
+        Claim(id="thm:sample-complexity-density-known.unrolled", ref="thm:sample-complexity-density-known (proof)", statement="Unrolling a_(n+1) <= gamma a_n + sigma^2/(2 L0 N) gives the floor sigma^2/(2 mu0 N).",
+              kind="identity", section="sec5", recompute=_unrolled),
+        Claim(id=f"{a2}.eps_rule", ref=f"{a2}; thm:total-sample-complexity-pl-basin Step 5", statement="eps = eta/(4 C_b) makes the regularization bias C_b eps equal eta/4.",
+              kind="algorithm", section="sec5", recompute=_eps_budget(4)),
+        ineq(f"{a2}.batch_rule", f"{a2}; thm:total-sample-complexity-pl-basin Step 5", "N = ceil(2 C_sigma/(mu0 R eta)) makes C_sigma/(2 mu0 R N) <= eta/4.", _n_budget(4, 2.0, True), 1.0, "<="),
+        ineq(f"{a2}.iteration_rule", f"{a2}; thm:total-sample-complexity-pl-basin Step 5", "n* = ceil((L0/mu0) log(4 Delta/eta)) makes gamma^n* Delta <= eta/4.", _nstar_budget(4), 1.0, "<="),
+    ]
+    wrapped = [
+        ("checks.arb_enclosures", "arb_enclosures", ("*",), (), "checks", "Every certified Arb enclosure check (K*, H, J* of D1-D4; numerics within 4 ulp) passes."),
+        ("checks.identities", "identities", ("*",), (), "checks", "Every check of proofs_checks.identities (sympy/mpmath identities of the paper) passes."),
+        ("checks.exponents", "exponents", ("*",), (), "checks", "Every check of proofs_checks.exponents (rate algebra) passes."),
+        ("checks.asymptotics", "asymptotics", ("*",), (), "checks", "Every check of proofs_checks.asymptotics (eps -> 0 limits) passes."),
+        ("lem:uniform-PL-constant.b.joint_continuity", "asymptotics", (), ("lem:uniform-PL-constant",), "sec3", "d2J_eps/dK2 is jointly continuous on N_delta x [0, eps0] (checks citing lem:uniform-PL-constant)."),
+        ("def:cauchy-regularized-log-growth-cost.checks", "identities", (), ("def:cauchy-regularized", "reg_cost"), "sec3", "J_eps of eq. (reg_cost) is smooth and J_eps -> J (checks citing def:cauchy-regularized-log-growth-cost)."),
+        ("def:symmetric-pairing-estimator.checks", "identities", (), ("def:symmetric-pairing", "tildepsi"), "sec4", "The paired estimator's closed form eq. (tildepsi_s) (checks citing def:symmetric-pairing-estimator)."),
+        ("def:plug-in-symmetric-pairing-estimator.checks", "identities", (), ("def:plug-in",), "sec4", "With rho^ = rho and R = delta_K the plug-in estimator recovers def:symmetric-pairing-estimator."),
+        ("lem:pointwise-bound-delta.checks", "asymptotics", (), ("lem:pointwise-bound-delta",), "sec4", "|Delta(b_sing + s)| <= C_Delta nu' |s| (checks citing lem:pointwise-bound-delta)."),
+        ("prop:uniform-bias-bound.checks", "asymptotics", (), ("prop:uniform-bias-bound",), "sec4", "The plug-in bias is <= C_beta nu' R (checks citing prop:uniform-bias-bound)."),
+        ("prop:uniform-variance-bound.checks", "asymptotics", (), ("prop:uniform-variance-bound",), "sec4", "Var of the plug-in estimator <= C_sigma/R (checks citing prop:uniform-variance-bound)."),
+    ]
+    for cid, mod, names, refs, sec, st in wrapped:
+        out.append(Claim(id=cid, ref=f"proofs_checks.{mod}" + (f"; {', '.join(refs)}" if refs else ""), statement=st, kind="identity", section=sec,
+                         recompute=src.wrap_checks(mod, names, refs)))
+    return out

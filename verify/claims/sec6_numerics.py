@@ -1,0 +1,348 @@
+"""Section 6 (Numerical validation) and rem:A3-generic: every printed number.
+
+Deterministic numbers (K*, H, the D2 local constants, the assumptions the paper says its test
+densities satisfy) are recomputed here from numerics and the independent references;
+Monte-Carlo / SGD figures go through :mod:`verify.experiments_hooks`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from verify.claims import _sources as src
+from verify.claims._build import grid, hessian_value, hook_claim, kstar_value, numerics_kstar
+from verify.registry import AuditContext, Claim, Recomputed
+
+__all__ = ["claims"]
+
+KSTAR_PRINTED = {"D1": "-0.835", "D2": "-0.928", "D3": "-0.930", "D4": "-0.969"}
+H_PRINTED = {"D1": "11.18", "D2": "16.97", "D3": "16.98", "D4": "12.96"}
+DELTA_D2 = 0.14  # N_delta = [K* - 0.14, K* + 0.14] (section 6, Setup)
+GRID_POINTS = 561  # 0.0005 spacing on N_0.14: the extremes of H sit at the endpoints or are flat maxima
+GAP_TOLERANCE_PAPER = 0.002  # "verified against direct quadrature to within 0.2%" (paper's number)
+WARM_START_OFFSET = 0.05  # K0 = K* + 0.05 (fig:sgd-rate caption): the largest |K - K*| a gap is read at
+SETUP = "sec. 6 Setup"
+
+
+def _fp(s: str) -> float:
+    return float(s)
+
+
+# ------------------------------------------------------------------ assumptions
+def _assumption(name: str, which: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        rho = src.density(ctx, name)
+        rep = rho.assumptions()
+        if which == "A1":
+            return Recomputed(value=bool(rep.a1), detail=f"Density reports: {rep.detail}.")
+        if which == "A2.c2":
+            return Recomputed(value=bool(rep.c2), detail=f"Density reports smoothness C^{rep.smoothness:g}: {rep.detail}.")
+        if which == "A2.positive":
+            return Recomputed(value=bool(rep.positive_on_closed_interval),
+                              detail=f"min rho on [b_min, b_max] = {rep.min_pdf:.3g} at b = {rep.argmin_pdf:.6g} ({rep.detail}).")
+        if which == "A3":
+            k, how = numerics_kstar(ctx, name)
+            h = float(src.need("numerics", "hessian")(rho, k))
+            ball = src.arb(ctx, name)
+            arb_pos = bool(ball.hessian > 0)
+            return Recomputed(value=bool(h > 0 and arb_pos), methods={"numerics.hessian": h, "arb certified H > 0": str(arb_pos)},
+                              detail=f"H(K*) = {h:.6g} (numerics), Arb ball certifies H > 0: {arb_pos}.")
+        raise ValueError(which)
+
+    return recompute
+
+
+def _assumption_claims() -> list[Claim]:
+    out = []
+    stmt = {"A1": "{d} satisfies Assumption 1 (compact support [b_min, b_max] with 0 < b_min < b_max).",
+            "A2.c2": "{d} satisfies the C^2 part of Assumption 2 (rho in C^2 on the closed interval).",
+            "A2.positive": "{d} satisfies the positivity part of Assumption 2 (rho > 0 on the closed interval [b_min, b_max]).",
+            "A3": "{d} satisfies Assumption 3 (Hadamard finite-part Hessian at K* strictly positive)."}
+    asm_ref = {"A1": "asm:compact_noise", "A2.c2": "asm:regularity", "A2.positive": "asm:regularity", "A3": "asm:optimum"}
+    for d in ("D1", "D2", "D3"):
+        for a in ("A1", "A2.c2", "A2.positive", "A3"):
+            out.append(Claim(id=f"sec6.setup.assumptions.{d}.{a}", ref=f"{SETUP}: 'D1-D3 satisfy Assumptions 1-3 with rho in C^2'; {asm_ref[a]}",
+                             statement=stmt[a].format(d=d), kind="assumption", section="sec6", paper_value="holds",
+                             recompute=_assumption(d, a)))
+    out.append(Claim(id="sec6.setup.assumptions.D4.A1", ref=f"{SETUP}; asm:compact_noise", statement=stmt["A1"].format(d="D4"),
+                     kind="assumption", section="sec6", paper_value="holds", recompute=_assumption("D4", "A1")))
+    out.append(Claim(id="sec6.setup.assumptions.D4.A2.c2", ref=f"{SETUP}: 'D4 is C^0 but not C^2'; SM6 'D4 violates Assumption 2'",
+                     statement="D4 (triangular, apex 1) is not C^2, so it violates Assumption 2.", kind="assumption", section="sec6",
+                     paper_value="fails", recompute=_assumption("D4", "A2.c2")))
+    out.append(Claim(id="sec6.setup.assumptions.D4.A3", ref="rem:A3-generic ('all four test densities yield d2J/dK2 > 0'); asm:optimum",
+                     statement=stmt["A3"].format(d="D4"), kind="assumption", section="sec6", paper_value="holds",
+                     recompute=_assumption("D4", "A3")))
+    return out
+
+
+# ------------------------------------------------------------------ K*, H
+def _unique_root(name: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        mp = src.mp_kstar(ctx, name)
+        n_mp = len(mp.roots)
+        methods = {"mp_reference roots (24-point sign scan + Anderson-Bjorck)": float(n_mp)}
+        try:
+            n_num = float(len(src.kstar(ctx, name).roots))
+            methods["numerics.k_star roots"] = n_num
+        except NotImplementedError:
+            grad = src.need("numerics", "grad")
+            rho = src.density(ctx, name)
+            b = np.linspace(rho.lo, rho.hi, 2001)[1:-1]
+            g = grad(rho, -1.0 / b)
+            n_num = float(np.count_nonzero(np.sign(g[1:]) != np.sign(g[:-1])))
+            methods["sign changes of numerics.grad on 1999 poles"] = n_num
+        return Recomputed(value=float(n_num), methods=methods, passed=bool(n_num == n_mp == 1),
+                          detail=f"{int(n_num)} root(s) of dJ/dK in (-1/b_min, -1/b_max) (numerics), {n_mp} (mpmath).")
+
+    return recompute
+
+
+def _stab(name: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        k, _ = numerics_kstar(ctx, name)
+        j = float(src.need("numerics", "cost")(src.density(ctx, name), k))
+        jm = src.fnum(src.mp_kstar(ctx, name).j_star)
+        ja = float(src.arb(ctx, name).j_star_mid)
+        return Recomputed(value=j, methods={"numerics.cost": j, "mp_reference": jm, "arb": ja},
+                          detail=f"J* = {j:.6g} (mpmath {jm:.6g}, Arb {ja:.6g}).")
+
+    return recompute
+
+
+def _pole_inside(name: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        k, _ = numerics_kstar(ctx, name)
+        rho = src.density(ctx, name)
+        b = -1.0 / k
+        margin = min(b - rho.lo, rho.hi - b)
+        mb = -1.0 / src.fnum(src.mp_kstar(ctx, name).k_star)
+        return Recomputed(value=margin, methods={"numerics": margin, "mp_reference": min(mb - rho.lo, rho.hi - mb)},
+                          detail=f"b_sing(K*) = {b:.6g} in ({rho.lo:g}, {rho.hi:g}).")
+
+    return recompute
+
+
+def _kstar_claims() -> list[Claim]:
+    out: list[Claim] = []
+    for d in ("D1", "D2", "D3", "D4"):
+        out.append(Claim(id=f"sec6.setup.kstar.{d}", ref=f"{SETUP}; eq:pv_foc", statement=f"The critical point of {d} is K* = {KSTAR_PRINTED[d]}.",
+                         kind="value", section="sec6", paper_value=_fp(KSTAR_PRINTED[d]), printed=KSTAR_PRINTED[d], recompute=kstar_value(d)))
+        out.append(Claim(id=f"sec6.setup.kstar_unique.{d}", ref=SETUP, statement=f"K* of {d} is the unique root of dJ/dK in (-1/b_min, -1/b_max).",
+                         kind="identity", section="sec6", paper_value=1.0, recompute=_unique_root(d)))
+        out.append(Claim(id=f"sec6.setup.hessian.{d}", ref=f"{SETUP}; eq:hess_Kstar", statement=f"The Hadamard finite-part Hessian of {d} at K* is H = {H_PRINTED[d]}.",
+                         kind="value", section="sec6", paper_value=_fp(H_PRINTED[d]), printed=H_PRINTED[d], recompute=hessian_value(d)))
+        out.append(Claim(id=f"rem:A3-generic.hessian.{d}", ref="rem:A3-generic", statement=f"Remark A3-generic: d2J/dK2 at K* for {d} is {H_PRINTED[d]}.",
+                         kind="value", section="sec2", paper_value=_fp(H_PRINTED[d]), printed=H_PRINTED[d], recompute=hessian_value(d)))
+        out.append(Claim(id=f"def:stab_reg.kstar_stabilizing.{d}", ref="def:stab_reg; sec. 2.2", statement=f"K* of {d} lies in K_stab, i.e. J(K*) < 0.",
+                         kind="inequality", section="sec2", paper_value=0.0, relation="<", recompute=_stab(d)))
+        out.append(Claim(id=f"lem:strict-cusp-optimum.{d}", ref="lem:strict-cusp-optimum", statement=f"For {d}, b_sing(K*) lies in the open interval (b_min, b_max).",
+                         kind="inequality", section="sec2", paper_value=0.0, relation=">", recompute=_pole_inside(d)))
+    return out
+
+
+# ------------------------------------------------------------------ D2 local constants
+def _d2_extremes(ctx: AuditContext, delta: float) -> dict[str, float]:
+    def compute() -> dict[str, float]:
+        k, _ = numerics_kstar(ctx, "D2")
+        rho = src.density(ctx, "D2")
+        Ks = grid(k, delta, GRID_POINTS)
+        H = np.asarray(src.need("numerics", "hessian")(rho, Ks), dtype=float)
+        grad = src.need("numerics", "grad")
+        step = 1e-5
+        Hc = (np.asarray(grad(rho, Ks + step)) - np.asarray(grad(rho, Ks - step))) / (2 * step)
+        out = {"mu0": float(H.min()), "L0": float(H.max()), "mu0_cd": float(Hc.min()), "L0_cd": float(Hc.max()),
+               "k_mu": float(Ks[H.argmin()]), "k_L": float(Ks[H.argmax()])}
+        try:
+            lc = src.local_constants(ctx, "D2", delta)
+            out["mu0_lc"], out["L0_lc"] = float(lc.mu0), float(lc.L0)
+        except NotImplementedError:
+            pass
+        return out
+
+    return ctx.cached(("d2_extremes", delta), compute)
+
+
+def _d2_const(which: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        e = _d2_extremes(ctx, DELTA_D2)
+        key = {"mu0": "mu0", "L0": "L0"}[which]
+        at = e["k_mu"] if which == "mu0" else e["k_L"]
+        methods = {f"min/max of numerics.hessian on a {GRID_POINTS}-point grid": e[key],
+                   "central difference of numerics.grad on the same grid": e[key + "_cd"]}
+        if key + "_lc" in e:
+            methods["numerics.local_constants"] = e[key + "_lc"]
+        if not ctx.quick:
+            methods["mp_reference.hessian at the extremal grid point"] = src.fnum(
+                src.need("proofs_checks.mp_reference", "hessian")(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
+        return Recomputed(value=e[key], methods=methods, settings={"eps range": "eps = 0 (SM6 defines mu0(delta), L0(delta) from eq. hess_Kstar)", "grid": GRID_POINTS},
+                          detail=f"Attained at K - K* = {at - numerics_kstar(ctx, 'D2')[0]:+.3g}.")
+
+    return recompute
+
+
+def _tau(kind: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        k, _ = numerics_kstar(ctx, "D2")
+        rho = src.density(ctx, "D2")
+        km = src.fnum(src.mp_kstar(ctx, "D2").k_star)
+
+        def margin(K: float) -> float:
+            b = -1.0 / K
+            return min(b - rho.lo, rho.hi - b)
+
+        if kind == "kstar":
+            return Recomputed(value=margin(k), methods={"numerics K*": margin(k), "mpmath K*": margin(km)},
+                              detail="tau(K*) = min(b* - b_min, b_max - b*) (SM6 definition).")
+        vals = [margin(K) for K in (k - DELTA_D2, k + DELTA_D2)]
+        valm = [margin(K) for K in (km - DELTA_D2, km + DELTA_D2)]
+        Ks = grid(k, DELTA_D2, GRID_POINTS)
+        gm = float(np.min(np.minimum(-1.0 / Ks - rho.lo, rho.hi + 1.0 / Ks)))
+        return Recomputed(value=min(vals), methods={"endpoints of N_0.14 (numerics K*)": min(vals), "endpoints (mpmath K*)": min(valm), "grid min": gm},
+                          detail=f"lem:uniform-PL-constant(a) needs {{b_sing(K): K in N_0.14}} in [b_min+tau, b_max-tau]; at K = K*+0.14 the pole is at "
+                                 f"{-1.0 / (k + DELTA_D2):.4f}, so the largest admissible tau is {min(vals):.4f}, not tau(K*) = {margin(k):.4f}.")
+
+    return recompute
+
+
+def _cbar(kind: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        k, _ = numerics_kstar(ctx, "D2")
+        rho = src.density(ctx, "D2")
+        mrho = src.mp_density(ctx, "D2")
+        km = src.mp_kstar(ctx, "D2").k_star
+        if kind == "kstar":
+            v = math.pi * float(rho.pdf(-1.0 / k)) / abs(k)
+            vm = float(math.pi * src.fnum(mrho.pdf(-1 / km)) / abs(src.fnum(km)))
+            return Recomputed(value=v, methods={"numerics pdf at numerics K*": v, "mp_reference pdf at mpmath K*": vm})
+        Ks = grid(k, DELTA_D2, 5601)
+        c = math.pi * rho.pdf(-1.0 / Ks) / np.abs(Ks)
+        from scipy.optimize import minimize_scalar
+
+        r = minimize_scalar(lambda K: -math.pi * float(rho.pdf(-1.0 / K)) / abs(K), bounds=(k - DELTA_D2, k + DELTA_D2), method="bounded",
+                            options={"xatol": 1e-12})
+        return Recomputed(value=float(c.max()), methods={"grid max (5601 points)": float(c.max()), "bounded Brent maximization": float(-r.fun)},
+                          detail=f"The sup over N_0.14 is attained at K = {float(Ks[c.argmax()]):.4f} (K* = {k:.4f}); the printed 4.96 is the value at K*, "
+                                 "i.e. the notation-table / section-6 definition, not the sup that Alg. 1 and Thm 5.1 use.")
+
+    return recompute
+
+
+def _gap_approx(ctx: AuditContext) -> Recomputed:
+    k, _ = numerics_kstar(ctx, "D2")
+    rho = src.density(ctx, "D2")
+    cost = src.need("numerics", "cost")
+    H = float(src.need("numerics", "hessian")(rho, k))
+    J = float(cost(rho, k))
+    offs = np.geomspace(1e-4, WARM_START_OFFSET, 60)
+    errs = []
+    for o in offs:
+        e = 0.0
+        for s in (1.0, -1.0):
+            g = float(cost(rho, k + s * o)) - J
+            e = max(e, abs(H / 2 * o * o - g) / g)
+        errs.append(e)
+    errs_a = np.asarray(errs)
+    ok = offs[errs_a <= GAP_TOLERANCE_PAPER]
+    thr = float(ok.max()) if ok.size else 0.0
+    # second method: mpmath gaps at the threshold and at the warm start
+    mpr = src.need("proofs_checks.mp_reference")
+    md = src.mp_density(ctx, "D2")
+    km = src.mp_kstar(ctx, "D2")
+    gw = src.fnum(mpr.cost(md, km.k_star + WARM_START_OFFSET, dps=ctx.mp_dps)) - src.fnum(km.j_star)
+    ew_mp = abs(src.fnum(km.hessian) / 2 * WARM_START_OFFSET ** 2 - gw) / gw
+    return Recomputed(value=float(errs_a[-1]), methods={"numerics.cost": float(errs_a[-1]), "mp_reference.cost (K*+0.05)": ew_mp},
+                      settings={"|K - K*| range": f"[1e-4, {WARM_START_OFFSET}] (warm start K* + 0.05)", "density": "D2"},
+                      inconclusive_reason=(f"the paper does not say over which |K - K*| the 0.2% agreement was checked: for D2 the relative error of "
+                                           f"(H/2)(K-K*)^2 is <= 0.2% only for |K - K*| <= {thr:.2g}, and reaches {errs_a[-1]:.1%} at the warm start "
+                                           f"|K - K*| = {WARM_START_OFFSET} (mpmath: {ew_mp:.1%})") if errs_a[-1] > GAP_TOLERANCE_PAPER else None)
+
+
+SGD_EPS = 1e-5  # fig:sgd-rate: eps = 1e-5
+
+
+def _bias_floor(ctx: AuditContext) -> Recomputed:
+    num, mp = [], []
+    for d in src.DENSITIES:
+        k, _ = numerics_kstar(ctx, d)
+        num.append(math.pi * float(src.density(ctx, d).pdf(-1.0 / k)) / abs(k) * SGD_EPS)
+        km = src.mp_kstar(ctx, d).k_star
+        mp.append(float(math.pi * src.fnum(src.mp_density(ctx, d).pdf(-1 / km)) / abs(src.fnum(km)) * SGD_EPS))
+    return Recomputed(value=max(num), methods={"numerics": max(num), "mp_reference": max(mp)},
+                      detail="C_b*eps per density: " + ", ".join(f"{d} {v:.2g}" for d, v in zip(src.DENSITIES, num)) + ".")
+
+
+def _d2_claims() -> list[Claim]:
+    ref = f"{SETUP} (D2 on N_delta = [K*-0.14, K*+0.14])"
+    return [
+        Claim(id="sec6.setup.mu0.D2", ref=f"{ref}; lem:uniform-PL-constant(c)", statement="For D2 on N_0.14, mu0 = min d2J/dK2 = 6.96.",
+              kind="value", section="sec6", paper_value=6.96, printed="6.96", recompute=_d2_const("mu0")),
+        Claim(id="sec6.setup.L0.D2", ref=f"{ref}; lem:uniform-PL-constant(c)", statement="For D2 on N_0.14, L0 = max d2J/dK2 = 31.30.",
+              kind="value", section="sec6", paper_value=31.30, printed="31.30", recompute=_d2_const("L0")),
+        Claim(id="sec6.setup.tau.D2", ref=f"{ref}; SM6 tau(K*)", statement="For D2 the pole-to-edge margin tau(K*) = 0.422.",
+              kind="value", section="sec6", paper_value=0.422, printed="0.422", recompute=_tau("kstar")),
+        Claim(id="sec6.setup.tau_basin.D2", ref=f"{ref}; lem:uniform-PL-constant(a)",
+              statement="tau = 0.422 is a pole-to-edge margin valid on N_0.14 in the sense of lem:uniform-PL-constant(a).",
+              kind="value", section="sec6", paper_value=0.422, printed="0.422", recompute=_tau("basin")),
+        Claim(id="sec6.setup.cbar.D2", ref=f"{ref}; prop:properties-J-epsilon(c)", statement="For D2, C_b = pi rho(b_sing(K*))/|K*| = 4.96.",
+              kind="value", section="sec6", paper_value=4.96, printed="4.96", recompute=_cbar("kstar")),
+        Claim(id="sec6.setup.cbar_sup.D2", ref="sec. 5.2 (C_b := sup over N_delta) vs sec. 6 Setup (C_b at K*); tab:notation",
+              statement="With the section-5.2 definition C_b = sup_{N_0.14} pi rho(b_sing(K))/|K|, D2 has C_b = 4.96 as printed.",
+              kind="value", section="sec6", paper_value=4.96, printed="4.96", recompute=_cbar("sup")),
+        Claim(id="sec6.setup.gap_quadratic", ref=SETUP, statement="J(K) - J* = (H/2)(K-K*)^2 agrees with direct quadrature to within 0.2%.",
+              kind="inequality", section="sec6", paper_value=GAP_TOLERANCE_PAPER, relation="<=", recompute=_gap_approx),
+    ]
+
+
+# ------------------------------------------------------------------ Monte-Carlo / SGD figures (hooks)
+def _figure_claims() -> list[Claim]:
+    out: list[Claim] = []
+    slopes = {"D1": "-1.030", "D2": "-1.037", "D3": "-1.037", "D4": "-1.048"}
+    plateau = {"D1": "2.41", "D2": "0.25", "D3": "0.15", "D4": "0.36"}
+    sgd = {"D1": "-0.90", "D2": "-0.94", "D3": "-1.11", "D4": "-0.84"}
+    for d in ("D1", "D2", "D3", "D4"):
+        out.append(hook_claim(f"fig:variance.naive_slope.{d}", "fig:variance(a); sec. 6 'Variance reduction'; thm:variance-scaling-naive-estimator",
+                              f"The empirical slope of log Var[psi] vs log eps for {d} is {slopes[d]}.", "sec6", "rate", _fp(slopes[d]),
+                              "naive_variance_slope", d, printed=slopes[d]))
+        out.append(hook_claim(f"fig:variance.leading_constant.{d}", "sec. 6 'Variance reduction'; eq:variance_scaling",
+                              f"For {d}, eps*Var[psi] at eps = 1e-5 agrees with pi rho(b_sing(K*))/(2|K*|^3) to within 0.1%.", "sec6",
+                              "inequality", 0.001, "naive_variance_leading_constant", d, relation="<="))
+        out.append(hook_claim(f"fig:variance.paired_plateau.{d}", "fig:variance(b); prop:unbiased-variance-psi-tilde(d,e)",
+                              f"The paired estimator's variance for {d} saturates to {plateau[d]} at eps = 1e-5.", "sec6", "value",
+                              _fp(plateau[d]), "paired_variance_plateau", d, printed=plateau[d], rule="value.monte_carlo"))
+        out.append(hook_claim(f"fig:sgd-rate.gap_slope.{d}", "fig:sgd-rate(a); thm:sample-complexity-density-known",
+                              f"The tail-averaged median gap of density-known SGD on {d} decays with last-decade slope {sgd[d]}.", "sec6",
+                              "rate", _fp(sgd[d]), "sgd_gap_slope", d, "tail", printed=sgd[d]))
+    out.append(hook_claim("fig:variance.reduction.D1", "fig:variance caption", "The variance reduction at eps = 1e-5 is 1.1e5 for D1 (the smallest).",
+                          "sec6", "value", 1.1e5, "variance_reduction", "D1", printed="1.1e5", rule="value.monte_carlo"))
+    out.append(hook_claim("fig:variance.reduction.D3", "fig:variance caption", "The variance reduction at eps = 1e-5 is 1.8e6 for D3 (the largest).",
+                          "sec6", "value", 1.8e6, "variance_reduction", "D3", printed="1.8e6", rule="value.monte_carlo"))
+    out.append(hook_claim("fig:sgd-rate.gap_slope.median", "fig:sgd-rate(a) caption", "The median last-decade gap slope over D1-D4 is -0.92.",
+                          "sec6", "rate", -0.92, "sgd_gap_slope_median", printed="-0.92"))
+    out.append(hook_claim("fig:sgd-rate.sample_complexity.median", "fig:sgd-rate(b)", "N(eta) = Theta(1/eta) with median slope -0.84 over D1-D4.",
+                          "sec6", "rate", -0.84, "sample_complexity_slope_median", printed="-0.84"))
+    out.append(Claim(id="fig:sgd-rate.regularization_bias", ref="sec. 6 'Density-known sample complexity'; prop:properties-J-epsilon(c)",
+                     statement="With eps = 1e-5 the regularization bias C_b*eps is ~5e-5 (largest over D1-D4).", kind="value", section="sec6",
+                     paper_value=5e-5, printed="5e-5", rule="value.approx", recompute=_bias_floor))
+    # fig:plugin
+    out.append(hook_claim("fig:plugin.naive_no_improvement", "fig:plugin; sec. 6 'Density-unknown rates'",
+                          "The naive-psi trace does not improve with samples (fitted slope of the gap vs budget >= 0).", "sec6",
+                          "inequality", 0.0, "plugin_slope", "naive", relation=">="))
+    out.append(hook_claim("fig:plugin.oracle_slope", "fig:plugin caption", "The oracle paired estimator achieves slope -1.013.", "sec6", "rate",
+                          -1.013, "plugin_slope", "oracle", printed="-1.013"))
+    out.append(hook_claim("fig:plugin.alg2_slope", "fig:plugin caption; alg:density-unknown-pg", "Alg. 2 with the exact scalings achieves last-decade slope -0.72.",
+                          "sec6", "rate", -0.72, "plugin_slope", "alg2", printed="-0.72"))
+    out.append(hook_claim("fig:plugin.pns_slope", "fig:plugin caption; prop:plug-and-solve-rate", "Plug-and-solve achieves slope -0.79.", "sec6",
+                          "rate", -0.79, "plugin_slope", "plug_and_solve", printed="-0.79"))
+    out.append(hook_claim("fig:plugin.gap_ratio.min", "fig:plugin caption", "min over the plotted range of E[J(K^)-J*]/eta is 0.23.", "sec6",
+                          "value", 0.23, "plugin_gap_ratio", "min", printed="0.23", rule="value.monte_carlo"))
+    out.append(hook_claim("fig:plugin.gap_ratio.max", "fig:plugin caption", "max over the plotted range of E[J(K^)-J*]/eta is 0.39 (so E[J-J*] <= eta on eta in [9e-5, 5e-2]).",
+                          "sec6", "value", 0.39, "plugin_gap_ratio", "max", printed="0.39", rule="value.monte_carlo"))
+    out.append(hook_claim("fig:plugin.pns_offset", "sec. 6 'Density-unknown rates'", "Plug-and-solve sits one decade below the PG trace at any fixed budget.",
+                          "sec6", "value", 10.0, "plugin_budget_offset_decades", printed="10", rule="value.approx"))
+    return out
+
+
+def claims() -> list[Claim]:
+    return _assumption_claims() + _kstar_claims() + _d2_claims() + _figure_claims()

@@ -1,0 +1,210 @@
+"""Reports of an audit: terminal summary, JSON (validated against report_schema.json), Markdown, JUnit XML.
+
+Example
+-------
+>>> from verify.audit import AuditResult
+>>> print(summary_text(AuditResult((), {"mode": "quick"}, 0.0)).splitlines()[0])
+verify: 0 claims in 0.0 s (mode quick)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import platform
+import xml.etree.ElementTree as ET
+from importlib import resources
+from pathlib import Path
+from typing import Any, Optional
+
+from verify.audit import AuditResult, Outcome
+from verify.registry import SECTION_ORDER, VERDICTS
+
+__all__ = ["summary_text", "to_json_dict", "write_json", "write_markdown", "write_junit", "package_versions", "load_schema", "validate"]
+
+
+def package_versions() -> dict[str, str]:
+    out = {"python": platform.python_version()}
+    for mod in ("numpy", "scipy", "mpmath", "sympy", "flint", "matplotlib"):
+        try:
+            m = __import__(mod)
+            out[mod] = str(getattr(m, "__version__", "unknown"))
+        except Exception:  # not installed
+            out[mod] = "not installed"
+    return out
+
+
+def _jsonable(x: Any) -> Any:
+    if x is None or isinstance(x, (bool, str)):
+        return x
+    if isinstance(x, int):
+        return x
+    if isinstance(x, float):
+        return x if math.isfinite(x) else str(x)
+    try:
+        f = float(x)
+        return f if math.isfinite(f) else str(f)
+    except (TypeError, ValueError):
+        return str(x)
+
+
+def _outcome_dict(o: Outcome) -> dict[str, Any]:
+    c, r = o.claim, o.recomputed
+    return {
+        "id": c.id,
+        "ref": c.ref,
+        "section": c.section,
+        "statement": c.statement,
+        "kind": c.kind,
+        "rule": c.rule,
+        "tolerance": c.tolerance_text(),
+        "tolerance_reason": c.tolerance.reason,
+        "paper_value": _jsonable(c.paper_value),
+        "printed": c.printed,
+        "relation": c.relation,
+        "verdict": o.verdict,
+        "detail": o.detail,
+        "difference": _jsonable(o.difference),
+        "seconds": round(o.seconds, 4),
+        "recomputed": None if r is None else {
+            "value": _jsonable(r.value),
+            "methods": {str(k): _jsonable(v) for k, v in r.methods.items()},
+            "interval": None if r.interval is None else [_jsonable(r.interval[0]), _jsonable(r.interval[1])],
+            "settings": {str(k): _jsonable(v) if not isinstance(v, (list, tuple)) else [_jsonable(u) for u in v] for k, v in r.settings.items()},
+            "inconclusive_reason": r.inconclusive_reason,
+        },
+    }
+
+
+def to_json_dict(res: AuditResult) -> dict[str, Any]:
+    from verify import __version__
+
+    return {
+        "schema_version": 1,
+        "verify_version": __version__,
+        "settings": {k: _jsonable(v) for k, v in res.settings.items()},
+        "seed": res.settings.get("seed"),
+        "versions": package_versions(),
+        "seconds": round(res.seconds, 3),
+        "counts": res.counts(),
+        "exit_code": res.exit_code(),
+        "claims": [_outcome_dict(o) for o in res.outcomes],
+    }
+
+
+def load_schema() -> dict[str, Any]:
+    return json.loads(resources.files("verify").joinpath("report_schema.json").read_text())
+
+
+_TYPES = {"object": dict, "array": list, "string": str, "integer": int, "number": (int, float), "boolean": bool, "null": type(None)}
+
+
+def validate(instance: Any, schema: dict[str, Any], path: str = "$") -> list[str]:
+    """Errors of ``instance`` against the JSON-Schema subset used by report_schema.json
+    (type [list], properties, required, additionalProperties: false, items, enum, minimum)."""
+    errs: list[str] = []
+    types = schema.get("type")
+    if types is not None:
+        tl = types if isinstance(types, list) else [types]
+        ok = False
+        for t in tl:
+            py = _TYPES[t]
+            if isinstance(instance, bool) and t in ("integer", "number"):
+                continue
+            if isinstance(instance, py):
+                ok = True
+        if not ok:
+            return [f"{path}: expected {tl}, got {type(instance).__name__}"]
+    if "enum" in schema and instance not in schema["enum"]:
+        errs.append(f"{path}: {instance!r} not in {schema['enum']}")
+    if "minimum" in schema and isinstance(instance, (int, float)) and not isinstance(instance, bool) and instance < schema["minimum"]:
+        errs.append(f"{path}: {instance} < minimum {schema['minimum']}")
+    if isinstance(instance, dict):
+        props = schema.get("properties", {})
+        for k in schema.get("required", []):
+            if k not in instance:
+                errs.append(f"{path}: missing required key {k!r}")
+        for k, v in instance.items():
+            if k in props:
+                errs.extend(validate(v, props[k], f"{path}.{k}"))
+            elif schema.get("additionalProperties") is False:
+                errs.append(f"{path}: unexpected key {k!r}")
+            elif isinstance(schema.get("additionalProperties"), dict):
+                errs.extend(validate(v, schema["additionalProperties"], f"{path}.{k}"))
+    if isinstance(instance, list) and "items" in schema:
+        for i, v in enumerate(instance):
+            errs.extend(validate(v, schema["items"], f"{path}[{i}]"))
+    return errs
+
+
+def write_json(res: AuditResult, path: str | Path) -> None:
+    d = to_json_dict(res)
+    errs = validate(d, load_schema())
+    if errs:
+        raise ValueError("report does not validate against verify/report_schema.json: " + "; ".join(errs[:5]))
+    Path(path).write_text(json.dumps(d, sort_keys=True, indent=2) + "\n")
+
+
+def _short(x: Any) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, float):
+        return f"{x:.6g}"
+    try:
+        return f"{float(x):.6g}"
+    except (TypeError, ValueError):
+        return str(x)
+
+
+def summary_text(res: AuditResult, show_all: bool = False) -> str:
+    c = res.counts()
+    lines = [f"verify: {len(res.outcomes)} claims in {res.seconds:.1f} s (mode {res.settings.get('mode')})"]
+    lines.append("  " + "  ".join(f"{v}: {c[v]}" for v in VERDICTS))
+    for v in ("discrepancy", "inconclusive", "error"):
+        sel = [o for o in res.outcomes if o.verdict == v]
+        if not sel:
+            continue
+        lines.append("")
+        lines.append(f"{v.upper()} ({len(sel)}):")
+        for o in sel:
+            rv = _short(o.recomputed.value) if o.recomputed is not None else "-"
+            lines.append(f"  {o.claim.id}  [{o.claim.ref}]")
+            lines.append(f"    paper: {o.claim.printed or _short(o.claim.paper_value)}   recomputed: {rv}")
+            lines.append(f"    {o.detail}")
+    if show_all:
+        lines.append("")
+        for o in res.outcomes:
+            lines.append(f"  {o.verdict:<12} {o.claim.id} ({o.seconds:.2f}s)")
+    return "\n".join(lines)
+
+
+def write_markdown(res: AuditResult, path: str | Path) -> None:
+    c = res.counts()
+    out = ["# Audit of the paper's claims", "", f"Mode `{res.settings.get('mode')}`, seed {res.settings.get('seed')}, "
+           f"{len(res.outcomes)} claims, {res.seconds:.1f} s.", "",
+           "| verdict | count |", "|---|---|"] + [f"| {v} | {c[v]} |" for v in VERDICTS] + [""]
+    order = {v: i for i, v in enumerate(("discrepancy", "inconclusive", "error", "confirmed"))}
+    secs = sorted({o.claim.section for o in res.outcomes}, key=lambda s: SECTION_ORDER.index(s) if s in SECTION_ORDER else 99)
+    for s in secs:
+        out += [f"## {s}", "", "| verdict | id | paper | recomputed | detail |", "|---|---|---|---|---|"]
+        for o in sorted((o for o in res.outcomes if o.claim.section == s), key=lambda o: order[o.verdict]):
+            rv = _short(o.recomputed.value) if o.recomputed is not None else "-"
+            det = o.detail.replace("|", "\\|").replace("\n", " ")
+            out.append(f"| {o.verdict} | `{o.claim.id}` | {o.claim.printed or _short(o.claim.paper_value)} | {rv} | {det} |")
+        out.append("")
+    Path(path).write_text("\n".join(out) + "\n")
+
+
+def write_junit(res: AuditResult, path: str | Path) -> None:
+    c = res.counts()
+    suite = ET.Element("testsuite", name="verify", tests=str(len(res.outcomes)),
+                       failures=str(c["discrepancy"] + c["inconclusive"]), errors=str(c["error"]), skipped="0", time=f"{res.seconds:.3f}")
+    for o in res.outcomes:
+        tc = ET.SubElement(suite, "testcase", classname=f"verify.{o.claim.section}", name=o.claim.id, time=f"{o.seconds:.3f}")
+        if o.verdict == "discrepancy":
+            ET.SubElement(tc, "failure", type="discrepancy", message=o.detail[:500]).text = o.detail
+        elif o.verdict == "inconclusive":
+            ET.SubElement(tc, "failure", type="inconclusive", message=o.detail[:500]).text = o.detail
+        elif o.verdict == "error":
+            ET.SubElement(tc, "error", type="error", message=o.detail[:500]).text = o.detail + ("\n" + o.traceback if o.traceback else "")
+    ET.ElementTree(suite).write(str(path), encoding="utf-8", xml_declaration=True)
