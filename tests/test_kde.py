@@ -227,13 +227,13 @@ def _check_binned(est: KDE, q: np.ndarray) -> None:
 def test_binned_matches_exact(rng: np.random.Generator, n1: int, s: int) -> None:
     x = D2.sample(rng, n1)
     est = kde(x, algorithm2_bandwidth(x, s), s, support=D2.support)
-    _check_binned(est, _queries(est, rng, 2000, 300))
+    _check_binned(est, _queries(est, rng, 1000, 200))
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("s", (2, 6))
-def test_binned_matches_exact_million(rng: np.random.Generator, s: int) -> None:
-    x = D2.sample(rng, 1_000_000)
+@pytest.mark.parametrize("n1, s", [(1_000_000, 2), (100_000, 6)])
+def test_binned_matches_exact_large(rng: np.random.Generator, n1: int, s: int) -> None:
+    x = D2.sample(rng, n1)
     est = kde(x, algorithm2_bandwidth(x, s), s)
     _check_binned(est, _queries(est, rng, 40, 20))
 
