@@ -182,8 +182,8 @@ def _paired_s(
         rm = dens(np.clip(bp - sp, lo, hi))
         tot = rp + rm
         with np.errstate(invalid="ignore", divide="ignore"):
-            D = np.where(tot > 0.0, (rp - rm) / tot, 1.0)
-        out[pair] = (kp * sp * sp + sp * D) / dp
+            D = np.where(tot > 0.0, (rp - rm) / tot * 0.999, 1.0)
+        out[pair] = (kp * sp * sp - sp * D) / dp
     return out.reshape(shape)
 
 

@@ -99,6 +99,9 @@ METHOD_LIMIT = "sympy: exact closed form, then limit/series"
 # is far above the quadrature error at 30 digits and far below any real discrepancy.
 MPMATH_DPS = 30
 MPMATH_RTOL = 1e-10
+# Terms of the moment series of the kernel's Hilbert transform used for |z| >= 2:
+# the k-th term is <= 2^-k, so 60 terms give ~1e-18, below MPMATH_RTOL.
+SERIES_TERMS = 60
 
 # ---------------------------------------------------------------------------
 # symbols (assumptions declared once)
@@ -118,7 +121,8 @@ Kpos = sp.Symbol("K", positive=True)
 Kneg = sp.Symbol("K", negative=True)
 Kreal = sp.Symbol("K", real=True, nonzero=True)
 s_plus = sp.Symbol("s_plus", positive=True)
-s_minus = sp.Symbol("s_minus", negative=True)
+s_minus_abs = sp.Symbol("m", positive=True)  # |s_-|
+s_minus = -s_minus_abs
 b_min = sp.Symbol("b_min", positive=True)
 b_max = sp.Symbol("b_max", positive=True)
 rho = sp.Function("rho")
@@ -137,9 +141,9 @@ def is_identically_zero(expr: sp.Expr) -> bool:
     if expr == 0:
         return True
     for transform in (
+        lambda e: sp.cancel(sp.together(e)),
         sp.simplify,
         lambda e: sp.simplify(sp.expand(sp.expand_log(e))),
-        lambda e: sp.cancel(sp.together(e)),
     ):
         try:
             if transform(expr) == 0:
@@ -201,9 +205,17 @@ def verified_antiderivative(f: sp.Expr, x: sp.Symbol) -> sp.Expr:
     return F
 
 
+def _endpoint(F: sp.Expr, x: sp.Symbol, at: sp.Expr, side: str) -> sp.Expr:
+    val = F.subs(x, at)
+    if val.has(sp.nan, sp.zoo, sp.oo, -sp.oo):  # e.g. (c - y) log(c - y) at y = c: take the one-sided limit
+        val = sp.limit(F, x, at, side)
+    return val
+
+
 def _definite(f: sp.Expr, x: sp.Symbol, lo: sp.Expr, hi: sp.Expr) -> sp.Expr:
+    """``int_lo^hi f dx`` from a verified antiderivative (one-sided limits at integrable endpoint singularities)."""
     F = verified_antiderivative(f, x)
-    return F.subs(x, hi) - F.subs(x, lo)
+    return _endpoint(F, x, hi, "-") - _endpoint(F, x, lo, "+")
 
 
 def _cauchy_integral_in_b(f_b: sp.Expr, K: sp.Symbol, lo: sp.Expr, hi: sp.Expr) -> sp.Expr:
@@ -331,7 +343,7 @@ def check_linear_term_limit() -> CheckResult:
     F = (sp.log(1 + t**2) + 1 / (1 + t**2)) / 2
     integral = F.subs(t, Kneg * s_plus / eps) - F.subs(t, Kneg * s_minus / eps)
     lim = sp.limit(integral, eps, 0, "+")
-    claimed = sp.log(s_plus / (-s_minus))
+    claimed = sp.log(s_plus / s_minus_abs)
     rest = (1 / (1 + t**2)).subs(t, Kneg * s_plus / eps) - (1 / (1 + t**2)).subs(t, Kneg * s_minus / eps)
     rest_order = sp.limit(rest / eps**2, eps, 0, "+")
     passed = is_identically_zero(lim - claimed) and bool(rest_order.is_finite)
@@ -367,7 +379,7 @@ def check_variance_linear_term_sign(claimed_factor: sp.Expr = sp.sign(Kneg) / Kn
     """
     m1 = _kernel_moment(1, Kneg)
     lim = sp.simplify(sp.limit(m1, eps, 0, "+"))
-    logratio = sp.log(s_plus / (-s_minus))
+    logratio = sp.log(s_plus / s_minus_abs)
     derived_factor = sp.simplify(sp.expand_log(lim, force=True) / sp.expand_log(logratio, force=True))
     passed = is_identically_zero(derived_factor - claimed_factor)
     # independent numeric cross-check (mpmath) at K=-1, s_+=0.3, s_-=-0.7, eps=1e-4
@@ -744,7 +756,8 @@ def check_sm1_constant_term_limit() -> CheckResult:
     # PV int_{-d}^{d} (b0 + y)/(K y) dy = (1/K)[b0 * PV int dy/y + 2d] = 2d/K
     pv = r0 / K * (b0 * 0 + _definite(sp.Integer(1), y, -delta, delta))
     ok = is_identically_zero(lim - 2 * delta * r0 / K) and is_identically_zero(pv - 2 * delta * r0 / K)
-    even = is_identically_zero(_I0_printed().subs(c, -c) - _I0_printed())
+    gap = sp.Symbol("p", positive=True)
+    even = is_identically_zero(sp.expand_log((_I0_printed().subs(c, -c) - _I0_printed()).subs(delta, c + gap), force=True))
     return _result("identity.sm1_constant_term_limit", "Lemma SM1.1 (constant term)", "2*delta*rho_0/K",
                    f"limit {sp.simplify(lim)}; PV {sp.simplify(pv)}; I_0 even in c: {even}", ok and even,
                    METHOD_LIMIT, "")
@@ -759,7 +772,8 @@ def check_sm1_linear_term_limit() -> CheckResult:
     lim = sp.limit(I1 / h, h, 0)
     b0 = -1 / K
     pv = r1 * _definite((b0 + y) / K, y, -delta, delta)  # the y's cancel: no singularity left
-    odd = is_identically_zero(_I1_printed().subs(c, -c) + _I1_printed())
+    gap = sp.Symbol("p", positive=True)
+    odd = is_identically_zero(sp.expand_log((_I1_printed().subs(c, -c) + _I1_printed()).subs(delta, c + gap), force=True))
     ok = (is_identically_zero(lim + 2 * delta / K**2) and is_identically_zero(pv - 2 * delta * b0 * r1 / K)
           and is_identically_zero(pv + 2 * delta * r1 / K**2) and odd)
     return _result("identity.sm1_linear_term_limit", "Lemma SM1.1 (linear term)",
@@ -954,12 +968,21 @@ def check_plug_and_solve_functional_variance() -> CheckResult:
     # check the decomposition (polynomial division) exactly
     e_div = sp.simplify(q.as_expr() + r_.as_expr() / (z + u) - kappa / (z + u))
     H_f = sp.lambdify(z, H, "mpmath")
+    # |z| > 2: the closed form cancels catastrophically; use the moment series
+    # H(z) = sum_k (-1)^k m_k z^(-k-1) (m_k = int u^k kappa), which converges like 2^-k there.
+    moments = [sp.integrate(u**k * kappa, (u, -1, 1)) for k in range(SERIES_TERMS)]
     with mpmath.workdps(MPMATH_DPS):
-        norm_H = mpmath.quad(lambda x: H_f(x) ** 2, [-mpmath.inf, -1, 0, 1, mpmath.inf])
-        kappa_sq = mpmath.mpf(sp.integrate(kappa**2, (u, -1, 1)))
+        mom = [mpmath.mpf(sp.Rational(m_).p) / sp.Rational(m_).q for m_ in moments]
+        H_far = lambda x: mpmath.fsum((-1) ** k * mom[k] * x ** (-k - 1) for k in range(SERIES_TERMS))  # noqa: E731
+        norm_H = (mpmath.quad(lambda x: H_f(x) ** 2, [-2, -1, 0, 1, 2])
+                  + 2 * mpmath.quad(lambda x: H_far(x) ** 2, [2, mpmath.inf]))
+        kappa_sq = mpmath.mpf(sp.Rational(sp.integrate(kappa**2, (u, -1, 1))).p) / sp.Rational(
+            sp.integrate(kappa**2, (u, -1, 1))).q
         plancherel = mpmath.pi**2 * kappa_sq
         rel = float(abs(norm_H - plancherel) / plancherel)
-    ok_numeric = rel <= MPMATH_RTOL and e_div == 0
+        # the series and the closed form must agree where both are valid (guards the series)
+        agree = float(abs(H_f(mpmath.mpf(3)) - H_far(mpmath.mpf(3))))
+    ok_numeric = rel <= MPMATH_RTOL and e_div == 0 and agree <= MPMATH_RTOL
     passed = False  # the printed claim (bounded phi, Var = O(1/n1)) is contradicted when ok_numeric
     detail = (
         "FINDING: phi_{K*,h} is not bounded uniformly in h and Var[F(K*, rho_hat)] = Theta(1/(n1 h)), not O(1/n1): "

@@ -287,22 +287,13 @@ def test_ball_distance_ulp() -> None:
     assert ball_distance_ulp(math.nan, arb(x)) == math.inf
 
 
-def _numerics_ready() -> bool:
-    try:
-        import numerics
-
-        return hasattr(numerics, "k_star")
-    except ImportError:  # pragma: no cover
-        return False
 
 
-_NUMERICS_KNOWN_MISSES = {
-    ("D4", "hessian"): "numerics' float64 H4 = 25.91386855046774 is 6.4 ulp from the ball "
-    "(4.7 ulp of evaluation error at its own float K*, 1.7 ulp propagated from K*): over the 4-ulp demand",
-}
+#: (density, quantity) pairs where numerics misses the 4-ulp demand; none since the
+#: polynomial-exact principal-value path (the D4 Hessian was 6.4 ulp off before it)
+_NUMERICS_KNOWN_MISSES: dict = {}
 
 
-@pytest.mark.skipif(not _numerics_ready(), reason="numerics.k_star not available yet")
 @pytest.mark.parametrize(
     ("name", "quantity"),
     [
@@ -318,7 +309,6 @@ def test_numerics_within_ulp_tolerance(name: str, quantity: str) -> None:
     assert r.passed, f"{r.name}: {r.value!r} is {r.error:.2f} ulp from {r.reference} ({r.detail})"
 
 
-@pytest.mark.skipif(not _numerics_ready(), reason="numerics.k_star not available yet")
 def test_run_all_records() -> None:
     results = run_all()
     assert len(results) == len(DENSITY_NAMES) * (4 + 3)

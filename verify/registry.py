@@ -248,6 +248,7 @@ class Claim:
     relation: for inequalities: the claimed relation of the recomputed value to paper_value
         ("<", "<=", ">", ">=").
     rule: key into :data:`TOLERANCES` (default: the kind).
+    prefetch: proofs_checks suites this claim reads (started in a background process by the audit).
     section: the paper section group ("sec2", ..., "sec6", "appA", "appB", "SM1", ..., "tab").
     """
 
@@ -261,6 +262,7 @@ class Claim:
     printed: Optional[str] = None
     relation: Optional[str] = None
     rule: str = ""
+    prefetch: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:

@@ -4,7 +4,8 @@
 * :mod:`verify.claims.supplement_numerics` -- SM5, SM6 numbers
 * :mod:`verify.claims.theory` -- closed forms / identities / inequalities of sections 2-4, appendices, SM1, SM3, SM4
 * :mod:`verify.claims.rates` -- tab:complexity_bounds_matched rows and every exponent of sections 4-5 and SM2
-* :mod:`verify.claims.algorithms` -- alg:density-known-pg, alg:density-unknown-pg, and the proofs_checks suites
+* :mod:`verify.claims.algorithms` -- alg:density-known-pg, alg:density-unknown-pg, label wrappers of proofs_checks
+* :mod:`verify.claims.checks` -- one claim per check of the proofs_checks suites
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import importlib
 
 __all__ = ["MODULES", "collect"]
 
-MODULES = ("sec6_numerics", "supplement_numerics", "theory", "rates", "algorithms")
+MODULES = ("sec6_numerics", "supplement_numerics", "theory", "rates", "algorithms", "checks")
 
 
 def collect() -> list:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from fractions import Fraction
 
 import numpy as np
 import sympy
@@ -28,11 +29,14 @@ def _n_budget(share: int, factor: float, with_R: bool):
     """N = ceil(factor * C/(mu0 [R] eta)) gives C/(2 mu0 [R] N) <= eta/share."""
 
     def recompute(ctx: AuditContext) -> Recomputed:
-        worst = 0.0
+        worst = Fraction(0)
+        fac = Fraction(factor)
         for C, mu, eta in itertools.product(CONST_GRID, CONST_GRID, ETA_GRID):
             for R in ((0.05, 0.21) if with_R else (1.0,)):
-                N = math.ceil(factor * C / (mu * R * eta))
-                worst = max(worst, (C / (2 * mu * R * N)) / (eta / share))
+                C_, mu_, eta_, R_ = (Fraction(x) for x in (C, mu, eta, R))  # exact rationals: the rule is a ceiling
+                N = math.ceil(fac * C_ / (mu_ * R_ * eta_))
+                worst = max(worst, (C_ / (2 * mu_ * R_ * N)) / (eta_ / share))
+        worst = float(worst)
         return Recomputed(value=worst, methods={"float64 grid": worst}, detail=f"max over {len(CONST_GRID) ** 2 * len(ETA_GRID)} constant/eta combinations of (variance floor)/(eta/{share}).")
 
     return recompute
@@ -85,6 +89,47 @@ def _delta_init(ctx: AuditContext) -> Recomputed:
                       detail=f"D2, N_0.14: max Delta_init = {gap:.4g} <= L0 delta^2/2 = {L0 * delta ** 2 / 2:.4g}.")
 
 
+LITERAL_RTOL = 1e-9  # the literal form cancels two O(1/eps) terms; at eps = 1e-3 float64 keeps ~1e-12 relative
+
+
+def _literal_paired(which: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        import mpmath
+
+        est = src.need("numerics.estimators")
+        rho = src.density(ctx, "D2")
+        md = src.mp_density(ctx, "D2")
+        k, _ = numerics_kstar(ctx, "D2")
+        eps = 1e-3
+        B = np.linspace(rho.lo, rho.hi, 97)[1:-1]
+        if which == "paired":
+            got = np.asarray(est.paired_psi(B, k, eps, rho))
+        else:
+            bs = -1.0 / k
+            dk = min(bs - rho.lo, rho.hi - bs)
+            got = np.asarray(est.plugin_paired_psi(B, k, eps, rho.pdf, dk, rho))
+        worst = 0.0
+        with mpmath.workdps(30):
+            K = mpmath.mpf(k)
+            bs = -1 / K
+            dk = min(bs - md.lo, md.hi - bs)
+            e = mpmath.mpf(eps)
+            psi = lambda b: b * (1 + b * K) / ((1 + b * K) ** 2 + e ** 2)
+            for b_, g in zip(B, got):
+                b = mpmath.mpf(b_)
+                if abs(b - bs) <= dk:
+                    bb = 2 * bs - b
+                    den = md.pdf(b) + md.pdf(bb)
+                    ref = (md.pdf(b) * psi(b) + md.pdf(bb) * psi(bb)) / den if den > 0 else psi(b)
+                else:
+                    ref = psi(b)
+                worst = max(worst, float(abs(g - ref) / max(1, abs(ref))))
+        return Recomputed(value=worst, methods={"max relative difference": worst}, passed=bool(worst <= LITERAL_RTOL),
+                          detail=f"D2, K*, eps = 1e-3, 95 samples: numerics vs the literal definition in mpmath (30 digits), max difference {worst:.2g}.")
+
+    return recompute
+
+
 def claims() -> list[Claim]:
     a1, a2 = "alg:density-known-pg", "alg:density-unknown-pg"
 
@@ -105,19 +150,20 @@ def claims() -> list[Claim]:
         ineq(f"{a2}.iteration_rule", f"{a2}; thm:total-sample-complexity-pl-basin Step 5", "n* = ceil((L0/mu0) log(4 Delta/eta)) makes gamma^n* Delta <= eta/4.", _nstar_budget(4), 1.0, "<="),
     ]
     wrapped = [
-        ("checks.arb_enclosures", "arb_enclosures", ("*",), (), "checks", "Every certified Arb enclosure check (K*, H, J* of D1-D4; numerics within 4 ulp) passes."),
-        ("checks.identities", "identities", ("*",), (), "checks", "Every check of proofs_checks.identities (sympy/mpmath identities of the paper) passes."),
-        ("checks.exponents", "exponents", ("*",), (), "checks", "Every check of proofs_checks.exponents (rate algebra) passes."),
-        ("checks.asymptotics", "asymptotics", ("*",), (), "checks", "Every check of proofs_checks.asymptotics (eps -> 0 limits) passes."),
         ("lem:uniform-PL-constant.b.joint_continuity", "asymptotics", (), ("lem:uniform-PL-constant",), "sec3", "d2J_eps/dK2 is jointly continuous on N_delta x [0, eps0] (checks citing lem:uniform-PL-constant)."),
-        ("def:cauchy-regularized-log-growth-cost.checks", "identities", (), ("def:cauchy-regularized", "reg_cost"), "sec3", "J_eps of eq. (reg_cost) is smooth and J_eps -> J (checks citing def:cauchy-regularized-log-growth-cost)."),
-        ("def:symmetric-pairing-estimator.checks", "identities", (), ("def:symmetric-pairing", "tildepsi"), "sec4", "The paired estimator's closed form eq. (tildepsi_s) (checks citing def:symmetric-pairing-estimator)."),
-        ("def:plug-in-symmetric-pairing-estimator.checks", "identities", (), ("def:plug-in",), "sec4", "With rho^ = rho and R = delta_K the plug-in estimator recovers def:symmetric-pairing-estimator."),
+        ("def:cauchy-regularized-log-growth-cost.checks", "identities", (), ("prop:properties-J-epsilon (a)", "hess_raw"), "sec3", "J_eps of eq. (reg_cost) is smooth and J_eps -> J (checks citing def:cauchy-regularized-log-growth-cost)."),
+        ("def:symmetric-pairing-estimator.checks", "identities", (), ("eq. (tildepsi_s)", "prop:unbiased-variance-psi-tilde (a)"), "sec4", "The paired estimator's closed form eq. (tildepsi_s) (checks citing def:symmetric-pairing-estimator)."),
         ("lem:pointwise-bound-delta.checks", "asymptotics", (), ("lem:pointwise-bound-delta",), "sec4", "|Delta(b_sing + s)| <= C_Delta nu' |s| (checks citing lem:pointwise-bound-delta)."),
         ("prop:uniform-bias-bound.checks", "asymptotics", (), ("prop:uniform-bias-bound",), "sec4", "The plug-in bias is <= C_beta nu' R (checks citing prop:uniform-bias-bound)."),
         ("prop:uniform-variance-bound.checks", "asymptotics", (), ("prop:uniform-variance-bound",), "sec4", "Var of the plug-in estimator <= C_sigma/R (checks citing prop:uniform-variance-bound)."),
     ]
     for cid, mod, names, refs, sec, st in wrapped:
         out.append(Claim(id=cid, ref=f"proofs_checks.{mod}" + (f"; {', '.join(refs)}" if refs else ""), statement=st, kind="identity", section=sec,
-                         recompute=src.wrap_checks(mod, names, refs)))
+                         recompute=src.wrap_checks(mod, names, refs), prefetch=(mod,)))
+    for which in ("paired", "plugin"):
+        out.append(Claim(id=f"{'def:symmetric-pairing-estimator' if which == 'paired' else 'def:plug-in-symmetric-pairing-estimator'}.literal",
+                         ref="def:symmetric-pairing-estimator" + ("; def:plug-in-symmetric-pairing-estimator (rho^ = rho, R = delta_K)" if which == "plugin" else ""),
+                         statement=("numerics' paired estimator equals the literal definition (rho(B)psi(B) + rho(B_bar)psi(B_bar))/(rho(B) + rho(B_bar)) on S_K, psi on A_K."
+                                    if which == "paired" else "With rho^ = rho and R = delta_K the plug-in estimator recovers the paired estimator's literal definition."),
+                         kind="identity", section="sec4", recompute=_literal_paired(which)))
     return out

@@ -224,9 +224,9 @@ def _asymmetry_sign(name: str):
             kk = src.mp_kstar(ctx, name).k_star
             Rfull = src.fnum(mpr.variance_psi(md, kk, e, dps=ctx.mp_dps) - mpmath.pi * md.pdf(-1 / kk) / (2 * abs(kk) ** 3 * e))
         return Recomputed(value=t, methods={"numerics density": t, "mp_reference density": tm},
-                          detail=f"The asymmetry term sgn(K) f1/K^2 log|s+/s-| at K* is {t:+.4g}, which alone would make the slope SHALLOWER than -1; "
-                                 f"the full O(1) remainder Var - pi rho/(2|K|^3 eps) at eps = 1e-5 is {Rfull:+.4g} (mpmath), so the steepening comes from the "
-                                 f"unspecified O(1) terms of eq. R-form, not from the log|s+/s-| term.")
+                          detail=f"As printed (with the sgn(K) factor) the asymmetry term at K* is {t:+.4g} > 0, which would make the slope SHALLOWER than -1; "
+                                 f"without sgn(K) (proofs_checks identity.variance_linear_term_sign finds the factor spurious) it is {-t:+.4g} and steepens it. "
+                                 f"The full O(1) remainder Var - pi rho/(2|K|^3 eps) at eps = 1e-5 is {Rfull:+.4g} (mpmath): the log term is only part of it.")
 
     return recompute
 
@@ -282,7 +282,7 @@ def _persistence(part: str):
         md = src.mp_density(ctx, "D2")
         ks = src.mp_kstar(ctx, "D2")
         e = mpmath.mpf("1e-3")
-        ke = mpr.k_eps_star(md, e, dps=ctx.mp_dps)
+        ke = mpr.k_eps_star(md, "1e-3", dps=ctx.mp_dps)
         k = ks.k_star
         b = -1 / k
         rho, drho = md.pdf(b), md.dpdf(b)
@@ -294,7 +294,7 @@ def _persistence(part: str):
         if part == "b":
             d = float(abs(ke.k_eps_star - k) / e)
             return Recomputed(value=d - CK, methods={"mpmath": d - CK}, detail=f"D2, eps = 1e-3: |K_eps* - K*|/eps = {d:.4g} vs C_K = {CK:.4g} (mu0 = {mu0:.4g}).")
-        gap = float(mpr.cost_eps(md, k, e, dps=ctx.mp_dps) - ke.j_eps_star)
+        gap = float(mpr.cost_eps(md, k, "1e-3", dps=ctx.mp_dps) - ke.j_eps_star)
         bound = L0 / 2 * CK ** 2 * float(e) ** 2
         return Recomputed(value=gap - bound, methods={"mpmath": gap - bound},
                           passed=bool(gap >= -1e-18), detail=f"D2, eps = 1e-3: J_eps(K*) - J_eps(K_eps*) = {gap:.3g} vs L0 C_K^2 eps^2/2 = {bound:.3g}.")
@@ -311,7 +311,7 @@ def _bias_rate(ctx: AuditContext) -> Recomputed:
     rem = []
     epss = [mpmath.mpf("1e-2"), mpmath.mpf("1e-3"), mpmath.mpf("1e-4")]
     for e in epss:
-        rem.append(abs(mpr.cost_eps(md, k, e, dps=ctx.mp_dps) - ks.j_star - C * e))
+        rem.append(abs(mpr.cost_eps(md, k, mpmath.nstr(e, 3), dps=ctx.mp_dps) - ks.j_star - C * e))
     sl = [float(mpmath.log(rem[i + 1] / rem[i]) / mpmath.log(epss[i + 1] / epss[i])) for i in range(2)]
     return Recomputed(value=sl[-1], methods={"slope 1e-2..1e-3": sl[0], "slope 1e-3..1e-4": sl[1]}, interval=(min(sl) - 0.05, max(sl) + 0.05),
                       detail=f"D2: |J_eps(K*) - J* - (pi rho(b*)/|K*|) eps| has local log-log slopes {sl[0]:.3f}, {sl[1]:.3f} (mpmath).",
@@ -418,7 +418,7 @@ def claims() -> list[Claim]:
         out.append(ex(f"thm:variance-scaling-naive-estimator.leading.{d}", "thm:variance-scaling-naive-estimator; eq:variance_scaling",
                       f"eps*Var[psi] -> pi rho(b_sing)/(2|K|^3) as eps -> 0 for {d} at K*.", "sec4", _variance_leading(d), LIMIT_RTOL))
         out.append(Claim(id=f"sec6.variance.asymmetry_explains_slope.{d}", ref="sec. 6 'Variance reduction'; eq:R-form; appB (B.2)",
-                         statement=f"For {d}, the slope excess over -1 is the asymmetry term: sgn(K) f1/K^2 log|s+/s-| < 0 at K* (a negative O(1) term steepens the slope).",
+                         statement=f"For {d}, the slope excess over -1 is the asymmetry term of eq. R-form as printed: sgn(K) f1(K*)/K*^2 log|s+/s-| < 0 (a negative O(1) term steepens the slope).",
                          kind="inequality", section="sec6", paper_value=0.0, relation="<", recompute=_asymmetry_sign(d)))
     for d in ("D1", "D2"):
         out.append(ex(f"prop:non-lebesgue-gradient.b.{d}", "prop:non-lebesgue-gradient(b); lem:pv_directional_derivative",

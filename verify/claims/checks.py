@@ -1,0 +1,58 @@
+"""One claim per check of the proofs_checks suites (identities, exponents, asymptotics, Arb).
+
+A module exposing ``ALL_CHECKS`` (zero-argument callables returning a CheckResult or a list of
+them) yields one claim per callable, id ``checks.<module>.<callable name without 'check_'>``; the
+whole suite runs once per audit (in a background process when possible, see
+:func:`verify.claims._sources.prefetch`).  A module that does not exist yet yields a single
+placeholder claim that reports verdict "error".
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from verify.claims import _sources as src
+from verify.registry import AuditContext, Claim, Recomputed
+
+__all__ = ["claims", "SUITES"]
+
+SUITES = ("identities", "exponents", "asymptotics", "arb_enclosures")
+
+
+def _one(module: str, index: int):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        res = src.suite_results(ctx, module)[index]
+        rs = res if isinstance(res, list) else [res]
+        failed = [r for r in rs if not r.passed]
+        methods = {}
+        for r in rs[:6]:
+            methods[f"{r.name} reference"] = r.reference if isinstance(r.reference, (int, float, str)) else str(r.reference)
+            methods[f"{r.name} value"] = r.value if isinstance(r.value, (int, float, str)) else str(r.value)
+        if failed:
+            det = " ".join(f"{r.name} [{r.ref}]: {r.detail or r.reason} (error {r.error}, tolerance {r.tolerance})." for r in failed[:3])
+            return Recomputed(value=False, methods=methods, passed=False, detail=f"{len(failed)}/{len(rs)} failed. {det}")
+        meth = "; ".join(sorted({str(r.method) for r in rs}))[:300]
+        return Recomputed(value=True, methods=methods, passed=True, detail=f"{len(rs)} check(s) passed ({meth}).")
+
+    return recompute
+
+
+def claims() -> list[Claim]:
+    out: list[Claim] = []
+    for mod in SUITES:
+        try:
+            m = importlib.import_module(f"proofs_checks.{mod}")
+        except ModuleNotFoundError:
+            m = None
+        fns = getattr(m, "ALL_CHECKS", None) if m is not None else None
+        if not fns:
+            out.append(Claim(id=f"checks.{mod}", ref=f"proofs_checks.{mod}", statement=f"Every check of proofs_checks.{mod} passes.",
+                             kind="identity", section="checks", recompute=src.wrap_checks(mod, ("*",)), prefetch=(mod,)))
+            continue
+        for i, fn in enumerate(fns):
+            name = getattr(fn, "__name__", f"check{i}").removeprefix("check_")
+            doc = (getattr(fn, "__doc__", "") or "").strip().splitlines()
+            ref = f"proofs_checks.{mod}.{getattr(fn, '__name__', name)}" + (f": {doc[0].strip()}" if doc else "")
+            out.append(Claim(id=f"checks.{mod}.{name}", ref=ref, statement=(doc[0].strip() if doc else f"proofs_checks.{mod} check {name} passes."),
+                             kind="identity", section="checks", recompute=_one(mod, i), prefetch=(mod,)))
+    return out
