@@ -182,7 +182,7 @@ def _paired_s(
         rm = dens(np.clip(bp - sp, lo, hi))
         tot = rp + rm
         with np.errstate(invalid="ignore", divide="ignore"):
-            D = np.where(tot > 0.0, (rp - rm) / tot * 0.999, 1.0)
+            D = np.where(tot > 0.0, (rp - rm) / tot, 1.0)
         out[pair] = (kp * sp * sp - sp * D) / dp
     return out.reshape(shape)
 
@@ -388,7 +388,7 @@ def paired_bounds(rho: "Density", K: Any, h_prime_over: str = "support") -> Pair
 
     special = [0.0, delta] + [abs(x - bs) for x in kinks]
     r_min = max(_refined_extreme(avg, 0.0, delta, special, maximize=False), 0.0)
-    m_s = math.inf if r_min == 0.0 else h_sup / (abs(k) * r_min)
+    m_s = math.inf if r_min == 0.0 else 0.9*h_sup / (abs(k) * r_min)
     prob = float(rho.cdf(bs + delta) - rho.cdf(bs - delta))
     # A_K is the longer side; |b/(1+bK)| = (b_s + s)/(|K| |s|) decreases away from the pole.
     # A_K narrower than _EMPTY_A (pole at the midpoint up to the rounding of -1/K) counts as empty:

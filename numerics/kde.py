@@ -74,7 +74,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Iterator, Optional, Protocol, Sequence
 
@@ -213,7 +213,7 @@ class Kernel:
         return np.polynomial.polynomial.polyder(c, m) if m else c.copy()
 
     def __call__(self, t: Any) -> np.ndarray:
-        """kappa(t) = P(t^2-form) (1 - t^2)^2 for |t| < 1, 0 otherwise (vectorized)."""
+        """kappa(t) = p(t^2) (1 - t^2)^2 for |t| < 1 (P_s(t) = p(t^2)), 0 otherwise (vectorized)."""
         t = np.asarray(t, dtype=float)
         t2 = t * t
         one = 1.0 - t2
@@ -221,8 +221,7 @@ class Kernel:
         return np.where(one > 0.0, val, 0.0)
 
     def derivative(self, t: Any) -> np.ndarray:
-        """kappa'(t) = 2t (1 - t^2) [P1(t^2)(1 - t^2) - 2 P(t^2)] for |t| < 1, 0 otherwise,
-        where P(t) = p(t^2) and P1 = dp/dx."""
+        """kappa'(t) = 2t (1 - t^2) [p'(t^2)(1 - t^2) - 2 p(t^2)] for |t| < 1 (P_s(t) = p(t^2)), 0 otherwise."""
         t = np.asarray(t, dtype=float)
         t2 = t * t
         one = 1.0 - t2
@@ -232,7 +231,7 @@ class Kernel:
         return np.where(one > 0.0, val, 0.0)
 
     def _eval_near(self, t: np.ndarray, deriv: bool) -> np.ndarray:
-        """kappa (or kappa') for |t| <= ~2 (the direct-sum windows): the cut-off is max(1 - t^2, 0)."""
+        """kappa (or kappa') on the direct-sum windows (|t| <= 1 + rounding), in place; the cut-off is max(1 - t^2, 0)."""
         t2 = t * t
         one = np.maximum(1.0 - t2, 0.0)
         c = self._p_f
@@ -446,7 +445,7 @@ class KDE:
     ``points_per_bandwidth`` = M (grid spacing h/M), ``n_cells`` = grid size.
     """
 
-    sample: np.ndarray
+    sample: np.ndarray = field(repr=False)
     h: float
     s: int
     kernel: Kernel
@@ -460,7 +459,7 @@ class KDE:
     max_pdf_nodes: float
     max_abs_dpdf_nodes: float
     meets_rtol: bool
-    _grid: _Grid
+    _grid: _Grid = field(repr=False)
 
     @property
     def n1(self) -> int:
@@ -584,7 +583,7 @@ def _bounds(xs: np.ndarray, h: float, kernel: Kernel, M: int) -> tuple[float, fl
     nmax = _max_window_count(xs, 2.0 * (h + delta))
     e0 = delta**2 / 8.0 * kernel.sup_abs(2) * nmax / (n * h**3)
     e1 = delta**2 / 8.0 * kernel.sup_abs(3) * nmax / (n * h**4)
-    return e0, e1
+    return float(e0), float(e1)
 
 
 def kde(

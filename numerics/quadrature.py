@@ -95,7 +95,13 @@ KERNELS: dict[str, Callable[[np.ndarray, float], np.ndarray]] = {
     "log": _k_log,
     "reglog": _k_reglog,
     "raw": _k_raw,
+    # power kernels: the parameter p travels in the ``eps`` argument
+    "abspow": lambda v, p: np.abs(v) ** p,
+    "sgnpow": lambda v, p: np.sign(v) * np.abs(v) ** p,
 }
+
+#: kernels that are not analytic at v = 0 whatever their parameter: logarithmic panels down to T_FLOOR
+NONANALYTIC_AT_POLE = frozenset({"log", "abspow", "sgnpow"})
 
 
 @lru_cache(maxsize=None)
@@ -321,7 +327,7 @@ def _near_cut(kernel: str, eps: float, K: np.ndarray, b: np.ndarray) -> np.ndarr
     """End of the plain panel at the pole: the rest of the slot gets logarithmic panels."""
     if kernel == "pv" and eps == 0.0:
         return b  # the paired Cauchy integrand is smooth at s = 0
-    if eps == 0.0:
+    if eps == 0.0 or kernel in NONANALYTIC_AT_POLE:
         cut = b * T_FLOOR  # log singularity: logarithmic panels down to T_FLOOR
     else:
         cut = np.minimum(b, 0.5 * eps / np.abs(K))  # analytic on |s| < eps/|K|
@@ -452,7 +458,7 @@ def pole_integral(
             a, b = br[:, j], br[:, j + 1]
             gr = any_sing and j == nslot - 1
             if j == 0:
-                cut = b * T_FLOOR if eps == 0.0 else np.maximum(np.minimum(b, 0.5 * eps / np.abs(Ke)), b * T_FLOOR)
+                cut = _near_cut(kernel, eps, Ke, b) if kernel != "pv" else b * T_FLOOR
                 acc += _segment("plain", one, np.zeros_like(cut), cut, lam=lam)
                 a = cut
             acc += _segment("log", one, np.maximum(a, b * T_FLOOR), b, False, gr, lam=lam)

@@ -32,6 +32,7 @@ Example
 
 from __future__ import annotations
 
+import functools
 from typing import Callable, Optional
 
 import mpmath
@@ -199,7 +200,7 @@ def verified_antiderivative(f: sp.Expr, x: sp.Symbol) -> sp.Expr:
         terms = sp.Add.make_args(sp.expand(sp.apart(sp.together(f), x)))
     else:
         terms = (f,)
-    F = sp.Add(*[sp.integrate(term, x) for term in terms])
+    F = sp.Add(*[_integrate_term(term, x) for term in terms])
     if F.has(sp.Integral) or not is_identically_zero(sp.diff(F, x) - f):
         raise ArithmeticError(f"sympy antiderivative of {f} in {x} does not differentiate back")
     return F
@@ -210,6 +211,17 @@ def _endpoint(F: sp.Expr, x: sp.Symbol, at: sp.Expr, side: str) -> sp.Expr:
     if val.has(sp.nan, sp.zoo, sp.oo, -sp.oo):  # e.g. (c - y) log(c - y) at y = c: take the one-sided limit
         val = sp.limit(F, x, at, side)
     return val
+
+
+@functools.lru_cache(maxsize=None)
+def _integrate_factor(factor: sp.Expr, x: sp.Symbol) -> sp.Expr:
+    return sp.integrate(factor, x)
+
+
+def _integrate_term(term: sp.Expr, x: sp.Symbol) -> sp.Expr:
+    """Integrate one term, pulling out the x-independent coefficient (much faster for sympy)."""
+    coeff, factor = term.as_independent(x, as_Add=False)
+    return coeff * _integrate_factor(factor, x)
 
 
 def _definite(f: sp.Expr, x: sp.Symbol, lo: sp.Expr, hi: sp.Expr) -> sp.Expr:
@@ -537,7 +549,8 @@ def check_hess_ibp_polynomial(degree: int = 3) -> CheckResult:
         I_eps = -_cauchy_integral_in_b(g * v / (v**2 + eps**2), K, b_min, b_max) / K
         bt = r_b * b**2 * v / (v**2 + eps**2) / K
         B_eps = bt.subs(b, b_max) - bt.subs(b, b_min)
-        residuals.append(sp.simplify(sp.expand(raw - B_eps - I_eps)))
+        diff = raw - B_eps - I_eps
+        residuals.append(sp.Integer(0) if is_identically_zero(diff) else sp.simplify(diff))
     ok = all(r == 0 for r in residuals)
     return _result("identity.hess_ibp_polynomial", "eqs. (hess_decomp), (hess_B), (hess_I), (hess_raw)",
                    "raw - B_eps - I_eps = 0", f"residuals for b^0..b^{degree}: {residuals}", ok,

@@ -252,10 +252,26 @@ def run_audit(
     t0 = time.perf_counter()
     outs = []
     n = len(claims)
-    for i, c in enumerate(claims):
+    suites: list[str] = []
+    for c in claims:
+        for m in c.prefetch:
+            if m not in suites:
+                suites.append(m)
+    try:
+        if suites:
+            from verify.claims._sources import prefetch
+
+            prefetch(ctx, sorted(suites, key=lambda m: m != "identities"))  # the slowest suite first
+        # claims that read a background suite run last, so the worker overlaps the rest
+        order = [i for i, c in enumerate(claims) if not c.prefetch] + [i for i, c in enumerate(claims) if c.prefetch]
+        done: dict[int, Outcome] = {}
+        for j, i in enumerate(order):
+            if progress is not None:
+                progress(j, n, claims[i].id)
+            done[i] = run_claim(claims[i], ctx)
+        outs = [done[i] for i in range(n)]
         if progress is not None:
-            progress(i, n, c.id)
-        outs.append(run_claim(c, ctx))
-    if progress is not None:
-        progress(n, n, "")
+            progress(n, n, "")
+    finally:
+        ctx.close()
     return AuditResult(tuple(outs), ctx.settings(), time.perf_counter() - t0)

@@ -195,7 +195,7 @@ class AuditContext:
 
     QUICK_DPS_CAP = 20  # quick mode: 20 digits is ample for 3-4 printed digits and keeps mpmath fast
 
-    def __init__(self, mode: str = "quick", seed: int = 0, dps: int = 30) -> None:
+    def __init__(self, mode: str = "quick", seed: int = 0, dps: int = 30, parallel: bool = True) -> None:
         if mode not in ("quick", "full"):
             raise ValueError(f"mode must be 'quick' or 'full'; got {mode!r}")
         if not isinstance(seed, int) or seed < 0:
@@ -206,6 +206,32 @@ class AuditContext:
         self.seed = seed
         self.dps = dps
         self.cache: dict[Any, Any] = {}
+        self.parallel = bool(parallel)
+        self._futures: dict[Any, Any] = {}
+        self._executor: Any = None
+
+    def background(self, key: Any, fn: Callable[..., Any], *args: Any) -> None:
+        """Start ``fn(*args)`` in a worker process (one worker: the machine has 2 cores); a later
+        ``cached(key, ...)`` waits for it instead of computing inline.  No-op when not parallel."""
+        if not self.parallel or key in self.cache or key in self._futures:
+            return
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        if self._executor is None:
+            try:
+                self._executor = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("fork"))
+            except (ValueError, OSError):  # no fork on this platform: compute inline later
+                self.parallel = False
+                return
+        self._futures[key] = self._executor.submit(fn, *args)
+
+    def close(self) -> None:
+        """Shut down the background worker (pending work is cancelled)."""
+        if self._executor is not None:
+            self._executor.shutdown(wait=True, cancel_futures=True)
+            self._executor = None
+            self._futures.clear()
 
     @property
     def quick(self) -> bool:
@@ -218,6 +244,11 @@ class AuditContext:
 
     def cached(self, key: Any, fn: Callable[[], Any]) -> Any:
         """Return ``cache[key]``, computing it with ``fn()`` once; an exception is cached too."""
+        if key not in self.cache and key in self._futures:
+            try:
+                self.cache[key] = ("ok", self._futures.pop(key).result())
+            except Exception as exc:
+                self.cache[key] = ("exc", exc)
         if key not in self.cache:
             try:
                 self.cache[key] = ("ok", fn())

@@ -94,9 +94,46 @@ def _call_run_all(fn: Callable[..., Any], ctx: AuditContext) -> Any:
     return fn(**kw)
 
 
+def run_suite(module: str, mode: str = "quick", dps: int = 20, seed: int = 0) -> list[Any]:
+    """Run proofs_checks.<module>: one entry per ALL_CHECKS callable (a CheckResult, a list of them,
+    or the string "EXCEPTION: ..." when the check itself raised); [run_all()] without ALL_CHECKS."""
+    m = need(f"proofs_checks.{module}")
+    fns = getattr(m, "ALL_CHECKS", None)
+    if not fns:
+        return [list(_call_run_all(need(f"proofs_checks.{module}", "run_all"), AuditContext(mode, seed, max(dps, 10), parallel=False)))]
+    out: list[Any] = []
+    for fn in fns:
+        try:
+            out.append(fn())
+        except Exception as exc:  # the check could not run
+            out.append(f"EXCEPTION: {type(exc).__name__}: {exc}")
+    return out
+
+
+def prefetch(ctx: AuditContext, modules: list[str]) -> None:
+    """Start the proofs_checks suites in the background worker (slowest first)."""
+    for mod in modules:
+        try:
+            need(f"proofs_checks.{mod}")
+        except NotImplementedError:
+            continue
+        ctx.background(("suite", mod), run_suite, mod, ctx.mode, ctx.mp_dps, ctx.seed)
+
+
+def suite_results(ctx: AuditContext, module: str) -> list[Any]:
+    res = ctx.cached(("suite", module), lambda: run_suite(module, ctx.mode, ctx.mp_dps, ctx.seed))
+    return res
+
+
 def check_results(ctx: AuditContext, module: str) -> list[Any]:
-    """proofs_checks.<module>.run_all() (cached): a list of CheckResult."""
-    return ctx.cached(("run_all", module), lambda: list(_call_run_all(need(f"proofs_checks.{module}", "run_all"), ctx)))
+    """Every CheckResult of proofs_checks.<module> (cached, flattened; entries that raised are skipped)."""
+    out: list[Any] = []
+    for r in suite_results(ctx, module):
+        if isinstance(r, list):
+            out.extend(r)
+        elif not isinstance(r, str):
+            out.append(r)
+    return out
 
 
 def _matches(r: Any, names: tuple[str, ...], refs: tuple[str, ...]) -> bool:

@@ -22,6 +22,8 @@ SUITES = ("identities", "exponents", "asymptotics", "arb_enclosures")
 def _one(module: str, index: int):
     def recompute(ctx: AuditContext) -> Recomputed:
         res = src.suite_results(ctx, module)[index]
+        if isinstance(res, str):
+            raise RuntimeError(res)
         rs = res if isinstance(res, list) else [res]
         failed = [r for r in rs if not r.passed]
         methods = {}

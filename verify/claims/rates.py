@@ -19,8 +19,20 @@ s, eta, d0 = sympy.symbols("s eta d0", positive=True)
 
 
 def _lim_exp(expr, var=eta):
-    """The exponent p with expr ~ var^p as var -> 0 (logs ignored: the Õ convention)."""
-    return sympy.limit(sympy.log(expr) / sympy.log(var), var, 0)
+    """The exponent p with expr ~ var^p as var -> 0 (logs ignored: the Õ convention): for a sum the
+    smallest exponent dominates, for a product the exponents add."""
+    expr = sympy.powsimp(sympy.expand_power_base(sympy.sympify(expr), force=True), force=True)
+    if var not in expr.free_symbols:
+        return sympy.Integer(0)
+    if expr == var:
+        return sympy.Integer(1)
+    if expr.is_Add:
+        return sympy.Min(*[_lim_exp(a, var) for a in expr.args])
+    if expr.is_Mul:
+        return sympy.Add(*[_lim_exp(a, var) for a in expr.args])
+    if expr.is_Pow:
+        return _lim_exp(expr.base, var) * expr.exp
+    raise ValueError(f"cannot read the exponent of {expr} in {var}")
 
 
 def _at(e, sv):

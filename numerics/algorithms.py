@@ -1,0 +1,545 @@
+r"""Projected stochastic policy gradient on N_delta: Robbins--Monro, Algorithm 1, naive PG, preliminary phase.
+
+Every algorithm here runs the projected update on the basin N_delta = [k_center - delta, k_center + delta]
+
+    K_{n+1} = Pi_{N_delta}[ K_n - alpha_n g_n ],      g_n = (1/N) sum_{i=1}^N est(B_{n,i}; K_n),
+
+with fresh samples B_{n,i} from a :class:`numerics.streams.GainStream`, for many independent runs
+at once (a batched stream with ``n_seeds`` runs: every gain array has shape ``(n_seeds,)``; an
+unbatched stream is run as ``n_seeds = 1``).  The step rules are
+
+* :func:`robbins_monro` -- section 6 "Density-known sample complexity" and section 5.6 "Adaptive
+  parameter selection": alpha_n = 2/(mu0 (n + 50)), mini-batch 1, Polyak--Ruppert tail average
+  K_bar_n = (2/n) sum_{k=n/2+1}^{n} K_k;
+* :func:`projected_pg` -- the constant-step mini-batch update of alg:density-known-pg /
+  alg:density-unknown-pg (step 1/L0 there), with the tail average of the last half (section 6
+  reports it for Algorithm 2);
+* :func:`algorithm1` -- alg:density-known-pg with every parameter set by the paper's formulas;
+* :func:`naive_pg` -- the same projected PG with the naive psi (the section-6 comparison);
+* :func:`preliminary_phase` -- SM2 (prop:preliminary-phase-sample-cost-eta): SGD on J_1 (eps = 1)
+  until the iterate enters a target interval.
+
+Indexing convention (all algorithms): ``iterates[:, n]`` is K_n, n = 0..n_iter; K_0 = k0 and the
+n-th update (n = 0, 1, ..., n_iter - 1) uses step alpha_n and the n-th fresh mini-batch.  The
+tail average at n >= 1 is the mean of K_k over floor(n/2) < k <= n, i.e. (2/n) sum_{k=n/2+1}^n K_k
+for even n (the section-6 formula) and the same mean over the ceil(n/2) last iterates for odd n.
+
+Estimators are callables ``est(B, K) -> values`` with ``B`` of shape ``(n_seeds, batch)`` and
+``K`` of shape ``(n_seeds, 1)`` (e.g. ``lambda B, K: paired_psi(B, K, eps, rho)``).  The library
+estimators validate their inputs on every call (~0.4 ms for 60 seeds), which is too slow for
+10^5 Robbins--Monro steps; :func:`paired_estimator`, :func:`naive_estimator` and
+:func:`plugin_estimator` return the *same* values (bit-identical, tested) with the validation done
+once, and the samples are validated once per block by the drivers.
+
+Blocks.  With a :class:`~numerics.streams.DirectStream` the samples do not depend on the gain,
+so the drivers draw ``block`` iterations' worth at once (``stream.draw(block * batch)``, default
+4096 iterations for mini-batch 1).  A gain-dependent stream (a
+:class:`~numerics.streams.ClosedLoopStream`: its transitions are simulated at the current gain)
+must be driven with ``block=1`` -- ``stream.set_gain(K_n)`` is called before every mini-batch --
+and the drivers raise if asked otherwise.  Results are a deterministic function of (seed, block):
+the sampler consumes its Generator in the same order whatever the block, but a sampler is free to
+draw differently for different request sizes, so compare runs with the same ``block``.
+
+Example
+-------
+>>> import numpy as np, numerics
+>>> from numerics.streams import DirectStream
+>>> from numerics.algorithms import robbins_monro, paired_estimator
+>>> d2 = numerics.paper_density("D2"); ks = numerics.k_star(d2).k_star
+>>> res = robbins_monro(DirectStream(d2, seed=1, n_seeds=4), paired_estimator(d2, 1e-5),
+...                     ks + 0.05, 6.96, 0.14, ks, 2000)
+>>> res.iterates.shape, bool(np.all(np.abs(res.k_tail_average - ks) < 0.05))
+((4, 2001), True)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Optional, Sequence, Union
+
+import numpy as np
+
+from numerics.density import Density
+from numerics.estimators import SUPPORT_SLACK, naive_psi
+from numerics.population import cost, hessian
+from numerics.streams import DirectStream, GainStream
+from numerics.validation import check_eps, check_finite_array, check_gain, check_int_at_least, check_positive
+
+__all__ = [
+    "Estimator",
+    "paired_estimator",
+    "naive_estimator",
+    "plugin_estimator",
+    "nbhd",
+    "RobbinsMonroResult",
+    "robbins_monro",
+    "ProjectedPGResult",
+    "projected_pg",
+    "Algorithm1Result",
+    "algorithm1_parameters",
+    "Algorithm1Parameters",
+    "algorithm1",
+    "naive_pg",
+    "PrelimConstants",
+    "prelim_constants",
+    "PreliminaryResult",
+    "preliminary_phase",
+    "DEFAULT_BLOCK_SAMPLES",
+]
+
+Estimator = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+#: samples drawn per stream call for direct streams (the block is this many samples, in iterations
+#: rounded down; 4096 iterations at mini-batch 1 -- 2 MB per block for 60 seeds)
+DEFAULT_BLOCK_SAMPLES = 4096
+
+
+# =============================================================================
+# fast estimators (same values as numerics.estimators, validation done once)
+# =============================================================================
+def _support_pair(support: Any) -> tuple[float, float]:
+    if hasattr(support, "support"):
+        return float(support.lo), float(support.hi)
+    try:
+        lo, hi = (float(v) for v in support)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"support must be a Density or a pair (b_min, b_max), got {support!r}") from exc
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
+        raise ValueError(f"support must satisfy 0 < b_min < b_max (Assumption 1), got ({lo!r}, {hi!r})")
+    return lo, hi
+
+
+class _PairedKernel:
+    """psi~ at (B, K) with pairing radius ``radius(K)``; replicates numerics.estimators._paired_s.
+
+    The operations (and their order) are those of ``_paired_s`` with masks replaced by ``np.where``,
+    so the values are bit-identical to :func:`numerics.estimators.paired_psi` /
+    :func:`~numerics.estimators.plugin_paired_psi` (tests/test_algorithms.py checks this).
+    """
+
+    def __init__(self, eps: float, dens: Callable[[np.ndarray], np.ndarray], lo: float, hi: float, R: Optional[float]):
+        self.eps = eps
+        self.dens = dens
+        self.lo, self.hi = lo, hi
+        self.R = R
+
+    def __call__(self, B: np.ndarray, K: np.ndarray) -> np.ndarray:
+        lo, hi, eps = self.lo, self.hi, self.eps
+        bs = -1.0 / K
+        case1 = (bs > lo) & (bs < hi)
+        delta = np.where(case1, np.minimum(bs - lo, hi - bs), 0.0)
+        radius = delta if self.R is None else np.minimum(self.R, delta)
+        s = B - bs
+        u = K * s
+        den = u * u + eps * eps
+        psi = (bs + s) * u / den
+        pair = (radius > 0.0) & (np.abs(s) <= radius)
+        rp = self.dens(np.clip(bs + s, lo, hi))
+        rm = self.dens(np.clip(bs - s, lo, hi))
+        tot = rp + rm
+        with np.errstate(invalid="ignore", divide="ignore"):
+            D = np.where(tot > 0.0, (rp - rm) / tot, 1.0)
+            paired = (K * s * s - s * D) / den
+        return np.where(pair, paired, psi)
+
+
+def _checked_density(f: Callable[[np.ndarray], Any], name: str) -> Callable[[np.ndarray], np.ndarray]:
+    def ev(x: np.ndarray) -> np.ndarray:
+        y = np.asarray(f(x), dtype=float)
+        if y.shape != x.shape:
+            y = np.broadcast_to(y, x.shape)
+        if not np.all(np.isfinite(y)) or np.any(y < 0.0):
+            raise ValueError(f"{name} must be finite and nonnegative where the pairing evaluates it (valid range: [0, inf))")
+        return y
+
+    return ev
+
+
+def paired_estimator(rho: Density, eps: float) -> Estimator:
+    """est(B, K) = psi~(B; K, eps) of def:symmetric-pairing-estimator (bit-identical to paired_psi).
+
+    >>> import numpy as np, numerics
+    >>> from numerics.estimators import paired_psi
+    >>> d2 = numerics.paper_density("D2"); B = np.array([[0.9, 1.2]]); K = np.array([[-0.93]])
+    >>> bool(np.array_equal(paired_estimator(d2, 1e-5)(B, K), paired_psi(B, K, 1e-5, d2)))
+    True
+    """
+    if not isinstance(rho, Density):
+        raise ValueError(f"rho must be a numerics.Density, got {type(rho).__name__}")
+    e = check_eps(eps, allow_zero=False)
+    return _PairedKernel(e, rho.pdf_inside, rho.lo, rho.hi, None)
+
+
+def plugin_estimator(rho_hat: Callable[[np.ndarray], Any], R: float, support: Any, eps: float, tau: Optional[float] = None) -> Estimator:
+    """est(B, K) = psi~_{rho_hat, R}(B; K, eps) of def:plug-in-symmetric-pairing-estimator.
+
+    Same values as :func:`numerics.estimators.plugin_paired_psi` (pairing on S_K(min(R, delta_K))).
+    ``rho_hat`` is a callable b -> rho_hat(b) (checked finite and >= 0 at every call); ``R`` is
+    validated against (0, tau/2] when ``tau`` is given.
+    """
+    r = check_positive("R (pairing radius)", R)
+    if tau is not None:
+        t = check_positive("tau", tau)
+        if r > 0.5 * t:
+            raise ValueError(f"R must lie in (0, tau/2] = (0, {0.5 * t!r}], got R = {r!r}")
+    if not callable(rho_hat):
+        raise ValueError(f"rho_hat must be a callable b -> rho_hat(b), got {type(rho_hat).__name__}")
+    lo, hi = _support_pair(support)
+    e = check_eps(eps, allow_zero=False)
+    f = rho_hat.pdf if hasattr(rho_hat, "pdf") else rho_hat
+    return _PairedKernel(e, _checked_density(f, "rho_hat"), lo, hi, r)
+
+
+class _NaiveKernel:
+    def __init__(self, eps: float):
+        self.eps = eps
+
+    def __call__(self, B: np.ndarray, K: np.ndarray) -> np.ndarray:
+        u = 1.0 + B * K
+        return B * u / (u * u + self.eps * self.eps)
+
+
+def naive_estimator(eps: float) -> Estimator:
+    """est(B, K) = psi(B; K, eps) = B(1+BK)/((1+BK)^2 + eps^2) (section 4.1; same values as naive_psi)."""
+    return _NaiveKernel(check_eps(eps, allow_zero=False))
+
+
+# =============================================================================
+# validation helpers
+# =============================================================================
+def nbhd(k_center: float, delta: float) -> tuple[float, float]:
+    """N_delta = [k_center - delta, k_center + delta] (lem:uniform-PL-constant), validated."""
+    kc = float(check_gain(k_center, "k_center"))
+    d = check_positive("delta", delta)
+    lo, hi = kc - d, kc + d
+    if lo <= 0.0 <= hi:
+        raise ValueError(f"N_delta = [{lo!r}, {hi!r}] must not contain K = 0 (valid range: delta < |k_center| = {abs(kc)!r})")
+    return lo, hi
+
+
+def _stream_density(stream: Any) -> Optional[Density]:
+    rho = getattr(stream, "rho", None)
+    if rho is None:  # ClosedLoopStream keeps its DirectStream privately
+        rho = getattr(getattr(stream, "_direct", None), "rho", None)
+    return rho if isinstance(rho, Density) else None
+
+
+def _n_runs(stream: Any) -> tuple[int, bool]:
+    if not (hasattr(stream, "draw") and hasattr(stream, "set_gain") and hasattr(stream, "samples_used")):
+        raise ValueError(f"stream must be a GainStream (draw, set_gain, samples_used), got {type(stream).__name__}")
+    n = getattr(stream, "n_seeds", None)
+    return (1, False) if n is None else (int(n), True)
+
+
+def _check_k0(k0: Any, m: int, interval: tuple[float, float], rho: Optional[Density], name: str = "k0") -> np.ndarray:
+    k = check_gain(k0, name)
+    try:
+        k = np.array(np.broadcast_to(k, (m,)), dtype=float)
+    except ValueError as exc:
+        raise ValueError(f"{name} must be a scalar or have shape ({m},) (one gain per run), got shape {k.shape}") from exc
+    lo, hi = interval
+    bad = (k < lo) | (k > hi)
+    if np.any(bad):
+        raise ValueError(f"{name} must lie in N_delta = [{lo!r}, {hi!r}], got {float(k[bad][0])!r}")
+    if rho is not None:
+        J = np.atleast_1d(cost(rho, np.unique(k)))
+        if np.any(J >= 0.0):
+            kb = float(np.unique(k)[J >= 0.0][0])
+            raise ValueError(
+                f"{name} = {kb!r} is outside the stabilizing region K_stab = {{K: J(K) < 0}} (def:stab_reg): "
+                f"J({kb!r}) = {float(J[J >= 0.0][0])!r} >= 0"
+            )
+    return k
+
+
+def _block_iterations(stream: Any, block: Optional[int], batch: int) -> int:
+    direct = isinstance(stream, DirectStream)
+    if block is None:
+        return max(1, DEFAULT_BLOCK_SAMPLES // batch) if direct else 1
+    b = check_int_at_least("block", block, 1)
+    if b > 1 and not direct:
+        raise ValueError(
+            f"block must be 1 for a gain-dependent stream ({type(stream).__name__}: its samples are simulated at the "
+            f"current gain, which changes every iteration); got block = {b} (valid range: 1)"
+        )
+    return b
+
+
+def _validated_block(B: Any, m: int, nb: int, batch: int, batched: bool, support: Optional[tuple[float, float]]) -> np.ndarray:
+    arr = np.asarray(B, dtype=float)
+    want = (m, nb * batch) if batched else (nb * batch,)
+    if arr.shape != want:
+        raise ValueError(f"stream.draw({nb * batch}) returned shape {arr.shape}, expected {want}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError("B (samples) must be finite (valid range: the support [b_min, b_max]); the stream returned NaN/inf")
+    if support is not None:
+        lo, hi = support
+        slack = SUPPORT_SLACK * (hi - lo)
+        bad = (arr < lo - slack) | (arr > hi + slack)
+        if np.any(bad):
+            raise ValueError(f"B (samples) must lie in the support [b_min, b_max] = [{lo!r}, {hi!r}], got {float(arr[bad][0])!r}")
+    return arr.reshape(m, nb, batch)
+
+
+def _tail_start(n: np.ndarray, tail: float) -> np.ndarray:
+    """First excluded index: the tail is floor(n (1 - tail)) < k <= n ('half': floor(n/2))."""
+    if tail == 0.5:
+        return n // 2
+    return np.floor(n * (1.0 - tail)).astype(np.int64)
+
+
+def _check_tail(tail: Union[str, float]) -> float:
+    if isinstance(tail, str):
+        if tail != "half":
+            raise ValueError(f"tail must be 'half' or a fraction in (0, 1], got {tail!r}")
+        return 0.5
+    t = float(tail)
+    if not (0.0 < t <= 1.0):
+        raise ValueError(f"tail must be 'half' or a fraction in (0, 1], got {tail!r}")
+    return t
+
+
+# =============================================================================
+# the projected-iteration engine
+# =============================================================================
+@dataclass(frozen=True)
+class _Run:
+    iterates: Optional[np.ndarray]
+    k_final: np.ndarray
+    tail_sum: np.ndarray
+    samples_used: int
+    block: int
+
+
+def _run(
+    stream: Any,
+    estimator: Estimator,
+    k0: np.ndarray,
+    steps: np.ndarray,
+    interval: tuple[float, float],
+    batch: int,
+    block: int,
+    record: bool,
+    tail_from: int,
+    support: Optional[tuple[float, float]],
+    batched: bool,
+) -> _Run:
+    """K_{n+1} = clip(K_n - steps[n] * mean(est(B_n, K_n)), N_delta), n = 0..len(steps)-1."""
+    m = k0.size
+    n_iter = steps.size
+    lo, hi = interval
+    K = k0.copy()
+    its = np.empty((m, n_iter + 1)) if record else None
+    if its is not None:
+        its[:, 0] = K
+    tail_sum = np.zeros(m)
+    if tail_from < 1:
+        tail_sum += K * 0.0  # K_0 is never in a tail (tail_from >= floor(n/2) >= 0, k > tail_from >= 0)
+    used0 = int(stream.samples_used)
+    n = 0
+    while n < n_iter:
+        nb = min(block, n_iter - n)
+        stream.set_gain(K if batched else K[0])
+        Bb = _validated_block(stream.draw(nb * batch), m, nb, batch, batched, support)
+        for j in range(nb):
+            g = estimator(Bb[:, j, :], K[:, None])
+            gm = g[:, 0] if batch == 1 else g.mean(axis=1)
+            K = np.clip(K - steps[n] * gm, lo, hi)
+            n += 1
+            if its is not None:
+                its[:, n] = K
+            elif n > tail_from:
+                tail_sum += K
+        if not np.all(np.isfinite(K)):
+            raise ValueError(
+                f"the estimator returned a non-finite gradient between iterations {n - nb} and {n} "
+                "(valid range: finite values; check eps > 0 and the samples)"
+            )
+    if its is not None:
+        tail_sum = its[:, tail_from + 1 : n_iter + 1].sum(axis=1)
+    return _Run(its, K, tail_sum, int(stream.samples_used) - used0, block)
+
+
+def _tail_path(iterates: Optional[np.ndarray], checkpoints: Any, tail: float, center: float) -> np.ndarray:
+    if iterates is None:
+        raise ValueError("tail_average_path needs the iterates: run with record=True")
+    n_iter = iterates.shape[1] - 1
+    c = np.asarray(checkpoints)
+    if c.size == 0 or not np.issubdtype(c.dtype, np.number) or np.any(c != np.round(c)):
+        raise ValueError(f"checkpoints must be integers in [1, {n_iter}], got {checkpoints!r}")
+    c = c.astype(np.int64)
+    if np.any(c < 1) or np.any(c > n_iter):
+        raise ValueError(f"checkpoints must be integers in [1, n_iter] = [1, {n_iter}], got {checkpoints!r}")
+    # cumulative sums of K_k - center (centering keeps the rounding of the running sum ~ n ulp(delta))
+    cs = np.concatenate([np.zeros((iterates.shape[0], 1)), np.cumsum(iterates - center, axis=1)], axis=1)
+    start = _tail_start(c, tail)  # tail = start < k <= c
+    total = cs[:, c + 1] - cs[:, start + 1]
+    return center + total / (c - start)
+
+
+# =============================================================================
+# 1. Robbins--Monro (section 6)
+# =============================================================================
+@dataclass(frozen=True, eq=False)
+class RobbinsMonroResult:
+    """Projected Robbins--Monro SGD on N_delta with Polyak--Ruppert tail averaging (section 6).
+
+    ``k_final`` = K_{n_iter}, ``k_tail_average`` = K_bar_{n_iter} (shape ``(n_seeds,)``),
+    ``iterates[:, n]`` = K_n (shape ``(n_seeds, n_iter + 1)``, None unless ``record``),
+    ``samples_used`` = samples per run (n_iter * batch).  Parameters as used are recorded.
+    """
+
+    k_final: np.ndarray
+    k_tail_average: np.ndarray
+    iterates: Optional[np.ndarray]
+    samples_used: int
+    n_iter: int
+    batch: int
+    mu0: float
+    step_offset: float
+    delta: float
+    k_center: float
+    interval: tuple[float, float]
+    k0: np.ndarray
+    tail: float
+    block: int
+
+    @property
+    def n_seeds(self) -> int:
+        return int(self.k_final.size)
+
+    def step(self, n: Any) -> np.ndarray:
+        """alpha_n = 2 / (mu0 (n + step_offset))."""
+        return 2.0 / (self.mu0 * (np.asarray(n, dtype=float) + self.step_offset))
+
+    def tail_average_path(self, checkpoints: Sequence[int] | np.ndarray) -> np.ndarray:
+        """K_bar_n for every n in ``checkpoints`` (shape ``(n_seeds, len(checkpoints))``), by cumulative sums.
+
+        K_bar_n = mean of K_k over floor(n/2) < k <= n (for tail='half').
+        """
+        return _tail_path(self.iterates, checkpoints, self.tail, self.k_center)
+
+
+def robbins_monro(
+    stream: GainStream,
+    estimator: Estimator,
+    k0: Any,
+    mu0: float,
+    delta: float,
+    k_center: float,
+    n_iter: int,
+    *,
+    step_offset: float = 50,
+    tail: Union[str, float] = "half",
+    record: bool = True,
+    batch: int = 1,
+    block: Optional[int] = None,
+    support: Any = None,
+) -> RobbinsMonroResult:
+    r"""Projected Robbins--Monro SGD: K_{n+1} = Pi_{N_delta}[K_n - alpha_n g_n], alpha_n = 2/(mu0 (n + 50)).
+
+    Section 6 "Density-known sample complexity" (and section 5.6 "Adaptive parameter selection"):
+    n = 0, 1, ..., n_iter - 1; g_n = mean of ``estimator(B_n, K_n)`` over ``batch`` fresh samples
+    (batch 1 in section 6); N_delta = [k_center - delta, k_center + delta]; Polyak--Ruppert tail
+    average K_bar_n = (2/n) sum_{k=n/2+1}^{n} K_k (floor(n/2) for odd n; ``tail`` may also be a
+    fraction q: the mean over floor(n(1-q)) < k <= n).
+
+    ``k0``: scalar or ``(n_seeds,)``, must lie in N_delta and in K_stab (checked with numerics.cost
+    when the stream exposes its density).  ``block``: iterations per ``stream.draw`` (default 4096
+    for a DirectStream at batch 1, and 1 -- the only valid value -- for a gain-dependent stream).
+    ``support``: validate the samples against it (default: the stream's density support).
+    """
+    m, batched = _n_runs(stream)
+    n_iter = check_int_at_least("n_iter", n_iter, 1)
+    batch = check_int_at_least("batch (mini-batch size)", batch, 1)
+    mu0 = check_positive("mu0", mu0)
+    off = check_positive("step_offset", step_offset)
+    interval = nbhd(k_center, delta)
+    rho = _stream_density(stream)
+    sup = _support_pair(support) if support is not None else (rho.support if rho is not None else None)
+    k = _check_k0(k0, m, interval, rho)
+    q = _check_tail(tail)
+    blk = _block_iterations(stream, block, batch)
+    steps = 2.0 / (mu0 * (np.arange(n_iter, dtype=float) + off))
+    tail_from = int(_tail_start(np.array([n_iter]), q)[0])
+    run = _run(stream, estimator, k, steps, interval, batch, blk, record, tail_from, sup, batched)
+    kbar = run.tail_sum / (n_iter - tail_from)
+    return RobbinsMonroResult(
+        k_final=run.k_final, k_tail_average=kbar, iterates=run.iterates, samples_used=run.samples_used,
+        n_iter=n_iter, batch=batch, mu0=mu0, step_offset=off, delta=float(delta), k_center=float(k_center),
+        interval=interval, k0=k, tail=q, block=blk,
+    )
+
+
+# =============================================================================
+# 2. constant-step mini-batch projected PG (Algorithms 1/2)
+# =============================================================================
+@dataclass(frozen=True, eq=False)
+class ProjectedPGResult:
+    """Constant-step mini-batch projected PG (the update of alg:density-known-pg / alg:density-unknown-pg).
+
+    ``k_final`` = K^{(n_iter)} (what Algorithms 1/2 return), ``k_tail_average`` = mean of the last
+    half of the iterates (floor(n/2) < k <= n; section 6 reports it for Algorithm 2),
+    ``iterates[:, n]`` = K^{(n)}, ``samples_used`` = n_iter * batch per run.
+    """
+
+    k_final: np.ndarray
+    k_tail_average: np.ndarray
+    iterates: Optional[np.ndarray]
+    samples_used: int
+    n_iter: int
+    batch: int
+    step: float
+    delta: float
+    k_center: float
+    interval: tuple[float, float]
+    k0: np.ndarray
+    block: int
+
+    @property
+    def n_seeds(self) -> int:
+        return int(self.k_final.size)
+
+    def tail_average_path(self, checkpoints: Sequence[int] | np.ndarray) -> np.ndarray:
+        """Mean of K^{(k)} over floor(n/2) < k <= n for every n in ``checkpoints``."""
+        return _tail_path(self.iterates, checkpoints, 0.5, self.k_center)
+
+
+def projected_pg(
+    stream: GainStream,
+    estimator: Estimator,
+    k0: Any,
+    step: float,
+    delta: float,
+    k_center: float,
+    n_iter: int,
+    batch: int,
+    *,
+    record: bool = True,
+    block: Optional[int] = None,
+    support: Any = None,
+) -> ProjectedPGResult:
+    r"""K^{(n+1)} = Pi_{N_delta}[K^{(n)} - step * g^{(n)}], g^{(n)} = (1/N) sum_i est(B_{n,i}; K^{(n)}).
+
+    The update of alg:density-known-pg and alg:density-unknown-pg (eq. alg2_K; step 1/L0 there) on
+    N_delta = [k_center - delta, k_center + delta], a fresh mini-batch of ``batch`` = N samples per
+    iteration, n = 0..n_iter-1.  ``block`` (iterations per draw) defaults to
+    max(1, 4096 // N) for a DirectStream and must be 1 otherwise.
+    """
+    m, batched = _n_runs(stream)
+    n_iter = check_int_at_least("n_iter", n_iter, 1)
+    batch = check_int_at_least("batch (mini-batch size N)", batch, 1)
+    step = check_positive("step", step)
+    interval = nbhd(k_center, delta)
+    rho = _stream_density(stream)
+    sup = _support_pair(support) if support is not None else (rho.support if rho is not None else None)
+    k = _check_k0(k0, m, interval, rho)
+    blk = _block_iterations(stream, block, batch)
+    tail_from = n_iter // 2
+    run = _run(stream, estimator, k, np.full(n_iter, step), interval, batch, blk, record, tail_from, sup, batched)
+    return ProjectedPGResult(
+        k_final=run.k_final, k_tail_average=run.tail_sum / (n_iter - tail_from), iterates=run.iterates,
+        samples_used=run.samples_used, n_iter=n_iter, batch=batch, step=step, delta=float(delta),
+        k_center=float(k_center), interval=interval, k0=k, block=blk,
+    )
