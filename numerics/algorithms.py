@@ -59,6 +59,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Optional, Sequence, Union
 
 import numpy as np
+from numpy._core import umath as _umath  # the clip/minimum ufuncs without np.clip's Python wrapper
 
 from numerics.density import Density
 from numerics.estimators import SUPPORT_SLACK, naive_psi
@@ -120,28 +121,28 @@ class _PairedKernel:
 
     def __init__(self, eps: float, dens: Callable[[np.ndarray], np.ndarray], lo: float, hi: float, R: Optional[float]):
         self.eps = eps
+        self.eps2 = eps * eps
         self.dens = dens
         self.lo, self.hi = lo, hi
         self.R = R
 
     def __call__(self, B: np.ndarray, K: np.ndarray) -> np.ndarray:
-        lo, hi, eps = self.lo, self.hi, self.eps
+        lo, hi = self.lo, self.hi
         bs = -1.0 / K
-        case1 = (bs > lo) & (bs < hi)
-        delta = np.where(case1, np.minimum(bs - lo, hi - bs), 0.0)
-        radius = delta if self.R is None else np.minimum(self.R, delta)
+        # delta_K where the pole is inside (min(b_s - lo, hi - b_s) > 0), else no pairing
+        radius = _umath.minimum(bs - lo, hi - bs)
+        if self.R is not None:
+            radius = _umath.minimum(self.R, radius)
         s = B - bs
         u = K * s
-        den = u * u + eps * eps
-        psi = (bs + s) * u / den
-        pair = (radius > 0.0) & (np.abs(s) <= radius)
-        rp = self.dens(np.clip(bs + s, lo, hi))
-        rm = self.dens(np.clip(bs - s, lo, hi))
+        den = u * u + self.eps2
+        b = bs + s
+        pair = (_umath.absolute(s) <= radius) & (radius > 0.0)
+        rp = self.dens(_umath.clip(b, lo, hi))
+        rm = self.dens(_umath.clip(bs - s, lo, hi))
         tot = rp + rm
-        with np.errstate(invalid="ignore", divide="ignore"):
-            D = np.where(tot > 0.0, (rp - rm) / tot, 1.0)
-            paired = (K * s * s - s * D) / den
-        return np.where(pair, paired, psi)
+        D = _umath.true_divide(rp - rm, tot, out=np.ones_like(tot), where=tot > 0.0)  # D = 1 where rho(B) + rho(B_bar) = 0
+        return np.where(pair, (K * s * s - s * D) / den, b * u / den)
 
 
 def _checked_density(f: Callable[[np.ndarray], Any], name: str) -> Callable[[np.ndarray], np.ndarray]:
@@ -330,25 +331,24 @@ def _run(
     n_iter = steps.size
     lo, hi = interval
     K = k0.copy()
-    its = np.empty((m, n_iter + 1)) if record else None
+    its = np.empty((n_iter + 1, m)) if record else None  # row n = K_n (rows are contiguous; transposed at the end)
     if its is not None:
-        its[:, 0] = K
+        its[0] = K
     tail_sum = np.zeros(m)
-    if tail_from < 1:
-        tail_sum += K * 0.0  # K_0 is never in a tail (tail_from >= floor(n/2) >= 0, k > tail_from >= 0)
+    step_list = steps.tolist()
     used0 = int(stream.samples_used)
     n = 0
     while n < n_iter:
         nb = min(block, n_iter - n)
         stream.set_gain(K if batched else K[0])
-        Bb = _validated_block(stream.draw(nb * batch), m, nb, batch, batched, support)
+        Bb = _validated_block(stream.draw(nb * batch), m, nb, batch, batched, support).transpose(1, 0, 2).copy()
         for j in range(nb):
-            g = estimator(Bb[:, j, :], K[:, None])
+            g = estimator(Bb[j], K[:, None])
             gm = g[:, 0] if batch == 1 else g.mean(axis=1)
-            K = np.clip(K - steps[n] * gm, lo, hi)
+            K = _umath.clip(K - step_list[n] * gm, lo, hi)
             n += 1
             if its is not None:
-                its[:, n] = K
+                its[n] = K
             elif n > tail_from:
                 tail_sum += K
         if not np.all(np.isfinite(K)):
@@ -357,7 +357,8 @@ def _run(
                 "(valid range: finite values; check eps > 0 and the samples)"
             )
     if its is not None:
-        tail_sum = its[:, tail_from + 1 : n_iter + 1].sum(axis=1)
+        tail_sum = its[tail_from + 1 : n_iter + 1].sum(axis=0)
+        its = np.ascontiguousarray(its.T)
     return _Run(its, K, tail_sum, int(stream.samples_used) - used0, block)
 
 

@@ -40,10 +40,10 @@ Example
 >>> import numerics
 >>> from numerics.estimators import paired_psi, naive_psi
 >>> d1 = numerics.paper_density("D1")
->>> float(paired_psi(1.0 + 1e-9, -1.0, 1e-8, d1))          # bounded at the pole ...
-0.00990...
->>> bool(abs(naive_psi(1.0 + 1e-9, -1.0, 1e-8)) > 1e6)      # ... where psi is O(1/eps)
-False
+>>> round(float(paired_psi(1.0 + 1e-9, -1.0, 1e-8, d1)), 6)    # bounded at the pole ...
+-0.009901
+>>> bool(abs(naive_psi(1.0 + 1e-9, -1.0, 1e-8)) > 1e6)         # ... where psi is O(1/eps)
+True
 """
 
 from __future__ import annotations
@@ -193,8 +193,8 @@ def naive_psi(B: Any, K: Any, eps: Any, support: Any = None) -> np.ndarray:
 
     ``support`` (a Density or (b_min, b_max)), if given, validates the samples.
 
-    >>> float(naive_psi(1.0, -0.5, 0.1))
-    1.6
+    >>> round(float(naive_psi(1.0, -0.5, 0.1)), 12)    # 0.5 / (0.25 + 0.01)
+    1.923076923077
     """
     e = check_eps(eps, allow_zero=False)
     k = check_gain(K)
@@ -388,7 +388,7 @@ def paired_bounds(rho: "Density", K: Any, h_prime_over: str = "support") -> Pair
 
     special = [0.0, delta] + [abs(x - bs) for x in kinks]
     r_min = max(_refined_extreme(avg, 0.0, delta, special, maximize=False), 0.0)
-    m_s = math.inf if r_min == 0.0 else 0.9*h_sup / (abs(k) * r_min)
+    m_s = math.inf if r_min == 0.0 else h_sup / (abs(k) * r_min)
     prob = float(rho.cdf(bs + delta) - rho.cdf(bs - delta))
     # A_K is the longer side; |b/(1+bK)| = (b_s + s)/(|K| |s|) decreases away from the pole.
     # A_K narrower than _EMPTY_A (pole at the midpoint up to the rounding of -1/K) counts as empty:

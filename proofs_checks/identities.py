@@ -45,6 +45,7 @@ __all__ = [
     "run_all",
     "is_identically_zero",
     "exact_check",
+    "make_result",
     "verified_antiderivative",
     "check_frullani_integral",
     "check_frullani_tail",
@@ -236,7 +237,7 @@ def _cauchy_integral_in_b(f_b: sp.Expr, K: sp.Symbol, lo: sp.Expr, hi: sp.Expr) 
     return _definite(f_u, u, 1 + lo * K, 1 + hi * K)
 
 
-def _result(
+def make_result(
     name: str,
     ref: str,
     reference: object,
@@ -250,6 +251,7 @@ def _result(
     reason: str = "exact symbolic identity",
     error_kind: str = "exact",
 ) -> CheckResult:
+    """Build a :class:`CheckResult` (expressions stringified); ``passed`` is coerced to bool."""
     return CheckResult(
         name=name,
         ref=ref,
@@ -274,7 +276,7 @@ def _both_signs(name: str, ref: str, build: Callable[[sp.Symbol], tuple[sp.Expr,
         refs.append(f"K>0: {r_}" if K is Kpos else f"K<0: {r_}")
         vals.append(f"K>0: {v_}" if K is Kpos else f"K<0: {v_}")
         ok = ok and is_identically_zero(v_ - r_)
-    return _result(name, ref, "; ".join(refs), "; ".join(vals), ok, METHOD_SIMPLIFY,
+    return make_result(name, ref, "; ".join(refs), "; ".join(vals), ok, METHOD_SIMPLIFY,
                    detail if ok else "identity fails for at least one sign of K")
 
 
@@ -300,7 +302,7 @@ def check_frullani_tail(claimed_leading: sp.Expr = 1 / T) -> CheckResult:
     lead_ok = sp.limit(tail / claimed_leading, T, sp.oo) == 1
     next_finite = sp.limit((tail - claimed_leading) * T**3, T, sp.oo)
     passed = bool(lead_ok and next_finite.is_finite and next_finite != 0)
-    return _result(
+    return make_result(
         "identity.frullani_tail", "SM3 Step 1 (tail estimate)",
         f"{claimed_leading} + O(T**-3)", f"{sp.simplify(tail)} = {ser} + O(T**-7)", passed,
         METHOD_LIMIT,
@@ -325,7 +327,7 @@ def check_cauchy_square_tail(claimed_two_sided: sp.Expr = 2 / T) -> CheckResult:
     nxt = sp.limit((two_sided - claimed_two_sided) * T**3, T, sp.oo)
     passed = bool(lead_ok and nxt.is_finite)
     one_lead = sp.limit(one_side * T, T, sp.oo)
-    return _result(
+    return make_result(
         "identity.cauchy_square_tail", "SM4 constant term (tail), App. B.2 (i) 'O(2/T)'",
         f"{claimed_two_sided} + O(T**-3) (both tails)", f"{ser} + O(T**-7)", passed, METHOD_LIMIT,
         f"each one-sided tail is {one_lead}/T + O(T^-3); the paper's 2/T is the two-sided tail "
@@ -338,7 +340,7 @@ def check_t2_log_integral() -> CheckResult:
     val = _definite(t**2 * sp.log(1 + 1 / t**2), t, -T, T)
     ser = sp.series(val, T, sp.oo, 2).removeO()
     lim = sp.limit(val - 2 * T, T, sp.oo)
-    return _result("identity.t2_log_integral", "SM3 Step 1 (quadratic remainder)", "2*T + O(1)",
+    return make_result("identity.t2_log_integral", "SM3 Step 1 (quadratic remainder)", "2*T + O(1)",
                    f"{ser} + O(1/T**2)", bool(lim.is_finite), METHOD_LIMIT,
                    f"exact: int - 2T -> {lim} (finite), so 2T + O(1) holds")
 
@@ -359,7 +361,7 @@ def check_linear_term_limit() -> CheckResult:
     rest = (1 / (1 + t**2)).subs(t, Kneg * s_plus / eps) - (1 / (1 + t**2)).subs(t, Kneg * s_minus / eps)
     rest_order = sp.limit(rest / eps**2, eps, 0, "+")
     passed = is_identically_zero(lim - claimed) and bool(rest_order.is_finite)
-    return _result("identity.linear_term_limit", "SM4 linear-in-t term", str(claimed), str(sp.simplify(lim)),
+    return make_result("identity.linear_term_limit", "SM4 linear-in-t term", str(claimed), str(sp.simplify(lim)),
                    passed, METHOD_LIMIT,
                    f"the 1/(1+t^2) part is O(eps^2) (eps^-2 x it -> {sp.simplify(rest_order)}); "
                    "the limit of the oriented integral from T_- to T_+ is log|s_+/s_-| as printed")
@@ -377,7 +379,7 @@ def check_variance_constant_term() -> CheckResult:
     lim = sp.simplify(sp.limit(m0 - lead, eps, 0, "+"))
     tail_pred = -(1 / Kneg**2) * (1 / s_plus + 1 / (-s_minus))
     passed = bool(lim.is_finite) and is_identically_zero(lim - tail_pred)
-    return _result("identity.variance_constant_term", "thm:variance-scaling-naive-estimator; SM4 constant term",
+    return make_result("identity.variance_constant_term", "thm:variance-scaling-naive-estimator; SM4 constant term",
                    f"{lead} + O(1)", f"{lead} + ({lim}) + o(1)", passed, METHOD_LIMIT,
                    "O(1) correction = -(1/K^2)(1/s_+ + 1/|s_-|), i.e. minus the two one-sided tails "
                    "1/|T_+| + 1/|T_-| times 1/(eps|K|), as the SM4 tail estimate implies")
@@ -412,7 +414,7 @@ def check_variance_linear_term_sign(claimed_factor: sp.Expr = sp.sign(Kneg) / Kn
         f"log|s_+/s_-|/K^2 = {mpmath.nstr(pred_correct, 12)} (rel. diff {rel:.2e}); the printed sign predicts "
         f"{mpmath.nstr(-pred_correct, 12)}."
     )
-    return _result("identity.variance_linear_term_sign", "eq. (R-form); App. B.2 (ii); SM4 linear-in-t term",
+    return make_result("identity.variance_linear_term_sign", "eq. (R-form); App. B.2 (ii); SM4 linear-in-t term",
                    f"{claimed_factor} * f_1 * log|s_+/s_-|", f"{derived_factor} * f_1 * log|s_+/s_-|",
                    passed, METHOD_LIMIT + " + mpmath quad cross-check", detail)
 
@@ -433,7 +435,7 @@ def check_variance_quadratic_term_order() -> CheckResult:
         "f = rho b^2). The bookkeeping eps^2 * O(1/eps) / (eps |K|) is eps^0, not eps^1. Theorem 4.1 survives "
         "(its R(K) carries '+ O(1)'), but the claimed closed form of the remainder is incomplete."
     )
-    return _result("identity.variance_quadratic_term_order", "App. B.2 (iii); SM4 quadratic remainder",
+    return make_result("identity.variance_quadratic_term_order", "App. B.2 (iii); SM4 quadratic remainder",
                    "O(eps) (limit 0)", f"limit {lim}", passed, METHOD_LIMIT, detail)
 
 
@@ -449,7 +451,7 @@ def check_variance_leading_algebra() -> CheckResult:
         e3 = f1 / (K * sp.Abs(K)) - sp.sign(K) * f1 / K**2
         ok = ok and all(is_identically_zero(e) for e in (e1, e2, e3))
         parts.append(f"{'K>0' if K is Kpos else 'K<0'}: residuals {sp.simplify(e1)}, {sp.simplify(e2)}, {sp.simplify(e3)}")
-    return _result("identity.variance_leading_algebra", "Thm 4.1 proof; App. B.2 (i); SM4",
+    return make_result("identity.variance_leading_algebra", "Thm 4.1 proof; App. B.2 (i); SM4",
                    "f0 = rho/K^2; pi rho/(2|K|^3 eps); sgn(K) f1/K^2", "; ".join(parts), ok, METHOD_SIMPLIFY,
                    "algebra as printed holds (the sign issue is the orientation, see variance_linear_term_sign)")
 
@@ -526,7 +528,7 @@ def check_hess_ibp_pointwise() -> CheckResult:
     e2 = sp.diff(g - sp.diff(rho(b) * b**2, b), b)  # g is d/db[rho b^2]
     e3 = sp.diff(rho(b) * b**2 * kern, b) / Kreal - (g * kern / Kreal + raw_integrand)
     ok = all(is_identically_zero(e) for e in (e1, g - sp.diff(rho(b) * b**2, b), e3))
-    return _result("identity.hess_ibp_pointwise", "thm:hessian-decomposition proof (integration by parts)",
+    return make_result("identity.hess_ibp_pointwise", "thm:hessian-decomposition proof (integration by parts)",
                    "rho b^2 (eps^2-v^2)/(v^2+eps^2)^2 = rho b^2 K^-1 d_b[v/(v^2+eps^2)]; product rule",
                    f"residuals: {sp.simplify(e1)}, {sp.simplify(e2)}, {sp.simplify(e3)}", ok, METHOD_SIMPLIFY,
                    "holds for a generic sympy Function rho (hence B_eps + I_eps = raw for every C^1 rho)")
@@ -552,7 +554,7 @@ def check_hess_ibp_polynomial(degree: int = 3) -> CheckResult:
         diff = raw - B_eps - I_eps
         residuals.append(sp.Integer(0) if is_identically_zero(diff) else sp.simplify(diff))
     ok = all(r == 0 for r in residuals)
-    return _result("identity.hess_ibp_polynomial", "eqs. (hess_decomp), (hess_B), (hess_I), (hess_raw)",
+    return make_result("identity.hess_ibp_polynomial", "eqs. (hess_decomp), (hess_B), (hess_I), (hess_raw)",
                    "raw - B_eps - I_eps = 0", f"residuals for b^0..b^{degree}: {residuals}", ok,
                    "sympy exact definite integrals (u = 1 + bK, antiderivatives verified by differentiation)",
                    f"holds for every polynomial rho of degree <= {degree}, symbolic K<0, eps, b_min, b_max")
@@ -572,7 +574,7 @@ def check_pole_factorization() -> CheckResult:
     e_plus = 1 + (bs + s) * Kreal - Kreal * s
     e_minus = 1 + (bs - s) * Kreal + Kreal * s
     ok = is_identically_zero(e_plus) and is_identically_zero(e_minus)
-    return _result("identity.pole_factorization", "prop:unbiased-variance-psi-tilde (b) proof; prop:non-lebesgue-gradient",
+    return make_result("identity.pole_factorization", "prop:unbiased-variance-psi-tilde (b) proof; prop:non-lebesgue-gradient",
                    "1 + (b_sing +- s)K = +-Ks", f"residuals {sp.simplify(e_plus)}, {sp.simplify(e_minus)}",
                    ok, METHOD_SIMPLIFY, "")
 
@@ -618,7 +620,7 @@ def check_delta_oddness() -> CheckResult:
     num_lhs = rho_hat(b) * (rho(b) + rho(bbar)) - rho(b) * (rho_hat(b) + rho_hat(bbar))
     num_rhs = rho_hat(b) * rho(bbar) - rho(b) * rho_hat(bbar)
     ok = is_identically_zero(e_odd) and is_identically_zero(num_lhs - num_rhs)
-    return _result("identity.delta_oddness", "lem:parity-weight-discrepancy",
+    return make_result("identity.delta_oddness", "lem:parity-weight-discrepancy",
                    "Delta(bbar) + Delta(b) = 0; numerator = rho_hat(b) rho(bbar) - rho(b) rho_hat(bbar)",
                    f"residuals {sp.simplify(e_odd)}, {sp.simplify(num_lhs - num_rhs)}", ok, METHOD_SIMPLIFY,
                    "exact oddness for arbitrary rho, rho_hat")
@@ -635,7 +637,7 @@ def check_delta_numerator_derivative() -> CheckResult:
     printed = fp(b) * rho(bbar) - f(b) * rp(bbar) + fp(bbar) * rho(b) - f(bbar) * rp(b)
     e = sp.diff(N, b).doit() - printed
     ok = is_identically_zero(e) and is_identically_zero(N.subs(b, bs))
-    return _result("identity.delta_numerator_derivative", "lem:pointwise-bound-delta proof",
+    return make_result("identity.delta_numerator_derivative", "lem:pointwise-bound-delta proof",
                    "N' = f'(b)rho(bbar) - f(b)rho'(bbar) + f'(bbar)rho(b) - f(bbar)rho'(b); N(b_s) = 0",
                    f"residual {sp.simplify(e)}", ok, METHOD_SIMPLIFY, "")
 
@@ -651,7 +653,7 @@ def check_psi_odd_even_split() -> CheckResult:
     # psi_o, psi_e must be the odd/even parts of psi(b_s + s):
     e_oddpart = psi_o - (_psi(bs + s) - _psi(bs - s)) / 2
     ok = all(is_identically_zero(e) for e in (e_split, e_odd, e_even, e_oddpart))
-    return _result("identity.psi_odd_even_split", "prop:uniform-bias-bound proof (psi = psi_o + psi_e)",
+    return make_result("identity.psi_odd_even_split", "prop:uniform-bias-bound proof (psi = psi_o + psi_e)",
                    "psi(b_s+s) = -s/(K^2s^2+eps^2) + K s^2/(K^2s^2+eps^2)",
                    f"residuals {[sp.simplify(e) for e in (e_split, e_odd, e_even, e_oddpart)]}", ok, METHOD_SIMPLIFY,
                    "exact for either sign of K; psi_o is exactly the odd part, psi_e the even part")
@@ -668,7 +670,7 @@ def check_bias_parity_products() -> CheckResult:
     e1 = a - a.subs(s, -s)  # even
     e2 = bb + bb.subs(s, -s)  # odd
     ok = is_identically_zero(e1) and is_identically_zero(e2)
-    return _result("identity.bias_parity_products", "prop:uniform-bias-bound proof (parity bullets)",
+    return make_result("identity.bias_parity_products", "prop:uniform-bias-bound proof (parity bullets)",
                    "Delta psi_o rho~ even; Delta psi_e rho~ odd", f"residuals {sp.simplify(e1)}, {sp.simplify(e2)}",
                    ok, METHOD_SIMPLIFY, "both parity claims hold")
 
@@ -714,7 +716,7 @@ def check_sm1_I0_closed_form() -> CheckResult:
     """Lemma SM1.1: ``I_0(c) = int_{-d}^{d} log|1-c/y| dy = (d-c)log(d-c) + (d+c)log(d+c) - 2d log d`` (0<c<d)."""
     gap = sp.Symbol("p", positive=True)  # delta = c + p encodes 0 < c < delta
     e = sp.expand_log((_I0_exact() - _I0_printed()).subs(delta, c + gap), force=True)  # all log args > 0
-    return _result("identity.sm1_I0_closed_form", "Lemma SM1.1 (constant term)", _I0_printed(),
+    return make_result("identity.sm1_I0_closed_form", "Lemma SM1.1 (constant term)", _I0_printed(),
                    sp.simplify(_I0_exact()), is_identically_zero(e),
                    "sympy: integrate log|y-c| - log|y| piecewise (delta = c + p), compare", "")
 
@@ -731,7 +733,7 @@ def check_sm1_I1_closed_form() -> CheckResult:
              - _definite(y * sp.log(y), y, 0, delta) - _definite(y * sp.log(-y), y, -delta, 0))
     gap = sp.Symbol("p", positive=True)  # delta = c + p encodes 0 < c < delta
     e = sp.expand_log((exact - _I1_printed()).subs(delta, c + gap), force=True)  # all log args > 0
-    return _result("identity.sm1_I1_closed_form", "Lemma SM1.1 (linear term)", _I1_printed(), sp.simplify(exact),
+    return make_result("identity.sm1_I1_closed_form", "Lemma SM1.1 (linear term)", _I1_printed(), sp.simplify(exact),
                    is_identically_zero(e), "sympy: integrate y(log|y-c| - log|y|) piecewise (delta = c + p), compare", "")
 
 
@@ -752,7 +754,7 @@ def check_sm1_pole_shift() -> CheckResult:
     e3 = (1 + (b0 + y) * (K + h)) / (1 + (b0 + y) * K) - (1 + h / K) * (1 - dB / y)
     dB_over_h = sp.limit(dB / h, h, 0)
     ok = all(is_identically_zero(e) for e in (e1, e2, e3)) and is_identically_zero(dB_over_h - 1 / K**2)
-    return _result("identity.sm1_pole_shift", "Lemma SM1.1 (pole shift)",
+    return make_result("identity.sm1_pole_shift", "Lemma SM1.1 (pole shift)",
                    "b_h - b_0 = h/(K(K+h)); 1+b(K+h) = (K+h)(y - Delta b); Delta b/h -> 1/K^2",
                    f"residuals {[sp.simplify(e) for e in (e1, e2, e3)]}, Delta b/h -> {dB_over_h}", ok,
                    METHOD_SIMPLIFY, "sign of the pole shift as printed is correct")
@@ -771,7 +773,7 @@ def check_sm1_constant_term_limit() -> CheckResult:
     ok = is_identically_zero(lim - 2 * delta * r0 / K) and is_identically_zero(pv - 2 * delta * r0 / K)
     gap = sp.Symbol("p", positive=True)
     even = is_identically_zero(sp.expand_log((_I0_printed().subs(c, -c) - _I0_printed()).subs(delta, c + gap), force=True))
-    return _result("identity.sm1_constant_term_limit", "Lemma SM1.1 (constant term)", "2*delta*rho_0/K",
+    return make_result("identity.sm1_constant_term_limit", "Lemma SM1.1 (constant term)", "2*delta*rho_0/K",
                    f"limit {sp.simplify(lim)}; PV {sp.simplify(pv)}; I_0 even in c: {even}", ok and even,
                    METHOD_LIMIT, "")
 
@@ -789,7 +791,7 @@ def check_sm1_linear_term_limit() -> CheckResult:
     odd = is_identically_zero(sp.expand_log((_I1_printed().subs(c, -c) + _I1_printed()).subs(delta, c + gap), force=True))
     ok = (is_identically_zero(lim + 2 * delta / K**2) and is_identically_zero(pv - 2 * delta * b0 * r1 / K)
           and is_identically_zero(pv + 2 * delta * r1 / K**2) and odd)
-    return _result("identity.sm1_linear_term_limit", "Lemma SM1.1 (linear term)",
+    return make_result("identity.sm1_linear_term_limit", "Lemma SM1.1 (linear term)",
                    "h^-1 I_1(Delta b) -> -2 delta/K^2; PV = 2 delta b0 rho1/K = -2 delta rho1/K^2",
                    f"limit {sp.simplify(lim)}; PV {sp.simplify(pv)}; I_1 odd in c: {odd}", ok, METHOD_LIMIT, "")
 
@@ -830,7 +832,7 @@ def check_persistence_C1() -> CheckResult:
         "Signed consequence: (K*_eps - K*)/eps -> -c1/H = -pi f'(0)/(K*^2 H) with H = d2J/dK2(K*) (K*<0); "
         "|.| <= C_1/mu0 <= C_K/2, consistent with C_K = 2 C_1/mu0."
     )
-    return _result("identity.persistence_C1", "lem:persistence-regularized-minimizer (b.1), C_1 and C_K",
+    return make_result("identity.persistence_C1", "lem:persistence-regularized-minimizer (b.1), C_1 and C_K",
                    "C_1 = pi |f'(0)| / K*^2", f"c1 = {c1}", ok_signed and mag_ok, METHOD_LIMIT, detail)
 
 
@@ -865,7 +867,7 @@ def check_persistence_quadratic_bound() -> CheckResult:
         f"r(s) = s^3 gives |integral| / printed bound = {ratio} > 1 whenever |K*| > 9/2. Harmless for the O(eps) "
         "conclusion (any eps-uniform bound suffices)."
     )
-    return _result("identity.persistence_quadratic_bound", "lem:persistence-regularized-minimizer (b.1) quadratic remainder",
+    return make_result("identity.persistence_quadratic_bound", "lem:persistence-regularized-minimizer (b.1) quadratic remainder",
                    str(printed_bound), str(sp.simplify(correct_bound)), passed, METHOD_SIMPLIFY, detail)
 
 
@@ -884,7 +886,7 @@ def check_pointwise_bounds() -> CheckResult:
         res.append(sp.Abs(s) / K**2 - sp.Abs(s) ** 3 / D - sp.Abs(s) * eps**2 / (K**2 * D))
     res.append(1 / sp.Abs(v) - sp.Abs(v) / (v**2 + eps**2) - eps**2 / (sp.Abs(v) * (v**2 + eps**2)))
     ok = all(is_identically_zero(r) for r in res)
-    return _result("identity.pointwise_bounds", "prop:unbiased-variance-psi-tilde (c); App. A Step 1",
+    return make_result("identity.pointwise_bounds", "prop:unbiased-variance-psi-tilde (c); App. A Step 1",
                    "gaps are eps^2/(|K|D), |s|eps^2/(K^2 D), eps^2/(|v|(v^2+eps^2)) (all >= 0)",
                    f"residuals {[sp.simplify(r) for r in res]}", ok, METHOD_SIMPLIFY,
                    "all three bounds hold with an explicit nonnegative gap")
@@ -912,7 +914,7 @@ def check_bias_uniform_exact() -> CheckResult:
     c1 = sp.simplify(sp.limit(gap / eps, eps, 0, "+"))
     c2 = sp.simplify(sp.limit((gap - c1 * eps) / eps**2, eps, 0, "+"))
     ok = is_identically_zero(c1 - sp.pi * rho0 / sp.Abs(K)) and bool(c2.is_finite)
-    return _result("identity.bias_uniform_exact", "prop:properties-J-epsilon (c), eq. (Jeps_bias)",
+    return make_result("identity.bias_uniform_exact", "prop:properties-J-epsilon (c), eq. (Jeps_bias)",
                    "pi*rho_0/|K| * eps + O(eps^2)", f"{c1} * eps + ({c2}) * eps**2 + ...", ok, METHOD_LIMIT,
                    "exact for uniform rho at any K with the pole inside the support (u_1 = 1 + b_min K, u_2 = 1 + b_max K)")
 
@@ -943,7 +945,7 @@ def check_pl_proof_step() -> CheckResult:
         "The printed chain uses J - J* <= (mu0/2)(K-K*)^2, the reverse of what Taylor gives. Correct argument: "
         "strong convexity J* >= J(K) + J'(K)(K*-K) + (mu0/2)(K*-K)^2 >= J(K) - J'(K)^2/(2 mu0)."
     )
-    return _result("identity.pl_proof_step", "thm:uniform-epsilon-pl-inequality proof (last inequality)",
+    return make_result("identity.pl_proof_step", "thm:uniform-epsilon-pl-inequality proof (last inequality)",
                    "(mu0^2/2)(K-K*)^2 >= mu0 (J - J*)", f"gap at mu0=L/2: {step_at}", passed,
                    "sympy: exact counterexample J = (L/2) x^2", detail)
 
@@ -1005,7 +1007,7 @@ def check_plug_and_solve_functional_variance() -> CheckResult:
         "balance h^{2s} ~ 1/(n1 h) the proof then invokes, giving n1^{-2s/(2s+1)}. (Taken literally, the printed "
         "O(h^{2s} + 1/n1) would be minimized by h -> 0 and give the parametric 1/n1, inconsistent with the stated rate.)"
     ) if ok_numeric else "machinery failure: Plancherel cross-check did not reproduce"
-    return _result("identity.plug_and_solve_functional_variance", "prop:plug-and-solve-rate proof, (Variance)",
+    return make_result("identity.plug_and_solve_functional_variance", "prop:plug-and-solve-rate proof, (Variance)",
                    "phi_{K*,h} bounded; Var[F] = O(1/n1)",
                    f"int H^2 = {mpmath.nstr(norm_H, 15)}; Var[F] ~ pi^2||kappa||^2 rho b_s^2/(K^2 n1 h)",
                    passed, "sympy closed form of H + mpmath quadrature (Plancherel constant)", detail,

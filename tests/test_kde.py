@@ -16,7 +16,7 @@ import statistics
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from numerics import paper_density
@@ -238,7 +238,6 @@ def test_binned_matches_exact_large(rng: np.random.Generator, n1: int, s: int) -
     _check_binned(est, _queries(est, rng, 40, 20))
 
 
-@settings(max_examples=25)
 @given(
     n1=st.integers(min_value=1, max_value=3000),
     c_h=st.floats(min_value=0.1, max_value=4.0),

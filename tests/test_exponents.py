@@ -1,0 +1,98 @@
+"""Tests of proofs_checks.exponents: every rate exponent / budget holds, or is a recorded finding."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import pytest
+import sympy as sp
+from hypothesis import given
+from hypothesis import strategies as st
+
+from proofs_checks import exponents as ex
+from proofs_checks.result import CheckResult
+
+# name -> phrase the finding's detail must contain
+FINDINGS: dict[str, str] = {
+    # Algorithm 2's n1 lacks the log factor the Step-5 bias floor needs
+    "exponent.alg2_n1_log_factor": "log(1/eta)",
+    # Step 3: "c >= 6s/(2s+1)" must be strict (equality gives Theta(eta))
+    "exponent.step3_complement_threshold": "must be strict",
+    # cor:parametric-special-case: n1 >= 2R^2/(mu0 eta), not R^2/(mu0 eta)
+    "exponent.parametric_n1_constant": "twice the printed",
+    # Delta_init <= L0 delta^2/2 is not implied (K_eps* != K*)
+    "exponent.delta_init_bound": "(L0/2)(delta + C_K eps)^2",
+    # eps = eta/(4 Cb) leaves no slack for the O(eps^2) term
+    "exponent.regularization_budget_slack": "needs slack",
+    # SM2: T0 N0 = O(d0^-8 log), not O(d0^-4 log)
+    "exponent.sm2_preliminary_cost": "O(d0^-8 log",
+    # App. B.1: O(eps) * eps * O(1/eps) is O(eps), the prefactor should be O(eps^2)
+    "exponent.appB1_quadratic_order": "O(eps^2)",
+    # SM4 / B.2 (iii): quadratic remainder is O(1), not O(eps)
+    "exponent.sm4_quadratic_order": "O(1), not O(eps)",
+}
+
+
+@pytest.mark.parametrize("check", ex.ALL_CHECKS, ids=[f.__name__ for f in ex.ALL_CHECKS])
+def test_exponent(check) -> None:
+    r = check()
+    assert isinstance(r, CheckResult)
+    assert r.name.startswith("exponent.") and r.ref
+    if r.name in FINDINGS:
+        assert not r.passed, f"{r.name} was expected to be a finding"
+        assert FINDINGS[r.name] in r.detail, r.detail
+    else:
+        assert r.passed, f"{r.name}: reference={r.reference} value={r.value} detail={r.detail}"
+
+
+def test_registry_is_consistent() -> None:
+    names = [fn.__name__ for fn in ex.ALL_CHECKS]
+    assert len(names) == len(set(names)) and set(names) <= set(ex.__all__)
+    assert set(FINDINGS) <= {"exponent." + n.removeprefix("check_") for n in names}
+
+
+# --- wrong values fail, corrected statements pass ----------------------------------------
+def test_wrong_exponent_sum_fails() -> None:
+    assert not ex.check_step6_exponent_sum(claimed=(2 * ex.s + 1) / (ex.s - 1)).passed
+
+
+def test_wrong_optimal_R_fails() -> None:
+    assert not ex.check_step6_optimal_R(claimed=1 / ex.s).passed
+
+
+def test_wrong_printed_kde_rate_fails() -> None:
+    wrong = dict(ex.PRINTED, kde_rate_s2=sp.Rational(3, 5))
+    assert not ex.check_kde_rate_special_cases(printed=wrong).passed
+
+
+def test_wrong_figure_slope_fails() -> None:
+    assert not ex.check_figure_slope(printed=sp.Rational(-3, 4)).passed
+
+
+def test_corrected_statements_pass() -> None:
+    assert ex.check_step3_complement_threshold(printed_relation=">").passed
+    R = sp.Symbol("R", positive=True)
+    assert ex.check_parametric_n1_constant(claimed=2 * R**2 / (ex.mu0 * ex.eta)).passed
+    assert ex.check_sm2_preliminary_cost(claimed_d0_exponent=sp.Integer(-8)).passed
+    assert ex.check_sm4_quadratic_order(claimed=sp.Integer(0)).passed
+
+
+def test_log_slope_reads_exponents() -> None:
+    assert ex.log_slope(3 * ex.eta ** sp.Rational(-5, 4)) == sp.Rational(-5, 4)
+    assert ex.log_slope(ex.c_R * ex.eta ** (1 / (2 * ex.s))) == sp.simplify(1 / (2 * ex.s))
+
+
+# --- independent arithmetic (fractions) of the Step-6 chain, concrete s -------------------
+@given(sv=st.integers(2, 200))
+def test_step6_chain_with_fractions(sv: int) -> None:
+    a = Fraction(2 * sv + 1, sv - 1)
+    assert a + 1 == Fraction(3 * sv, sv - 1)
+    assert a / 2 - 1 == Fraction(3, 2 * (sv - 1))
+    x = Fraction(3, 2 * (sv - 1)) / Fraction(3 * sv, sv - 1)  # R = eta^x
+    assert x == Fraction(1, 2 * sv)
+    n1_exp = a * (x - Fraction(1, 2))
+    N_exp = -x - 1
+    assert n1_exp == N_exp == -Fraction(2 * sv + 1, 2 * sv)
+    # Step 3 threshold: eps^-2 n1^-c = eta^(c(2s+1)/(2s) - 2) is o(eta) iff c > 6s/(2s+1)
+    c_star = Fraction(6 * sv, 2 * sv + 1)
+    assert c_star * Fraction(2 * sv + 1, 2 * sv) - 2 == 1

@@ -1,0 +1,218 @@
+"""Statistics shared by the experiments: log-log slopes with bootstrap intervals, IQR bands.
+
+* :func:`loglog_slope` -- ordinary least squares of log10 y on log10 x (the paper's "empirical
+  slope" of a log-log plot), optionally restricted to a closed x-range;
+* :func:`bootstrap_slope` -- the slope of an aggregate (median or mean over seeds) of per-seed
+  curves, with a 95% percentile-bootstrap interval over seeds (``scipy.stats.bootstrap``,
+  resampling whole seeds, so the within-seed correlation of a trajectory is kept);
+* :func:`bootstrap_statistic` -- the same for any scalar statistic of per-seed data;
+* :func:`iqr_band` -- the median and inter-quartile range over seeds (the paper's bands).
+
+Every resampling is driven by a ``numpy.random.SeedSequence`` -> same seed, same interval.
+
+Example
+-------
+>>> import numpy as np
+>>> x = np.geomspace(1.0, 100.0, 9)
+>>> fit = loglog_slope(x, 3.0 * x ** -1.0)
+>>> round(fit.slope, 12)
+-1.0
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable, Optional
+
+import numpy as np
+import scipy.stats
+
+from numerics.validation import check_int_at_least
+
+__all__ = [
+    "CONFIDENCE",
+    "N_BOOTSTRAP",
+    "LogLogFit",
+    "SlopeEstimate",
+    "ScalarEstimate",
+    "loglog_slope",
+    "bootstrap_slope",
+    "bootstrap_statistic",
+    "iqr_band",
+    "seed_sequence",
+]
+
+#: the interval level the brief and the registry ask for
+CONFIDENCE = 0.95
+#: bootstrap resamples: the percentile interval's Monte-Carlo error at 2000 resamples is a few
+#: percent of its width, far below the sampling error it describes
+N_BOOTSTRAP = 2000
+
+
+@dataclass(frozen=True)
+class LogLogFit:
+    """Least-squares line log10 y = slope * log10 x + intercept on ``n_points`` points in ``x_range``."""
+
+    slope: float
+    intercept: float
+    x_range: tuple[float, float]
+    n_points: int
+
+
+@dataclass(frozen=True)
+class SlopeEstimate:
+    """A fitted slope (of the aggregate curve) and its 95% bootstrap interval over seeds."""
+
+    slope: float
+    ci: tuple[float, float]
+    x_range: tuple[float, float]
+    n_points: int
+    n_seeds: int
+    aggregate: str
+
+
+@dataclass(frozen=True)
+class ScalarEstimate:
+    """A statistic of per-seed data and its 95% bootstrap interval over seeds."""
+
+    value: float
+    ci: tuple[float, float]
+    n_seeds: int
+
+
+def seed_sequence(seed: int, *keys: int) -> np.random.SeedSequence:
+    """SeedSequence(seed) specialised by integer ``keys`` (one stream per experiment/density/use)."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be a nonnegative integer, got {seed!r}")
+    return np.random.SeedSequence(int(seed), spawn_key=tuple(int(k) for k in keys))
+
+
+def _select(x: np.ndarray, x_range: Optional[tuple[float, float]]) -> np.ndarray:
+    if x_range is None:
+        return np.ones(x.shape, dtype=bool)
+    lo, hi = (float(v) for v in x_range)
+    if not (0.0 < lo <= hi):
+        raise ValueError(f"x_range must satisfy 0 < lo <= hi, got {x_range!r}")
+    rel = 1e-9  # grid points computed as 10**k must count as inside [10**a, 10**b]
+    return (x >= lo * (1 - rel)) & (x <= hi * (1 + rel))
+
+
+def loglog_slope(x: np.ndarray, y: np.ndarray, x_range: Optional[tuple[float, float]] = None) -> LogLogFit:
+    """OLS slope of log10 y against log10 x over the points with x in ``x_range`` (all if None).
+
+    ValueError if fewer than two usable points, or a selected y is not finite and positive.
+    """
+    x = np.asarray(x, dtype=float).ravel()
+    y = np.asarray(y, dtype=float).ravel()
+    if x.shape != y.shape:
+        raise ValueError(f"x and y must have the same length, got {x.size} and {y.size}")
+    if np.any(~np.isfinite(x)) or np.any(x <= 0):
+        raise ValueError("x must be finite and positive (valid range: (0, inf))")
+    m = _select(x, x_range)
+    if np.count_nonzero(m) < 2:
+        raise ValueError(f"need at least 2 points with x in {x_range!r}, got {int(np.count_nonzero(m))}")
+    ys = y[m]
+    if np.any(~np.isfinite(ys)) or np.any(ys <= 0):
+        raise ValueError(f"y must be finite and positive on the fit range (valid range: (0, inf)), got min {float(np.min(ys))!r}")
+    lx, ly = np.log10(x[m]), np.log10(ys)
+    slope, intercept = np.polyfit(lx, ly, 1)
+    xs = x[m]
+    return LogLogFit(float(slope), float(intercept), (float(xs.min()), float(xs.max())), int(m.sum()))
+
+
+_AGGREGATES: dict[str, Callable[[np.ndarray], np.ndarray]] = {
+    "median": lambda a: np.median(a, axis=0),
+    "mean": lambda a: np.mean(a, axis=0),
+}
+
+
+def _bootstrap_ci(n: int, stat: Callable[[np.ndarray], float], seed: np.random.SeedSequence, n_resamples: int) -> tuple[float, float]:
+    """Percentile interval of ``stat(idx)`` over seed-index resamples (scipy.stats.bootstrap)."""
+    if n < 2:
+        return (math.nan, math.nan)
+    rng = np.random.Generator(np.random.PCG64(seed))
+    res = scipy.stats.bootstrap(
+        (np.arange(n),),
+        lambda idx: stat(np.asarray(idx, dtype=int)),
+        vectorized=False,
+        n_resamples=n_resamples,
+        confidence_level=CONFIDENCE,
+        method="percentile",
+        rng=rng,
+    )
+    return (float(res.confidence_interval.low), float(res.confidence_interval.high))
+
+
+def bootstrap_slope(
+    x: np.ndarray,
+    Y: np.ndarray,
+    x_range: Optional[tuple[float, float]] = None,
+    *,
+    aggregate: str = "median",
+    seed: Optional[np.random.SeedSequence] = None,
+    n_resamples: int = N_BOOTSTRAP,
+) -> SlopeEstimate:
+    """Slope of log10(aggregate over seeds of Y) vs log10 x, with a 95% bootstrap interval over seeds.
+
+    ``Y`` has shape (n_seeds, len(x)); ``aggregate`` is "median" or "mean".  The interval
+    resamples seeds with replacement (percentile method, ``n_resamples`` resamples).
+
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> x = np.geomspace(1, 1e3, 10)
+    >>> Y = x ** -0.5 * np.exp(0.05 * rng.standard_normal((20, 10)))
+    >>> est = bootstrap_slope(x, Y, seed=np.random.SeedSequence(1))
+    >>> est.ci[0] < -0.5 < est.ci[1]
+    True
+    """
+    if aggregate not in _AGGREGATES:
+        raise ValueError(f"aggregate must be one of {sorted(_AGGREGATES)}, got {aggregate!r}")
+    Y = np.asarray(Y, dtype=float)
+    x = np.asarray(x, dtype=float).ravel()
+    if Y.ndim != 2 or Y.shape[1] != x.size:
+        raise ValueError(f"Y must have shape (n_seeds, {x.size}), got {Y.shape}")
+    n_resamples = check_int_at_least("n_resamples", n_resamples, 10)
+    agg = _AGGREGATES[aggregate]
+    m = _select(x, x_range)
+    xm, Ym = x[m], Y[:, m]
+    fit = loglog_slope(xm, agg(Ym))
+
+    def stat(idx: np.ndarray) -> float:
+        a = agg(Ym[idx])
+        if np.any(a <= 0) or np.any(~np.isfinite(a)):
+            return math.nan
+        return float(np.polyfit(np.log10(xm), np.log10(a), 1)[0])
+
+    ci = _bootstrap_ci(Y.shape[0], stat, seed or np.random.SeedSequence(0), n_resamples)
+    return SlopeEstimate(fit.slope, ci, fit.x_range, fit.n_points, int(Y.shape[0]), aggregate)
+
+
+def bootstrap_statistic(
+    data: np.ndarray,
+    statistic: Callable[[np.ndarray], float],
+    *,
+    seed: Optional[np.random.SeedSequence] = None,
+    n_resamples: int = N_BOOTSTRAP,
+) -> ScalarEstimate:
+    """``statistic(data)`` (data indexed by seed along axis 0) with a 95% bootstrap interval over seeds.
+
+    >>> import numpy as np
+    >>> est = bootstrap_statistic(np.arange(10.0), lambda d: float(np.mean(d)), seed=np.random.SeedSequence(0))
+    >>> est.value, est.ci[0] < 4.5 < est.ci[1]
+    (4.5, True)
+    """
+    data = np.asarray(data)
+    if data.ndim < 1 or data.shape[0] < 1:
+        raise ValueError(f"data must have at least one seed along axis 0, got shape {data.shape}")
+    n_resamples = check_int_at_least("n_resamples", n_resamples, 10)
+    value = float(statistic(data))
+    ci = _bootstrap_ci(data.shape[0], lambda idx: float(statistic(data[idx])), seed or np.random.SeedSequence(0), n_resamples)
+    return ScalarEstimate(value, ci, int(data.shape[0]))
+
+
+def iqr_band(Y: np.ndarray, axis: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(25th percentile, median, 75th percentile) over seeds (``axis``): the paper's bands."""
+    Y = np.asarray(Y, dtype=float)
+    q = np.percentile(Y, [25.0, 50.0, 75.0], axis=axis)
+    return q[0], q[1], q[2]

@@ -1,0 +1,252 @@
+r"""fig:variance: Var[psi] and Var[psi~] at K* across D1-D4 (section 6, "Variance reduction").
+
+What is computed, for each density D1-D4 at its K* (numerics.k_star) and every eps of a
+geometric grid:
+
+* Monte Carlo: ``n_seeds`` independent runs of ``M`` i.i.d. draws B ~ rho (the paper: M = 4e5
+  over 12 seeds); per run the sample variance (ddof = 1) of the naive psi(B; K*, eps)
+  (numerics.estimators.naive_psi) and of the density-aware paired psi~(B; K*, eps)
+  (numerics.estimators.paired_psi) on the SAME draws; the estimate is the mean over runs.
+  One draw of shape (n_seeds, M) per density serves every eps (the estimators are evaluated in
+  seed chunks to bound memory).
+* Quadrature: the exact variances by graded Gauss-Legendre (numerics.estimators.estimator_moments),
+  a deterministic second method.
+* Theory: the leading term pi rho(b_sing(K*)) / (2 |K*|^3 eps) of thm:variance-scaling-naive-estimator.
+
+Derived (functions below): the log-log slope of Var[psi] on a fit range (default [1e-5, 1e-2],
+the paper names none -- :data:`ALT_FIT_RANGES` shows the dependence), eps Var[psi] at eps = 1e-5
+against the leading term, the plateau Var[psi~](1e-5) and the reduction factor Var[psi]/Var[psi~]
+at eps = 1e-5, each with a 95% bootstrap interval over seeds.
+
+Why the Monte-Carlo error of Var[psi] is large at small eps: psi^2 ~ 1/eps^2 on a window of
+probability ~ eps rho(b*)/|K*|, so the relative standard error of a variance estimate from M
+draws is ~ (eps M)^(-1/2) -- about 50% per run of M = 4e5 at eps = 1e-5 (15% pooled over 12).
+
+Example
+-------
+>>> r = run_variance("quick", seed=0)          # doctest: +SKIP
+>>> r.mc_naive.shape == (4, r.n_seeds, r.eps.size)   # doctest: +SKIP
+True
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+import numerics
+from numerics.estimators import estimator_moments, naive_psi, paired_psi
+from numerics.streams import DirectStream
+from verify.experiments.stats import ScalarEstimate, SlopeEstimate, bootstrap_slope, bootstrap_statistic, loglog_slope, seed_sequence
+
+__all__ = [
+    "DENSITIES",
+    "EPS_REF",
+    "FIT_RANGE",
+    "ALT_FIT_RANGES",
+    "VarianceSettings",
+    "VarianceResult",
+    "variance_settings",
+    "run_variance",
+    "naive_slope",
+    "quadrature_slope",
+    "leading_constant_deviation",
+    "paired_plateau",
+    "reduction_factor",
+    "paired_unbiasedness",
+]
+
+DENSITIES = ("D1", "D2", "D3", "D4")
+EXPERIMENT_KEY = 1  # SeedSequence spawn key of this experiment
+#: eps at which the paper reads the leading constant, the plateau and the reduction factor
+EPS_REF = 1e-5
+#: the paper names no fit range for the naive-variance slope: [1e-5, 1e-2] spans the three decades
+#: where the 1/eps term dominates (its O(eps) relative correction is < 5% there) and the Monte
+#: Carlo still resolves the eps-window (eps M >~ 1 per run)
+FIT_RANGE = (1e-5, 1e-2)
+#: ranges shown to document how the fitted slope depends on the (unstated) range
+ALT_FIT_RANGES = ((1e-5, 1e-2), (1e-5, 1e-1), (1e-4, 1e-1), (1e-7, 1e-1), (1e-7, 1e-4), (1e-6, 1e-3))
+#: rows of (n_seeds, M) evaluated at once: bounds the estimators' temporaries to ~ 1.2e6 doubles each
+CHUNK_ROWS = 3
+
+
+@dataclass(frozen=True)
+class VarianceSettings:
+    """Every choice of the run (mode-dependent sizes and the eps grids)."""
+
+    mode: str
+    n_seeds: int
+    M: int
+    eps: tuple[float, ...]
+    eps_paired: tuple[float, ...]
+    note: str
+
+
+def variance_settings(mode: str) -> VarianceSettings:
+    """Full: the paper's M = 4e5 over 12 seeds, eps = 10^(-1 ... -7) in half decades (naive),
+    whole decades (paired: its variance is flat below 1e-3, and each eps costs a full pass).
+    Quick (the default audit): M = 5e4 over 8 seeds, paired at eps in {1e-1, 1e-3, 1e-5} --
+    the naive Var at 1e-5 then has ~40% Monte-Carlo error (the intervals say so)."""
+    if mode not in ("quick", "full"):
+        raise ValueError(f"mode must be 'quick' or 'full', got {mode!r}")
+    eps = tuple(float(10.0 ** (-k / 2)) for k in range(2, 15))  # 1e-1 ... 1e-7
+    if mode == "full":
+        return VarianceSettings(mode, 12, 400_000, eps, tuple(float(10.0 ** -k) for k in range(1, 8)),
+                                "paper scale: M = 4e5 samples per seed, 12 seeds")
+    return VarianceSettings(mode, 8, 50_000, eps, (1e-1, 1e-3, 1e-5),
+                            "quick: M = 5e4 per seed, 8 seeds, paired at 3 eps values")
+
+
+@dataclass(frozen=True)
+class VarianceResult:
+    """Per-density arrays (axis 0 = DENSITIES).
+
+    mc_naive (n_dens, n_seeds, n_eps), mc_paired (n_dens, n_seeds, n_eps_paired): per-seed sample
+    variances; mc_paired_mean: per-seed sample means of psi~ (unbiasedness check);
+    quad_naive (n_dens, n_eps), quad_paired (n_dens, n_eps): exact variances by quadrature;
+    grad_eps (n_dens, n_eps_paired): dJ_eps/dK(K*) = E[psi~] (numerics.grad);
+    leading (n_dens,): pi rho(b*)/(2|K*|^3); k_star (n_dens,).
+    """
+
+    settings: VarianceSettings
+    densities: tuple[str, ...]
+    seed: int
+    eps: np.ndarray
+    eps_paired: np.ndarray
+    k_star: np.ndarray
+    leading: np.ndarray
+    mc_naive: np.ndarray
+    mc_paired: np.ndarray
+    mc_paired_mean: np.ndarray
+    quad_naive: np.ndarray
+    quad_paired: np.ndarray
+    quad_paired_on_grid: np.ndarray
+    grad_eps: np.ndarray
+    seconds: float
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def n_seeds(self) -> int:
+        return int(self.mc_naive.shape[1])
+
+    def index(self, density: str) -> int:
+        if density not in self.densities:
+            raise ValueError(f"density must be one of {self.densities}, got {density!r}")
+        return self.densities.index(density)
+
+
+def _eps_index(grid: np.ndarray, eps: float) -> int:
+    i = int(np.argmin(np.abs(np.log10(grid) - math.log10(eps))))
+    if not math.isclose(grid[i], eps, rel_tol=1e-9):
+        raise ValueError(f"eps = {eps!r} is not on the grid {grid.tolist()}")
+    return i
+
+
+def run_variance(mode: str = "quick", seed: int = 0, *, n_seeds: int | None = None, M: int | None = None,
+                 densities: tuple[str, ...] = DENSITIES, vectorized: bool = True) -> VarianceResult:
+    """Run the fig:variance experiment; ``n_seeds``/``M`` override the mode's sizes.
+
+    ``vectorized=False`` evaluates one seed at a time (benchmark comparison only; same numbers).
+    Seeds: density i uses SeedSequence(seed, spawn_key=(1, i)); run j is its j-th spawned child.
+    """
+    st = variance_settings(mode)
+    ns = st.n_seeds if n_seeds is None else int(n_seeds)
+    m = st.M if M is None else int(M)
+    if ns < 1 or m < 2:
+        raise ValueError(f"need n_seeds >= 1 and M >= 2, got n_seeds = {ns}, M = {m}")
+    st = VarianceSettings(st.mode, ns, m, st.eps, st.eps_paired, st.note)
+    eps, eps_p = np.array(st.eps), np.array(st.eps_paired)
+    t0 = time.perf_counter()
+    nd = len(densities)
+    mc_n = np.empty((nd, ns, eps.size))
+    mc_p = np.empty((nd, ns, eps_p.size))
+    mc_pm = np.empty((nd, ns, eps_p.size))
+    q_n = np.empty((nd, eps.size))
+    q_p = np.empty((nd, eps.size))
+    q_pg = np.empty((nd, eps_p.size))
+    g_e = np.empty((nd, eps_p.size))
+    ks = np.empty(nd)
+    lead = np.empty(nd)
+    rows = CHUNK_ROWS if vectorized else 1
+    for i, name in enumerate(densities):
+        rho = numerics.paper_density(name)
+        kr = numerics.k_star(rho)
+        k = kr.k_star
+        ks[i] = k
+        lead[i] = math.pi * float(rho.pdf(kr.b_sing)) / (2.0 * abs(k) ** 3)
+        B = DirectStream(rho, seed_sequence(seed, EXPERIMENT_KEY, i), n_seeds=ns).draw(m)
+        for r0 in range(0, ns, rows):
+            blk = B[r0:r0 + rows]
+            for j, e in enumerate(eps):
+                mc_n[i, r0:r0 + rows, j] = np.var(naive_psi(blk, k, e), axis=1, ddof=1)
+            for j, e in enumerate(eps_p):
+                p = paired_psi(blk, k, e, rho)
+                mc_p[i, r0:r0 + rows, j] = np.var(p, axis=1, ddof=1)
+                mc_pm[i, r0:r0 + rows, j] = np.mean(p, axis=1)
+        del B
+        for j, e in enumerate(eps):
+            q_n[i, j] = estimator_moments("naive", rho, k, e).variance
+            q_p[i, j] = estimator_moments("paired", rho, k, e).variance
+        for j, e in enumerate(eps_p):
+            q_pg[i, j] = q_p[i, _eps_index(eps, e)]
+            g_e[i, j] = float(numerics.grad(rho, k, e))
+    return VarianceResult(st, tuple(densities), int(seed), eps, eps_p, ks, lead, mc_n, mc_p, mc_pm, q_n, q_p, q_pg, g_e,
+                          time.perf_counter() - t0)
+
+
+# ------------------------------------------------------------------ derived numbers
+def naive_slope(r: VarianceResult, density: str, fit_range: tuple[float, float] = FIT_RANGE) -> SlopeEstimate:
+    """Slope of log Var[psi] (mean over seeds of the per-seed variances) vs log eps, 95% bootstrap CI."""
+    i = r.index(density)
+    return bootstrap_slope(r.eps, r.mc_naive[i], fit_range, aggregate="mean", seed=seed_sequence(r.seed, EXPERIMENT_KEY, 100 + i))
+
+
+def quadrature_slope(r: VarianceResult, density: str, fit_range: tuple[float, float] = FIT_RANGE) -> float:
+    """The same slope from the exact (quadrature) variances."""
+    return loglog_slope(r.eps, r.quad_naive[r.index(density)], fit_range).slope
+
+
+def leading_constant_deviation(r: VarianceResult, density: str, eps: float = EPS_REF) -> tuple[ScalarEstimate, float]:
+    """(MC estimate of eps Var[psi]/C - 1 with CI, the same from quadrature); C = pi rho(b*)/(2|K*|^3)."""
+    i = r.index(density)
+    j = _eps_index(r.eps, eps)
+    c = r.leading[i]
+    est = bootstrap_statistic(r.mc_naive[i, :, j], lambda v: float(eps * np.mean(v) / c - 1.0),
+                              seed=seed_sequence(r.seed, EXPERIMENT_KEY, 200 + i))
+    return est, float(eps * r.quad_naive[i, j] / c - 1.0)
+
+
+def paired_plateau(r: VarianceResult, density: str, eps: float = EPS_REF) -> tuple[ScalarEstimate, float]:
+    """(MC Var[psi~](eps) with CI, quadrature value)."""
+    i = r.index(density)
+    j = _eps_index(r.eps_paired, eps)
+    est = bootstrap_statistic(r.mc_paired[i, :, j], lambda v: float(np.mean(v)), seed=seed_sequence(r.seed, EXPERIMENT_KEY, 300 + i))
+    return est, float(r.quad_paired_on_grid[i, j])
+
+
+def reduction_factor(r: VarianceResult, density: str, eps: float = EPS_REF) -> tuple[ScalarEstimate, float]:
+    """(MC Var[psi]/Var[psi~] at eps with CI -- seeds resampled jointly --, quadrature ratio)."""
+    i = r.index(density)
+    jn, jp = _eps_index(r.eps, eps), _eps_index(r.eps_paired, eps)
+    data = np.stack([r.mc_naive[i, :, jn], r.mc_paired[i, :, jp]], axis=1)
+    est = bootstrap_statistic(data, lambda d: float(np.mean(d[:, 0]) / np.mean(d[:, 1])), seed=seed_sequence(r.seed, EXPERIMENT_KEY, 400 + i))
+    return est, float(r.quad_naive[i, jn] / r.quad_paired[i, jn])
+
+
+def paired_unbiasedness(r: VarianceResult, density: str, eps: float = EPS_REF) -> dict[str, float]:
+    """E[psi~] (MC over all seeds, with its standard error, and quadrature) against dJ_eps/dK(K*).
+
+    prop:unbiased-variance-psi-tilde(a): E[psi~] = dJ_eps/dK exactly; ``z`` = (MC mean - grad)/s.e.
+    """
+    i = r.index(density)
+    j = _eps_index(r.eps_paired, eps)
+    mean = float(np.mean(r.mc_paired_mean[i, :, j]))
+    se = float(math.sqrt(np.mean(r.mc_paired[i, :, j]) / (r.n_seeds * r.settings.M)))
+    rho = numerics.paper_density(density)
+    qm = float(estimator_moments("paired", rho, r.k_star[i], eps).mean)
+    g = float(r.grad_eps[i, j])
+    return {"mc_mean": mean, "mc_se": se, "quad_mean": qm, "grad_eps": g, "z": (mean - g) / se, "quad_minus_grad": qm - g}
