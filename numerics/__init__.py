@@ -36,3 +36,26 @@ __all__ += ["KStarResult", "NewtonResult", "k_star", "newton_pv", "stationary_in
 from numerics.constants import LocalConstants, bias_coefficient, local_constants, pole_margin, sigma_star_sq_bound
 
 __all__ += ["LocalConstants", "bias_coefficient", "local_constants", "pole_margin", "sigma_star_sq_bound"]
+
+from numerics.closed_loop import ClosedLoopResult, observe_gains, simulate_closed_loop
+from numerics.estimators import estimator_moments, naive_psi, paired_psi, plugin_paired_psi, weight_discrepancy
+from numerics.kde import KDE, algorithm2_bandwidth, kde, lemma_bandwidth, order_s_kernel
+from numerics.streams import ClosedLoopStream, DirectStream
+
+__all__ += [
+    "ClosedLoopResult",
+    "observe_gains",
+    "simulate_closed_loop",
+    "estimator_moments",
+    "naive_psi",
+    "paired_psi",
+    "plugin_paired_psi",
+    "weight_discrepancy",
+    "KDE",
+    "algorithm2_bandwidth",
+    "kde",
+    "lemma_bandwidth",
+    "order_s_kernel",
+    "ClosedLoopStream",
+    "DirectStream",
+]

@@ -544,3 +544,324 @@ def projected_pg(
         samples_used=run.samples_used, n_iter=n_iter, batch=batch, step=step, delta=float(delta),
         k_center=float(k_center), interval=interval, k0=k, block=blk,
     )
+
+
+# =============================================================================
+# 3. Algorithm 1 (alg:density-known-pg)
+# =============================================================================
+@dataclass(frozen=True)
+class Algorithm1Parameters:
+    """The parameter rules of alg:density-known-pg / thm:sample-complexity-density-known.
+
+    eps = eta/(3 C_b_bar);  N = ceil(3 sigma^2/(2 mu0 eta));  n* = max(0, ceil((L0/mu0) log(3 L0 delta^2/(2 eta))))
+    (n* = 0 when 3 L0 delta^2/2 <= eta: the initial gap bound already meets eta/3);  step = 1/L0;
+    ``delta_bar`` = L0 delta^2/2 (the computable bound on Delta_init the algorithm uses);
+    ``total_samples`` = n* N (per run).  ``sigma_sq_source`` says which sigma^2 was used.
+    """
+
+    eta: float
+    eps: float
+    N: int
+    n_star: int
+    step: float
+    mu0: float
+    L0: float
+    cb_bar: float
+    sigma_sq: float
+    sigma_sq_source: str
+    delta: float
+    delta_bar: float
+    total_samples: int
+
+
+def algorithm1_parameters(
+    eta: float, *, mu0: float, L0: float, cb_bar: float, sigma_sq: float, delta: float, sigma_sq_source: str = "given",
+) -> Algorithm1Parameters:
+    """eps, N, n*, step of alg:density-known-pg from the constants (no sampling).
+
+    >>> p = algorithm1_parameters(0.01, mu0=6.96, L0=31.3, cb_bar=4.96, sigma_sq=1.5, delta=0.14)
+    >>> p.N, p.n_star, round(p.eps, 6)
+    (33, 21, 0.000672)
+    """
+    eta = _check_eta(eta)
+    mu0 = check_positive("mu0", mu0)
+    L0 = _check_L0(L0)
+    cb = check_positive("cb_bar (C_b bar)", cb_bar)
+    sig = check_positive("sigma_sq", sigma_sq)
+    delta = check_positive("delta", delta)
+    eps = eta / (3.0 * cb)
+    N = int(math.ceil(3.0 * sig / (2.0 * mu0 * eta)))
+    arg = 3.0 * L0 * delta * delta / (2.0 * eta)
+    n_star = max(0, int(math.ceil((L0 / mu0) * math.log(arg))))
+    return Algorithm1Parameters(eta, eps, N, n_star, 1.0 / L0, mu0, L0, cb, sig, sigma_sq_source, delta,
+                                L0 * delta * delta / 2.0, N * n_star)
+
+
+def _check_eta(eta: Any) -> float:
+    try:
+        x = float(eta)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"eta (target accuracy) must be a real number, got {eta!r}") from exc
+    if not (math.isfinite(x) and 0.0 < x < 1.0):
+        raise ValueError(f"eta (target accuracy) must lie in the open interval (0, 1), got {x!r}")
+    return x
+
+
+def _check_L0(L0: Any) -> float:
+    try:
+        x = float(L0)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"L0 must be a real number, got {L0!r}") from exc
+    if math.isinf(x):
+        raise ValueError(
+            "L0 = inf: the finite-part Hessian is unbounded on N_delta (a pole of N_delta sits on a kink of rho, "
+            "e.g. D4 at K = -1), so the step 1/L0 and n* of Algorithms 1/2 are undefined "
+            "(valid range: finite L0 > 0; shrink delta so N_delta avoids the kink)"
+        )
+    return check_positive("L0", x)
+
+
+@dataclass(frozen=True, eq=False)
+class Algorithm1Result:
+    """alg:density-known-pg: ``k_hat`` = K^{(n*)} (shape ``(n_seeds,)``), the run, and its parameters.
+
+    ``k_tail_average`` (mean of the last half of the iterates) is reported beside the paper's output.
+    ``iterates[:, n]`` = K^{(n)}; ``samples_used`` = n* N per run; ``k_center`` = K* (the centre of N_delta).
+    """
+
+    k_hat: np.ndarray
+    k_tail_average: np.ndarray
+    iterates: Optional[np.ndarray]
+    samples_used: int
+    params: Algorithm1Parameters
+    k_center: float
+    interval: tuple[float, float]
+    k0: np.ndarray
+
+
+#: default guard on n* N (samples per run) for Algorithms 1/2: beyond this the run is refused with the numbers
+DEFAULT_MAX_SAMPLES = 10**8
+
+
+def algorithm1(
+    rho: Density,
+    eta: float,
+    stream: GainStream,
+    *,
+    delta: float,
+    k0: Any,
+    constants: Any = None,
+    sigma_sq: Optional[float] = None,
+    sigma_sq_source: Optional[str] = None,
+    max_samples: int = DEFAULT_MAX_SAMPLES,
+    record: bool = True,
+    block: Optional[int] = None,
+) -> Algorithm1Result:
+    r"""Algorithm 1 (alg:density-known-pg): density-known projected PG with oracle pairing.
+
+    eps = eta/(3 C_b_bar) with C_b_bar = ``constants.cb_bar_sup`` = sup_{N_delta} pi rho(b_sing(K))/|K|
+    (section 5.2); N = ceil(3 sigma_star^2(N_delta)/(2 mu0 eta)) with sigma_star^2 =
+    ``constants.sigma_star_sq`` (the sup over N_delta of eq. sigma2_bound) unless ``sigma_sq`` is
+    given (recorded in ``params.sigma_sq_source``); n* = ceil((L0/mu0) log(3 L0 delta^2/(2 eta)));
+    K^{(n+1)} = Pi_{N_delta}[K^{(n)} - (1/L0) mean psi~(B_{n,i}; K^{(n)}, eps)], N_delta = [K* - delta, K* + delta],
+    returns K_hat = K^{(n*)}.  ``constants`` defaults to ``numerics.local_constants(rho, delta)``.
+    Raises ValueError when L0 = inf (D4) and when n* N exceeds ``max_samples`` (with the numbers:
+    the literal sigma_star^2 makes N astronomically large -- nothing is capped silently).
+    """
+    from numerics.constants import local_constants
+
+    if not isinstance(rho, Density):
+        raise ValueError(f"rho must be a numerics.Density, got {type(rho).__name__}")
+    eta = _check_eta(eta)
+    delta = check_positive("delta", delta)
+    c = local_constants(rho, delta) if constants is None else constants
+    if abs(float(c.delta) - delta) > 1e-12 * delta:
+        raise ValueError(f"constants were computed for delta = {c.delta!r}, but delta = {delta!r}")
+    if sigma_sq is None:
+        sig, src = float(c.sigma_star_sq), "sigma_star_sq (sup over N_delta of eq. sigma2_bound)"
+    else:
+        sig, src = check_positive("sigma_sq", sigma_sq), sigma_sq_source or "user-supplied sigma_sq"
+    p = algorithm1_parameters(eta, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_sup, sigma_sq=sig, delta=delta, sigma_sq_source=src)
+    cap = check_int_at_least("max_samples", max_samples, 1)
+    if p.total_samples > cap:
+        raise ValueError(
+            f"Algorithm 1 at eta = {eta!r} needs n* N = {p.n_star} x {p.N} = {p.total_samples:.3e} samples per run "
+            f"(sigma^2 = {sig:.6g} from {src}), above max_samples = {cap:.3e}; raise max_samples to run it"
+        )
+    interval = nbhd(c.k_star, delta)
+    m, batched = _n_runs(stream)
+    k = _check_k0(k0, m, interval, rho)
+    if p.n_star == 0:
+        return Algorithm1Result(k.copy(), k.copy(), k[:, None].copy() if record else None, 0, p, float(c.k_star), interval, k)
+    est = paired_estimator(rho, p.eps)
+    run = projected_pg(stream, est, k, p.step, delta, c.k_star, p.n_star, p.N, record=record, block=block, support=rho)
+    return Algorithm1Result(run.k_final, run.k_tail_average, run.iterates, run.samples_used, p, float(c.k_star), interval, k)
+
+
+# =============================================================================
+# 8. naive-estimator PG (section 6 comparison)
+# =============================================================================
+def naive_pg(
+    stream: GainStream,
+    eps: float,
+    k0: Any,
+    step: float,
+    delta: float,
+    k_center: float,
+    n_iter: int,
+    batch: int,
+    *,
+    record: bool = True,
+    block: Optional[int] = None,
+    support: Any = None,
+) -> ProjectedPGResult:
+    """The projected PG of :func:`projected_pg` with the naive estimator psi(B; K, eps) (section 4.1).
+
+    The section-6 comparison (fig:plugin "Naive psi"): Var[psi] = Theta(1/eps)
+    (thm:variance-scaling-naive-estimator) swamps the step budget.
+    """
+    return projected_pg(stream, naive_estimator(eps), k0, step, delta, k_center, n_iter, batch,
+                        record=record, block=block, support=support)
+
+
+# =============================================================================
+# 5. preliminary phase (SM2, prop:preliminary-phase-sample-cost-eta)
+# =============================================================================
+@dataclass(frozen=True)
+class PrelimConstants:
+    """mu1 = min, L1 = max of d^2 J_1/dK^2 over the grid of K_0 (eps = 1); k1_star = argmin_{K_0} J_1.
+
+    ``k1_star`` is where SGD on J_1 converges: the phase can only end in N_delta if N_delta is
+    entered on the way to (or contains) k1_star.
+    """
+
+    interval: tuple[float, float]
+    mu1: float
+    L1: float
+    k1_star: float
+    n_grid: int
+
+
+def prelim_constants(rho: Density, K0_interval: tuple[float, float], n_grid: int = 257) -> PrelimConstants:
+    """mu1, L1 of prop:preliminary-phase-sample-cost-eta on K_0 via numerics.hessian(rho, K, eps=1) on a grid.
+
+    >>> import numerics
+    >>> pc = prelim_constants(numerics.paper_density("D2"), (-1.3, -0.8))
+    >>> pc.mu1 > 0 and pc.L1 > pc.mu1
+    True
+    """
+    import scipy.optimize
+
+    if not isinstance(rho, Density):
+        raise ValueError(f"rho must be a numerics.Density, got {type(rho).__name__}")
+    a, b = (float(v) for v in K0_interval)
+    if not (math.isfinite(a) and math.isfinite(b) and a < b):
+        raise ValueError(f"K0_interval must be a pair lo < hi of finite gains, got {K0_interval!r}")
+    if a <= 0.0 <= b:
+        raise ValueError(f"K0_interval must not contain K = 0, got {K0_interval!r}")
+    n = check_int_at_least("n_grid", n_grid, 3)
+    Kg = np.linspace(a, b, n)
+    J = np.asarray(cost(rho, Kg))
+    if np.any(J >= 0.0):
+        kb = float(Kg[J >= 0.0][0])
+        raise ValueError(f"K0_interval must lie in K_stab = {{K: J(K) < 0}} (def:stab_reg): J({kb!r}) >= 0")
+    H = np.asarray(hessian(rho, Kg, 1.0))
+    J1 = np.asarray(cost(rho, Kg, 1.0))
+    i = int(np.argmin(J1))
+    lo_, hi_ = Kg[max(i - 1, 0)], Kg[min(i + 1, n - 1)]
+    res = scipy.optimize.minimize_scalar(lambda k: float(cost(rho, k, 1.0)), bounds=(lo_, hi_), method="bounded",
+                                         options={"xatol": 1e-12})
+    k1 = float(res.x) if res.fun <= J1[i] else float(Kg[i])
+    return PrelimConstants((a, b), float(np.min(H)), float(np.max(H)), k1, n)
+
+
+@dataclass(frozen=True, eq=False)
+class PreliminaryResult:
+    """SM2 preliminary phase: SGD on J_1 until K enters the target interval.
+
+    ``entered[r]``: run r entered within max_iter; ``iterations[r]``: the first t with K^{(t)} in the
+    target (max_iter if never); ``k_entry[r]``: K at entry (the last iterate if never);
+    ``samples_used[r]`` = iterations[r] * batch (what run r needed; the stream drew
+    ``samples_drawn`` per run because the batch continues until every run has entered);
+    ``iterates`` (n_seeds, T+1) up to the last iteration run.
+    """
+
+    entered: np.ndarray
+    iterations: np.ndarray
+    k_entry: np.ndarray
+    samples_used: np.ndarray
+    samples_drawn: int
+    iterates: Optional[np.ndarray]
+    target: tuple[float, float]
+    step: float
+    batch: int
+    max_iter: int
+    k0: np.ndarray
+
+
+def preliminary_phase(
+    stream: GainStream,
+    k0: Any,
+    *,
+    target: tuple[float, float],
+    step: float,
+    batch: int,
+    max_iter: int,
+    rho_support: Any = None,
+    record: bool = True,
+) -> PreliminaryResult:
+    r"""SM2 (prop:preliminary-phase-sample-cost-eta): K^{(t+1)} = K^{(t)} - step * mean psi(B_{t,i}; K^{(t)}, 1) until K in target.
+
+    Mini-batch SGD on J_1(K) = E[1/2 log((1+BK)^2 + 1)] with the naive estimator at eps = 1 (bounded:
+    no pairing needed), step = 1/L1 in the proposition, batch N0, no projection, run from any k0 in
+    a compact subset of K_stab (checked: J(k0) < 0 when the stream exposes its density).  The learner
+    does not know K* exactly, so the target N_delta is an input; each run stops (its gain is frozen)
+    at its first iterate inside it.  ``rho_support``: validate the samples against it.
+    """
+    m, batched = _n_runs(stream)
+    step = check_positive("step", step)
+    batch = check_int_at_least("batch (N0)", batch, 1)
+    max_iter = check_int_at_least("max_iter", max_iter, 1)
+    try:
+        t_lo, t_hi = (float(v) for v in target)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"target must be an interval (lo, hi), got {target!r}") from exc
+    if not (math.isfinite(t_lo) and math.isfinite(t_hi) and t_lo < t_hi):
+        raise ValueError(f"target must satisfy finite lo < hi, got {target!r}")
+    rho = _stream_density(stream)
+    sup = _support_pair(rho_support) if rho_support is not None else (rho.support if rho is not None else None)
+    k = check_gain(k0, "k0")
+    try:
+        k = np.array(np.broadcast_to(k, (m,)), dtype=float)
+    except ValueError as exc:
+        raise ValueError(f"k0 must be a scalar or have shape ({m},), got shape {k.shape}") from exc
+    if rho is not None:
+        J = np.atleast_1d(cost(rho, k))
+        if np.any(J >= 0.0):
+            raise ValueError(f"k0 = {float(k[J >= 0.0][0])!r} is outside K_stab = {{K: J(K) < 0}} (def:stab_reg)")
+    est = naive_estimator(1.0)
+    K = k.copy()
+    inside = (K >= t_lo) & (K <= t_hi)
+    iters = np.where(inside, 0, max_iter)
+    its = [K.copy()] if record else None
+    used0 = int(stream.samples_used)
+    t = 0
+    while t < max_iter and not np.all(inside):
+        stream.set_gain(K if batched else K[0])
+        B = _validated_block(stream.draw(batch), m, 1, batch, batched, sup)[:, 0, :]
+        g = est(B, K[:, None]).mean(axis=1)
+        K = np.where(inside, K, K - step * g)
+        t += 1
+        if not np.all(np.isfinite(K)):
+            raise ValueError(f"the preliminary iterate left the finite reals at t = {t} (reduce step; valid range: step <= 1/L1)")
+        new = ~inside & (K >= t_lo) & (K <= t_hi)
+        iters = np.where(new, t, iters)
+        inside = inside | new
+        if its is not None:
+            its.append(K.copy())
+    return PreliminaryResult(
+        entered=inside.copy(), iterations=iters.astype(np.int64), k_entry=K.copy(),
+        samples_used=iters.astype(np.int64) * batch, samples_drawn=int(stream.samples_used) - used0,
+        iterates=None if its is None else np.stack(its, axis=1), target=(t_lo, t_hi), step=step, batch=batch,
+        max_iter=max_iter, k0=k,
+    )

@@ -27,7 +27,8 @@ computed as the *sequential* floating-point product of the normalized
 factors (``np.frexp`` of a(1 + B_t K)).  The product is vectorized: the
 mantissas are multiplied with ``np.cumprod`` in blocks of ``_BLOCK`` = 512
 (a product of 512 mantissas is >= 2**-512, far from underflow), the exponents
-are summed exactly in integers, and the block totals are chained by the same
+are summed exactly in integers (the sign rides in the signed mantissas: their cumulative
+product is the cumulative product of the factors' signs), and the block totals are chained by the same
 routine recursively (depth 3 for 10^6 steps).  Because every state is the
 float product of the previous state and one factor (up to O(depth) roundings),
 the ratio

@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Any, Callable, Optional, Protocol, Union, runt
 
 import numpy as np
 
-from numerics.closed_loop import check_growth_factor, observe_gains, propagate
+from numerics.closed_loop import Transitions, check_growth_factor, observe_gains, propagate
 from numerics.validation import check_finite_array, check_gain, check_int_at_least
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -146,7 +146,7 @@ class ClosedLoopStream:
             self.set_gain(K)
         self.steps = 0
         self.max_recovery_error = 0.0
-        self.last_transitions = None
+        self.last_transitions: Optional[Transitions] = None  # the transitions behind the last draw
 
     @property
     def samples_used(self) -> int:

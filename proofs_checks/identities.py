@@ -57,6 +57,7 @@ __all__ = [
     "check_variance_constant_term",
     "check_variance_linear_term_sign",
     "check_variance_quadratic_term_order",
+    "check_variance_remainder_endpoint_behaviour",
     "check_variance_leading_algebra",
     "check_parity_odd_integral",
     "check_parity_linear_integral",
@@ -104,6 +105,9 @@ MPMATH_RTOL = 1e-10
 # Terms of the moment series of the kernel's Hilbert transform used for |z| >= 2:
 # the k-th term is <= 2^-k, so 60 terms give ~1e-18, below MPMATH_RTOL.
 SERIES_TERMS = 60
+# R(K) from the variance at eps = 1e-7 vs its exact eps -> 0 limit: the omitted terms are
+# O(eps) ~ 1e-6 (times O(10) constants) and the quad error is ~1e-20; 1e-4 separates both.
+REMAINDER_ABS_TOL = 1e-4
 
 # ---------------------------------------------------------------------------
 # symbols (assumptions declared once)
@@ -437,6 +441,56 @@ def check_variance_quadratic_term_order() -> CheckResult:
     )
     return make_result("identity.variance_quadratic_term_order", "App. B.2 (iii); SM4 quadratic remainder",
                    "O(eps) (limit 0)", f"limit {lim}", passed, METHOD_LIMIT, detail)
+
+
+def check_variance_remainder_endpoint_behaviour() -> CheckResult:
+    """Thm 4.1: '|R(K)| -> oo logarithmically as b_sing(K) approaches a support endpoint'.
+
+    Uniform density (``rho = rho_0``; ``f(s) = rho_0 (b_s + s)^2`` is exactly quadratic, so the
+    three-term split is exact): ``R(K) = f0 m0 + f1 m1 + f2 m2 - (dJ/dK)^2`` with the eps -> 0
+    limits ``m_k`` of the kernel moments.  As ``s_- -> 0^-`` the constant-term tail
+    ``-(rho_0/K^4)/|s_-|`` dominates: a power-law divergence, not a logarithmic one.
+    """
+    K = Kneg
+    r0 = sp.Symbol("rho_0", positive=True)
+    bs = -1 / K
+    f0, f1, f2 = r0 * bs**2, 2 * r0 * bs, r0
+    m0 = sp.limit(_kernel_moment(0, K) - sp.pi / (2 * sp.Abs(K) * eps), eps, 0, "+")
+    m1 = sp.limit(_kernel_moment(1, K), eps, 0, "+")
+    m2 = sp.limit(_kernel_moment(2, K), eps, 0, "+")
+    # PV dJ/dK = PV int rho0 (b_s + s)/(K s) ds over [s_-, s_+]
+    grad = r0 / K * (s_plus + s_minus_abs + bs * sp.log(s_plus / s_minus_abs))
+    Rk = sp.simplify(f0 * m0 + f1 * m1 + f2 * m2 - grad**2)
+    lead = sp.limit(Rk * s_minus_abs, s_minus_abs, 0, "+")
+    vs_log = sp.limit(Rk / sp.log(s_minus_abs), s_minus_abs, 0, "+")
+    # mpmath cross-check of R(K) (uniform on [1/2, 3/2], K = -5/4: s_+ = 0.7, s_- = -0.3)
+    vals = {K: sp.Rational(-5, 4), r0: 1, s_plus: sp.Rational(7, 10), s_minus_abs: sp.Rational(3, 10)}
+    R_exact = sp.N(Rk.subs(vals), 20)
+    with mpmath.workdps(MPMATH_DPS):
+        Kv, ev = mpmath.mpf(-5) / 4, mpmath.mpf("1e-7")
+        psi2 = lambda bb: (bb * (1 + bb * Kv) / ((1 + bb * Kv) ** 2 + ev**2)) ** 2  # noqa: E731
+        psi1 = lambda bb: bb * (1 + bb * Kv) / ((1 + bb * Kv) ** 2 + ev**2)  # noqa: E731
+        pole = mpmath.mpf("0.8")
+        brk = [mpmath.mpf("0.5"), pole - 1000 * ev, pole - ev, pole, pole + ev, pole + 1000 * ev, mpmath.mpf("1.5")]
+        var = mpmath.quad(psi2, brk) - mpmath.quad(psi1, brk) ** 2
+        R_num = var - mpmath.pi / (2 * abs(Kv) ** 3 * ev)
+        err = float(abs(R_num - mpmath.mpf(str(R_exact))))
+    numeric_ok = err <= REMAINDER_ABS_TOL
+    passed = bool(vs_log.is_finite) and numeric_ok
+    detail = (
+        f"R(K) exact (uniform rho) = {Rk}; mpmath at K=-5/4, rho=1 on [1/2,3/2], eps=1e-7: "
+        f"{mpmath.nstr(R_num, 10)} vs exact {sp.N(R_exact, 10)} (|diff| {err:.1e}). "
+        + ("" if passed else
+           f"FINDING: |s_-| R(K) -> {lead} as s_- -> 0, i.e. R(K) ~ -rho(b_sing)/(K^4 |s_-|): the remainder diverges "
+           "like 1/dist(b_sing, endpoint), not logarithmically, and the leading O(1) remainder does not vanish in the "
+           "symmetric case (the term -(rho/K^4)(1/s_+ + 1/|s_-|) from the finite limits survives; only the log term "
+           "vanishes). sup over N_delta of |R| is still finite.")
+    )
+    return make_result("identity.variance_remainder_endpoint_behaviour", "thm:variance-scaling-naive-estimator (R(K) remarks)",
+                       "|R(K)| ~ log as b_sing -> endpoint", f"|s_-| R(K) -> {lead}", passed,
+                       METHOD_LIMIT + " + mpmath quad cross-check", detail,
+                       error=err, tolerance=REMAINDER_ABS_TOL, reason="mpmath variance at eps=1e-7 vs exact eps->0 limit",
+                       error_kind="abs")
 
 
 def check_variance_leading_algebra() -> CheckResult:
@@ -1026,6 +1080,7 @@ ALL_CHECKS: tuple[CheckFn, ...] = (
     check_variance_constant_term,
     check_variance_linear_term_sign,
     check_variance_quadratic_term_order,
+    check_variance_remainder_endpoint_behaviour,
     check_variance_leading_algebra,
     check_parity_odd_integral,
     check_parity_linear_integral,

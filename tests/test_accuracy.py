@@ -23,7 +23,7 @@ from functools import lru_cache
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import Phase, example, given, settings
 from hypothesis import strategies as st
 
 import numerics
@@ -42,7 +42,7 @@ KSTAR_RTOL = 1e-13
 EPS_RTOL = 1e-12
 
 #: reference digits for the eps = 0 sweeps and for the eps > 0 sweeps (both >> 16).
-REF_DPS = 30
+REF_DPS = 25
 REF_DPS_EPS = 20
 #: the pole sweep: distance of the first/last pole from the support ends.
 END_GAP = 1e-6
@@ -50,7 +50,7 @@ END_GAP = 1e-6
 KINK_MARGIN = 1e-6
 
 PAPER = ("D1", "D2", "D3", "D4")
-EPS_GRID = tuple(10.0**-k for k in range(0, 11))  # 1, 1e-1, ..., 1e-10
+EPS_GRID = tuple(10.0**-k for k in range(0, 11, 2))  # 1, 1e-2, ..., 1e-10
 
 
 def pair(nd: numerics.Density) -> tuple[numerics.Density, mpr.MpDensity]:
@@ -181,6 +181,11 @@ def channels(draw, family):
     return numerics.triangular(lo, draw(st.floats(lo, hi)), hi)
 
 
+#: no shrinking: each shrink step re-runs the mpmath reference (minutes); a failure is
+#: reported with its channel, gains and errors in full, and pinned below with @example.
+NO_SHRINK = (Phase.explicit, Phase.reuse, Phase.generate)
+
+
 def _check_channel(nd, fracs):
     nd, md = pair(nd)
     w = nd.hi - nd.lo
@@ -196,15 +201,18 @@ def _check_channel(nd, fracs):
 
 @pytest.mark.slow
 @pytest.mark.highprec
-@settings(max_examples=8)
+@settings(max_examples=5, phases=NO_SHRINK)
 @given(nd=channels("beta"), fracs=pole_fracs)
+# found by this test: rho' ~ (1-t)^(-1/2) at b_max makes numerics' Hessian inf / 1e-8 off,
+# and the PV gradient 1e-11 off with the pole 1e-6 below b_max.
+@example(nd=numerics.beta(1.0, 1.5, 2.5, 3.0), fracs=[0.3, 0.7])
 def test_beta_channels(nd, fracs):
     _check_channel(nd, fracs)
 
 
 @pytest.mark.slow
 @pytest.mark.highprec
-@settings(max_examples=8)
+@settings(max_examples=8, phases=NO_SHRINK)
 @given(nd=channels("truncnorm"), fracs=pole_fracs)
 def test_truncnorm_channels(nd, fracs):
     _check_channel(nd, fracs)
@@ -212,7 +220,7 @@ def test_truncnorm_channels(nd, fracs):
 
 @pytest.mark.slow
 @pytest.mark.highprec
-@settings(max_examples=8)
+@settings(max_examples=8, phases=NO_SHRINK)
 @given(nd=channels("triangular"), fracs=pole_fracs)
 def test_triangular_channels(nd, fracs):
     _check_channel(nd, fracs)

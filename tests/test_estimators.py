@@ -287,6 +287,21 @@ def test_paired_variance_bounded_as_eps_to_zero(name, bs):
     assert (p4.variance - p8.variance) == pytest.approx(pred, rel=FIRST_ORDER_RTOL)
 
 
+@pytest.mark.parametrize("name", ["D1", "D2", "D3", "D4"])
+def test_variance_contrast_at_k_star(name):
+    """At K* (numerics.k_star): Var[psi] ~ pi rho/(2|K|^3 eps) while Var[psi~] stays put (eps 1e-3 -> 1e-8)."""
+    rho = numerics.paper_density(name)
+    K = numerics.k_star(rho).k_star
+    bs = -1.0 / K
+    A = math.pi * float(rho.pdf(bs)) / (2.0 * abs(K) ** 3)
+    v8, v3 = (estimator_moments("naive", rho, K, e).variance for e in (1e-8, 1e-3))
+    p8, p3 = (estimator_moments("paired", rho, K, e).variance for e in (1e-8, 1e-3))
+    assert 1e-8 * v8 == pytest.approx(A, rel=VAR_ASYMPTOTIC_RTOL)
+    assert v8 / v3 == pytest.approx(1e5, rel=VAR_RATIO_RTOL)
+    assert abs(p8 / p3 - 1.0) <= PAIRED_RATIO_TOL
+    assert p8 <= paired_bounds(rho, K).sigma2_bound
+
+
 # ------------------------------------------------------------------ Monte Carlo with streams
 @pytest.mark.parametrize("source", ["direct", "closed_loop"])
 @pytest.mark.parametrize("kind, eps", [("paired", 1e-3), ("naive", 1e-2), ("plugin", 1e-3)])
@@ -385,6 +400,7 @@ D1 = numerics.paper_density("D1")
         (lambda: estimator_moments("plugin", D1, -1.0, 1e-3), r"kind='plugin' needs rho_hat"),
         (lambda: estimator_moments("paired", D1, -1.0, 0.0), r"eps must lie in \(0, inf\)"),
         (lambda: paired_bounds(D1, -1.0, h_prime_over="everywhere"), r"h_prime_over must be 'support' or 'S_K'"),
+        (lambda: paired_bounds(D1, np.array([-1.0, -0.9])), r"paired_bounds takes one gain"),
     ],
 )
 def test_bad_inputs(call, match):

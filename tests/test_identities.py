@@ -22,6 +22,8 @@ FINDINGS: dict[str, str] = {
     "identity.variance_linear_term_sign": "R(K) = (f_1(K)/K^2) log|s_+/s_-| + O(1)",
     # App. B.2 (iii) / SM4: the quadratic remainder of E[psi^2] is O(1), not O(eps)
     "identity.variance_quadratic_term_order": "O(1), not O(eps)",
+    # Thm 4.1 remark: R(K) diverges like 1/dist(b_sing, endpoint), not logarithmically
+    "identity.variance_remainder_endpoint_behaviour": "not logarithmically",
     # lem:persistence (b.1): bound should be ||f''|| R^2 / (2|K*|)
     "identity.persistence_quadratic_bound": "||f''|| R^2/(2|K*|)",
     # thm:uniform-epsilon-pl-inequality: last step of the proof is invalid (conclusion true)

@@ -1,0 +1,300 @@
+r"""fig:sgd-rate: density-known projected Robbins--Monro SGD with psi~ (section 6; SM6 raw iterate).
+
+Setup (fig:sgd-rate caption): K_{n+1} = Pi_{N_delta}[K_n - alpha_n psi~(B_n; K_n, eps)],
+alpha_n = 2/(mu0 (n + 50)), eps = 1e-5, K_0 = K* + 0.05, one fresh sample per step, Polyak--Ruppert
+tail average K_bar_n = (2/n) sum_{k=n/2+1}^n K_k, 60 seeds, n up to 1.2e5, D1-D4.  The driver is
+numerics.algorithms.robbins_monro (all seeds at once) with numerics.algorithms.paired_estimator.
+
+Choices the paper leaves open (recorded in :class:`SGDSettings`):
+
+* N_delta and mu0: the paper gives mu0 only for D2 on N_0.14; we use delta = 0.14 and
+  mu0 = numerics.local_constants(rho, 0.14).mu0 for every density (D4: L0 is infinite there --
+  the pole of K = -1 sits on the kink -- but only mu0 enters the step rule);
+* the gap: the paper reports (H/2)(K - K*)^2 ("gap_quadratic"); we also compute the exact
+  J(K) - J* with numerics.cost ("gap_exact");
+* N(eta) ("running-envelope estimator", not defined in the paper): with G(n) the median over seeds
+  of the tail-averaged gap, N(eta) = min{n : G(m) <= eta for every m >= n}; eta on a geometric
+  grid of :data:`N_ETA` points spanning :data:`ETA_DECADES` decades, from G's envelope at
+  n_iter/2 upward (so every N(eta) is resolved inside the run).  :func:`sample_complexity_slope`
+  shows the sensitivity to the aggregate (median/mean), the envelope (vs first passage) and the span.
+
+Example
+-------
+>>> r = run_sgd("quick", seed=0, densities=("D2",))        # doctest: +SKIP
+>>> gap_slope(r, "D2").slope < 0                           # doctest: +SKIP
+True
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+import numerics
+from numerics.algorithms import paired_estimator, robbins_monro
+from numerics.streams import DirectStream
+from verify.experiments.stats import ScalarEstimate, SlopeEstimate, bootstrap_slope, bootstrap_statistic, loglog_slope, seed_sequence
+
+__all__ = [
+    "DENSITIES",
+    "SGD_EPS",
+    "WARM_START",
+    "DELTA",
+    "ETA_DECADES",
+    "N_ETA",
+    "SGDSettings",
+    "SGDResult",
+    "sgd_settings",
+    "run_sgd",
+    "gap_slope",
+    "n_of_eta",
+    "sample_complexity_slope",
+    "sample_complexity_sensitivity",
+    "tail_vs_raw_factor",
+    "gap_definition_agreement",
+]
+
+DENSITIES = ("D1", "D2", "D3", "D4")
+EXPERIMENT_KEY = 2
+SGD_EPS = 1e-5  # fig:sgd-rate caption
+WARM_START = 0.05  # K_0 = K* + 0.05 (caption)
+DELTA = 0.14  # N_delta of section 6 (D2); used for every density (see module docstring)
+STEP_OFFSET = 50  # alpha_n = 2/(mu0 (n + 50))
+ETA_DECADES = 2.5  # "two and a half decades of tolerance"
+N_ETA = 11  # eta grid points (4 per decade)
+CHECKPOINTS_PER_DECADE = 10
+
+
+@dataclass(frozen=True)
+class SGDSettings:
+    mode: str
+    n_seeds: int
+    n_iter: int
+    fit_range: tuple[float, float]
+    delta: float
+    eps: float
+    warm_start: float
+    note: str
+
+
+def sgd_settings(mode: str) -> SGDSettings:
+    """Full: 60 seeds, n_iter = 1.2e5, last decade [1.2e4, 1.2e5] (the paper's).
+    Quick: 12 seeds, n_iter = 1.2e4, the last decade [1.2e3, 1.2e4] of that shorter run."""
+    if mode == "full":
+        return SGDSettings(mode, 60, 120_000, (1.2e4, 1.2e5), DELTA, SGD_EPS, WARM_START, "paper scale: 60 seeds, n <= 1.2e5")
+    if mode == "quick":
+        return SGDSettings(mode, 12, 12_000, (1.2e3, 1.2e4), DELTA, SGD_EPS, WARM_START,
+                           "quick: 12 seeds, n <= 1.2e4; slopes on the last decade [1.2e3, 1.2e4] of this run")
+    raise ValueError(f"mode must be 'quick' or 'full', got {mode!r}")
+
+
+@dataclass(frozen=True)
+class SGDResult:
+    """Per density (axis 0): checkpoints n (shared), tail-averaged and raw iterates at the checkpoints
+    (n_dens, n_seeds, n_ck), gaps (quadratic and exact) of both, and the median tail-averaged gap at
+    EVERY n (n_dens, n_iter) for N(eta)."""
+
+    settings: SGDSettings
+    densities: tuple[str, ...]
+    seed: int
+    k_star: np.ndarray
+    j_star: np.ndarray
+    hessian: np.ndarray
+    mu0: np.ndarray
+    checkpoints: np.ndarray
+    k_tail: np.ndarray
+    k_raw: np.ndarray
+    gap_tail: np.ndarray
+    gap_tail_exact: np.ndarray
+    gap_raw: np.ndarray
+    gap_raw_exact: np.ndarray
+    tail_all: np.ndarray  # (n_dens, n_seeds, n_iter) quadratic gaps of K_bar_n at n = 1..n_iter (float32)
+    samples_used: np.ndarray
+    seconds: float
+
+    def index(self, density: str) -> int:
+        if density not in self.densities:
+            raise ValueError(f"density must be one of {self.densities}, got {density!r}")
+        return self.densities.index(density)
+
+    @property
+    def n_seeds(self) -> int:
+        return int(self.k_tail.shape[1])
+
+
+def _checkpoints(n_iter: int) -> np.ndarray:
+    k = int(math.ceil(math.log10(n_iter) * CHECKPOINTS_PER_DECADE))
+    c = np.unique(np.round(np.geomspace(1.0, n_iter, k + 1)).astype(np.int64))
+    return c[c >= 1]
+
+
+def run_sgd(mode: str = "quick", seed: int = 0, *, densities: tuple[str, ...] = DENSITIES, n_seeds: Optional[int] = None,
+            n_iter: Optional[int] = None, vectorized: bool = True) -> SGDResult:
+    """Run the fig:sgd-rate experiment.  Density i uses SeedSequence(seed, spawn_key=(2, i)); run j its
+    j-th child.  ``vectorized=False`` runs one seed at a time (benchmark only; identical numbers)."""
+    st = sgd_settings(mode)
+    ns = st.n_seeds if n_seeds is None else int(n_seeds)
+    ni = st.n_iter if n_iter is None else int(n_iter)
+    if ns < 1 or ni < 10:
+        raise ValueError(f"need n_seeds >= 1 and n_iter >= 10, got {ns}, {ni}")
+    st = SGDSettings(st.mode, ns, ni, st.fit_range, st.delta, st.eps, st.warm_start, st.note)
+    t0 = time.perf_counter()
+    ck = _checkpoints(ni)
+    nd = len(densities)
+    shp = (nd, ns, ck.size)
+    out = {k: np.empty(shp) for k in ("k_tail", "k_raw", "gap_tail", "gap_tail_exact", "gap_raw", "gap_raw_exact")}
+    tail_all = np.empty((nd, ns, ni), dtype=np.float32)
+    ks, js, hs, mus, used = (np.empty(nd) for _ in range(5))
+    all_n = np.arange(1, ni + 1)
+    for i, name in enumerate(densities):
+        rho = numerics.paper_density(name)
+        kr = numerics.k_star(rho)
+        k = kr.k_star
+        mu0 = numerics.local_constants(rho, st.delta).mu0
+        ks[i], js[i], hs[i], mus[i] = k, kr.j_star, kr.hessian, mu0
+        est = paired_estimator(rho, st.eps)
+        ss = seed_sequence(seed, EXPERIMENT_KEY, i)
+        if vectorized:
+            res = robbins_monro(DirectStream(rho, ss, n_seeds=ns), est, k + st.warm_start, mu0, st.delta, k, ni,
+                                step_offset=STEP_OFFSET)
+            its = res.iterates
+            path = res.tail_average_path(all_n)
+            used[i] = res.samples_used
+        else:
+            rows, paths = [], []
+            for child in np.random.SeedSequence(ss.entropy, spawn_key=ss.spawn_key).spawn(ns):
+                res = robbins_monro(DirectStream(rho, child), est, k + st.warm_start, mu0, st.delta, k, ni, step_offset=STEP_OFFSET)
+                rows.append(res.iterates[0])
+                paths.append(res.tail_average_path(all_n)[0])
+            its, path = np.stack(rows), np.stack(paths)
+            used[i] = res.samples_used
+        out["k_tail"][i] = path[:, ck - 1]
+        out["k_raw"][i] = its[:, ck]
+        tail_all[i] = (kr.hessian / 2 * (path - k) ** 2).astype(np.float32)
+        for key, K in (("tail", out["k_tail"][i]), ("raw", out["k_raw"][i])):
+            out[f"gap_{key}"][i] = kr.hessian / 2 * (K - k) ** 2
+            out[f"gap_{key}_exact"][i] = np.asarray(numerics.cost(rho, K)) - kr.j_star
+        del its, path
+    return SGDResult(st, tuple(densities), int(seed), ks, js, hs, mus, ck, out["k_tail"], out["k_raw"], out["gap_tail"],
+                     out["gap_tail_exact"], out["gap_raw"], out["gap_raw_exact"], tail_all, used, time.perf_counter() - t0)
+
+
+# ------------------------------------------------------------------ derived numbers
+def _gaps(r: SGDResult, density: str, averaging: str, gap: str) -> np.ndarray:
+    i = r.index(density)
+    if averaging not in ("tail", "raw"):
+        raise ValueError(f"averaging must be 'tail' or 'raw', got {averaging!r}")
+    if gap not in ("quadratic", "exact"):
+        raise ValueError(f"gap must be 'quadratic' or 'exact', got {gap!r}")
+    a = {"tail": r.gap_tail, "raw": r.gap_raw}[averaging] if gap == "quadratic" else {"tail": r.gap_tail_exact, "raw": r.gap_raw_exact}[averaging]
+    return a[i]
+
+
+def gap_slope(r: SGDResult, density: str, averaging: str = "tail", gap: str = "quadratic",
+              fit_range: Optional[tuple[float, float]] = None) -> SlopeEstimate:
+    """Last-decade slope of the median gap (95% bootstrap CI over seeds)."""
+    i = r.index(density)
+    return bootstrap_slope(r.checkpoints, _gaps(r, density, averaging, gap), fit_range or r.settings.fit_range, aggregate="median",
+                           seed=seed_sequence(r.seed, EXPERIMENT_KEY, 100 + i, 0 if averaging == "tail" else 1))
+
+
+def _envelope_n(G: np.ndarray, etas: np.ndarray, envelope: bool = True) -> np.ndarray:
+    """N(eta) = min{n: G(m) <= eta for all m >= n} (envelope) or min{n: G(n) <= eta} (first passage);
+    G[n-1] is the gap at n.  nan where never reached."""
+    if envelope:
+        env = np.maximum.accumulate(G[::-1])[::-1]  # sup_{m >= n} G(m), nonincreasing
+        idx = np.searchsorted(-env, -etas, side="left")  # first n with env <= eta
+        out = (idx + 1).astype(float)
+        out[idx >= G.size] = np.nan
+        return out
+    below = G[None, :] <= etas[:, None]
+    hit = below.any(axis=1)
+    return np.where(hit, below.argmax(axis=1) + 1.0, np.nan)
+
+
+def eta_grid(r: SGDResult, density: str, decades: float = ETA_DECADES, n_eta: int = N_ETA, aggregate: str = "median") -> np.ndarray:
+    """The eta grid of N(eta): from the envelope of the aggregate gap at n_iter/2, ``decades`` upward."""
+    G = _aggregate(r.tail_all[r.index(density)], aggregate)
+    env = np.maximum.accumulate(G[::-1])[::-1]
+    eta_min = float(env[G.size // 2 - 1])
+    return eta_min * np.logspace(0.0, decades, n_eta)
+
+
+def _aggregate(A: np.ndarray, aggregate: str) -> np.ndarray:
+    A = np.asarray(A, dtype=float)
+    if aggregate == "median":
+        return np.median(A, axis=0)
+    if aggregate == "mean":
+        return np.mean(A, axis=0)
+    raise ValueError(f"aggregate must be 'median' or 'mean', got {aggregate!r}")
+
+
+def n_of_eta(r: SGDResult, density: str, etas: Optional[np.ndarray] = None, aggregate: str = "median", envelope: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """(eta grid, N(eta)) from the aggregate tail-averaged gap curve."""
+    e = eta_grid(r, density, aggregate=aggregate) if etas is None else np.asarray(etas, dtype=float)
+    return e, _envelope_n(_aggregate(r.tail_all[r.index(density)], aggregate), e, envelope)
+
+
+def sample_complexity_slope(r: SGDResult, density: str, *, aggregate: str = "median", envelope: bool = True,
+                            decades: float = ETA_DECADES) -> SlopeEstimate:
+    """Slope of log N(eta) vs log eta with a 95% bootstrap interval over seeds (eta grid fixed)."""
+    i = r.index(density)
+    A = r.tail_all[i]
+    etas = eta_grid(r, density, decades, aggregate=aggregate)
+    Ns = _envelope_n(_aggregate(A, aggregate), etas, envelope)
+    ok = np.isfinite(Ns)
+    fit = loglog_slope(etas[ok], Ns[ok])
+
+    def stat(idx: np.ndarray) -> float:
+        n = _envelope_n(_aggregate(A[idx], aggregate), etas, envelope)
+        m = np.isfinite(n)
+        return float(np.polyfit(np.log10(etas[m]), np.log10(n[m]), 1)[0]) if m.sum() >= 2 else math.nan
+
+    from verify.experiments.stats import _bootstrap_ci  # one implementation of the seed bootstrap
+
+    ci = _bootstrap_ci(A.shape[0], stat, seed_sequence(r.seed, EXPERIMENT_KEY, 200 + i), 1000)
+    return SlopeEstimate(fit.slope, ci, (float(etas[ok].min()), float(etas[ok].max())), int(ok.sum()), A.shape[0], aggregate)
+
+
+def sample_complexity_sensitivity(r: SGDResult, density: str) -> dict[str, float]:
+    """N(eta) slope under alternative definitions (point estimates)."""
+    out: dict[str, float] = {}
+    for agg in ("median", "mean"):
+        for env in (True, False):
+            for dec in (2.0, 2.5, 3.0):
+                i = r.index(density)
+                etas = eta_grid(r, density, dec, aggregate=agg)
+                n = _envelope_n(_aggregate(r.tail_all[i], agg), etas, env)
+                m = np.isfinite(n)
+                out[f"{agg}/{'envelope' if env else 'first-passage'}/{dec:g} decades"] = float(loglog_slope(etas[m], n[m]).slope)
+    return out
+
+
+def tail_vs_raw_factor(r: SGDResult, density: str, fit_range: Optional[tuple[float, float]] = None) -> ScalarEstimate:
+    """Geometric mean over the checkpoints in ``fit_range`` (default: the last decade) of
+    median raw gap / median tail-averaged gap, with a 95% bootstrap CI over seeds."""
+    i = r.index(density)
+    lo, hi = fit_range or r.settings.fit_range
+    m = (r.checkpoints >= lo * (1 - 1e-9)) & (r.checkpoints <= hi * (1 + 1e-9))
+    data = np.stack([r.gap_raw[i][:, m], r.gap_tail[i][:, m]], axis=1)  # (seeds, 2, n_ck)
+
+    def stat(d: np.ndarray) -> float:
+        return float(np.exp(np.mean(np.log(np.median(d[:, 0], axis=0) / np.median(d[:, 1], axis=0)))))
+
+    return bootstrap_statistic(data, stat, seed=seed_sequence(r.seed, EXPERIMENT_KEY, 300 + i))
+
+
+def gap_definition_agreement(r: SGDResult, density: str) -> dict[str, float]:
+    """max over checkpoints n >= 100 of |median quadratic / median exact - 1| (tail and raw), and at n = 1."""
+    i = r.index(density)
+    m = r.checkpoints >= 100
+    out = {}
+    for key, q, e in (("tail", r.gap_tail[i], r.gap_tail_exact[i]), ("raw", r.gap_raw[i], r.gap_raw_exact[i])):
+        rel = np.abs(np.median(q, axis=0) / np.median(e, axis=0) - 1.0)
+        out[key] = float(np.max(rel[m]))
+        out[f"{key}_n1"] = float(rel[0])
+    return out

@@ -1,0 +1,234 @@
+r"""SM5 / fig:SM-quadrature: quadrature of the moving-pole PV gradient, and Newton on the PV condition.
+
+(a) Pole sweep on D2.  dJ/dK(K) = PV int b rho(b)/(1+bK) db with b_s = -1/K marching from
+mid-support (b_s = 1) toward b_max = 1.5 (distance to b_max geometric from 0.5 down to
+:data:`SWEEP_MIN_DISTANCE`), by four schemes:
+
+* ``quadpack``: scipy.integrate.quad on [b_min, b_max] with no pole information (SM5 (i));
+* ``cutoff``: the symmetric cutoff of prop:non-lebesgue-gradient, the integral over
+  [b_min, b_max] minus [b_s - h, b_s + h], h = 1e-3, each piece by scipy.integrate.quad (SM5 (ii));
+* ``parity_shell``: numerics.grad (SM5 (iii));
+* ``cauchy``: QUADPACK's own Cauchy-weight rule (quad(..., weight="cauchy", wvar=b_s)),
+  which the paper does not try: PV int f/(1+bK) = (1/K) PV int f/(b - b_s).
+
+Errors are absolute, against two independent mpmath references: proofs_checks.mp_reference.grad
+(PV by subtraction of the pole, tanh-sinh) and an mpmath parity shell written here
+(:func:`mp_parity_shell_grad`: int_0^r [f(b_s+s) - f(b_s-s)]/s ds plus the unpaired remainder).
+
+(b) Newton on the PV condition for SM5 = uniform[0.92, 1.08] (numerics.newton_pv with overrides,
+``keep_inside=False`` -- the paper's Newton has no guard): "naive" = the black-box quad gradient
+and a central finite difference of it (step :data:`FD_STEP`, unstated in the paper) as Hessian;
+"parity_shell" = numerics.grad and the closed-form finite-part numerics.hessian.  The start point
+is unstated: the primary one puts the pole at the support midpoint (K_0 = -1); :data:`NEWTON_STARTS`
+adds poles at 0.95 and 1.05.  Residuals |dJ/dK(K_n)| are recorded twice: as the scheme itself
+computes them, and by the parity shell (the true residual at the scheme's iterate).
+
+Example
+-------
+>>> r = run_sm5("quick")                       # doctest: +SKIP
+>>> r.errors["parity_shell"].max() < 1e-12     # doctest: +SKIP
+True
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass
+
+import mpmath
+import numpy as np
+import scipy.integrate
+
+import numerics
+from proofs_checks import mp_reference as mpr
+
+__all__ = [
+    "CUTOFF_H",
+    "FD_STEP",
+    "SCHEMES",
+    "NEWTON_STARTS",
+    "SweepResult",
+    "NewtonRun",
+    "SM5Result",
+    "run_sm5",
+    "grad_quadpack",
+    "grad_cutoff",
+    "grad_cauchy",
+    "mp_parity_shell_grad",
+    "newton_runs",
+]
+
+CUTOFF_H = 1e-3  # SM5: "symmetric cutoff with fixed tolerance h = 1e-3"
+FD_STEP = 1e-4  # finite-difference step of the naive Hessian (the paper does not state it)
+SWEEP_MIN_DISTANCE = 2e-3  # closest approach of the pole to b_max = 1.5 (keeps [b_s-h, b_s+h] inside)
+SCHEMES = ("quadpack", "cutoff", "parity_shell", "cauchy")
+NEWTON_STARTS = (1.0, 0.95, 1.05)  # poles b_s(K_0); the first (midpoint) is the primary start
+NEWTON_ITERS = 12  # "residual fixed near 1e1 for twelve iterations"
+
+
+def _f(rho: numerics.Density):
+    return lambda b: b * float(rho.pdf(np.array(b)))
+
+
+def grad_quadpack(rho: numerics.Density, K: float) -> float:
+    """Black-box adaptive QUADPACK on [b_min, b_max], no pole information (warnings silenced)."""
+    f = _f(rho)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return float(scipy.integrate.quad(lambda b: f(b) / (1.0 + b * K), rho.lo, rho.hi)[0])
+
+
+def grad_cutoff(rho: numerics.Density, K: float, h: float = CUTOFF_H) -> float:
+    """int over [b_min, b_max] \\ [b_s - h, b_s + h] of b rho/(1+bK) (prop:non-lebesgue-gradient), by quad."""
+    f = _f(rho)
+    bs = -1.0 / K
+    g = lambda b: f(b) / (1.0 + b * K)
+    total = 0.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        if bs - h > rho.lo:
+            total += scipy.integrate.quad(g, rho.lo, bs - h, limit=200)[0]
+        if bs + h < rho.hi:
+            total += scipy.integrate.quad(g, bs + h, rho.hi, limit=200)[0]
+    return float(total)
+
+
+def grad_cauchy(rho: numerics.Density, K: float) -> float:
+    """QUADPACK's Cauchy-weight PV (QAWC): (1/K) PV int b rho(b)/(b - b_s) db."""
+    f = _f(rho)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        v = scipy.integrate.quad(lambda b: f(b) / K, rho.lo, rho.hi, weight="cauchy", wvar=-1.0 / K, limit=200)[0]
+    return float(v)
+
+
+def mp_parity_shell_grad(md: mpr.MpDensity, K: float, dps: int = 30) -> float:
+    """PV int b rho/(1+bK) by an mpmath parity shell: with c = -1/K, r = min(c - lo, hi - c),
+    (1/K) [ int_0^r (f(c+s) - f(c-s))/s ds + int over the unpaired side of f/(b - c) ],  f = b rho.
+    Independent of mp_reference's subtraction and of numerics' float64 shell."""
+    with mpmath.workdps(dps + 10):
+        k = mpmath.mpf(K)
+        c = -1 / k
+        lo, hi = md.lo, md.hi
+        r = min(c - lo, hi - c)
+        f = lambda b: b * md.pdf(b)
+        kinks = [abs(x - c) for x in md.kinks if 0 < abs(x - c) < r]
+        paired = mpmath.quad(lambda s: (f(c + s) - f(c - s)) / s if s != 0 else mpmath.mpf(0), [0, *sorted(kinks), r])
+        if hi - c > c - lo:
+            a, b = c + r, hi
+        else:
+            a, b = lo, c - r
+        pts = [a, *[x for x in md.kinks if a < x < b], b]
+        rest = mpmath.quad(lambda x: f(x) / (x - c), pts) if b > a else mpmath.mpf(0)
+        return float((paired + rest) / k)
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    b_sing: np.ndarray
+    K: np.ndarray
+    values: dict[str, np.ndarray]
+    reference: np.ndarray  # mp_reference.grad
+    reference2: np.ndarray  # mp_parity_shell_grad
+    errors: dict[str, np.ndarray]  # |scheme - reference|
+    errors2: dict[str, np.ndarray]  # |scheme - reference2|
+
+    def max_error(self, scheme: str, which: int = 1) -> float:
+        if scheme not in self.errors:
+            raise ValueError(f"scheme must be one of {tuple(self.errors)}, got {scheme!r}")
+        return float(np.max((self.errors if which == 1 else self.errors2)[scheme]))
+
+
+@dataclass(frozen=True)
+class NewtonRun:
+    scheme: str
+    start_pole: float
+    iterates: np.ndarray
+    residuals_own: np.ndarray  # |grad| as the scheme computes it
+    residuals_true: np.ndarray  # |numerics.grad| at the scheme's iterate (nan if the pole left the support edge)
+    converged: bool
+    message: str
+
+
+@dataclass(frozen=True)
+class SM5Result:
+    mode: str
+    sweep: SweepResult
+    newton: tuple[NewtonRun, ...]
+    k_star_sm5: float
+    dps: int
+    seconds: float
+
+    def run(self, scheme: str, start_pole: float = NEWTON_STARTS[0]) -> NewtonRun:
+        for r in self.newton:
+            if r.scheme == scheme and math.isclose(r.start_pole, start_pole):
+                return r
+        raise ValueError(f"no Newton run for scheme {scheme!r} from pole {start_pole!r}")
+
+
+def _sweep(n: int, dps: int) -> SweepResult:
+    rho = numerics.paper_density("D2")
+    md = mpr.mp_density("D2")
+    d = np.geomspace(rho.hi - 1.0, SWEEP_MIN_DISTANCE, n)
+    bs = rho.hi - d
+    K = -1.0 / bs
+    vals = {
+        "quadpack": np.array([grad_quadpack(rho, k) for k in K]),
+        "cutoff": np.array([grad_cutoff(rho, k) for k in K]),
+        "parity_shell": np.asarray(numerics.grad(rho, K), dtype=float),
+        "cauchy": np.array([grad_cauchy(rho, k) for k in K]),
+    }
+    ref = np.array([float(mpr.grad(md, float(k), dps=dps)) for k in K])
+    ref2 = np.array([mp_parity_shell_grad(md, float(k), dps=dps) for k in K])
+    err = {s: np.abs(v - ref) for s, v in vals.items()}
+    err2 = {s: np.abs(v - ref2) for s, v in vals.items()}
+    return SweepResult(bs, K, vals, ref, ref2, err, err2)
+
+
+def newton_runs(starts: tuple[float, ...] = NEWTON_STARTS, iters: int = NEWTON_ITERS, fd_step: float = FD_STEP) -> tuple[NewtonRun, ...]:
+    """Naive and parity-shell Newton on SM5 from each start pole (numerics.newton_pv, keep_inside=False)."""
+    rho = numerics.paper_density("SM5")
+    lo_k, hi_k = -1.0 / rho.lo, -1.0 / rho.hi
+
+    def naive_g(k: float) -> float:
+        return grad_quadpack(rho, k)
+
+    def naive_h(k: float) -> float:
+        return (naive_g(k + fd_step) - naive_g(k - fd_step)) / (2.0 * fd_step)
+
+    def true_res(k: float) -> float:
+        if not np.isfinite(k):
+            return math.nan
+        try:
+            return abs(float(numerics.grad(rho, k)))
+        except ValueError:  # pole exactly on an endpoint
+            return math.nan
+
+    out = []
+    for b0 in starts:
+        k0 = -1.0 / b0
+        for scheme in ("naive", "parity_shell"):
+            if scheme == "naive":
+                nr = numerics.newton_pv(rho, k0, tol=1e-300, max_iter=iters, grad_fn=naive_g, hess_fn=naive_h, keep_inside=False)
+            else:
+                nr = numerics.newton_pv(rho, k0, tol=1e-300, max_iter=iters, keep_inside=False)
+            its = np.array(nr.iterates)
+            out.append(NewtonRun(scheme, b0, its, np.array(nr.residuals), np.array([true_res(k) for k in its]), nr.converged, nr.message))
+        del lo_k, hi_k
+        lo_k, hi_k = -1.0 / rho.lo, -1.0 / rho.hi
+    return tuple(out)
+
+
+def run_sm5(mode: str = "quick", *, dps: int | None = None) -> SM5Result:
+    """Full: 60 sweep points, references at 30 digits.  Quick: 12 points at 20 digits."""
+    if mode not in ("quick", "full"):
+        raise ValueError(f"mode must be 'quick' or 'full', got {mode!r}")
+    t0 = time.perf_counter()
+    n = 60 if mode == "full" else 12
+    dps = dps or (30 if mode == "full" else 20)
+    sweep = _sweep(n, dps)
+    nw = newton_runs()
+    ks = numerics.k_star(numerics.paper_density("SM5")).k_star
+    return SM5Result(mode, sweep, nw, float(ks), dps, time.perf_counter() - t0)
