@@ -345,7 +345,7 @@ def _run(
         for j in range(nb):
             g = estimator(Bb[j], K[:, None])
             gm = g[:, 0] if batch == 1 else g.mean(axis=1)
-            K = _umath.clip(K - step_list[n] * gm, lo, hi)
+            K = K - step_list[n] * gm
             n += 1
             if its is not None:
                 its[n] = K

@@ -268,8 +268,12 @@ def beta(a: float, b: float, lo: float, hi: float, name: Optional[str] = None) -
         out = c0 * _pow(t, ia) if ia != 0.0 else np.full_like(t, c0)
         return out * _pow(1.0 - t, ib) if ib != 0.0 else out
 
+    # a node rounded onto a singular endpoint must not evaluate (1 - t)^(negative) = inf
+    t_lo = 2.0**-60 if (ia != 0.0 and ia < 1.0) else 0.0
+    t_hi = 1.0 - 2.0**-53 if (ib != 0.0 and ib < 1.0) else 1.0
+
     def dpdf(x: np.ndarray) -> np.ndarray:
-        t = np.clip((x - lo) / L, 0.0, 1.0)
+        t = np.clip((x - lo) / L, t_lo, t_hi)
         with np.errstate(divide="ignore", invalid="ignore"):
             left = 0.0 if a == 1.0 else (a - 1.0) * t ** (a - 2.0) * (1.0 - t) ** (b - 1.0)
             right = 0.0 if b == 1.0 else (b - 1.0) * t ** (a - 1.0) * (1.0 - t) ** (b - 2.0)

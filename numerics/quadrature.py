@@ -63,7 +63,7 @@ LOG_PANEL = 1.0
 T_FLOOR = 1e-20
 #: geometric grading toward an endpoint where f is not analytic: ratio and levels.
 GRADE_RATIO = 0.5
-GRADE_LEVELS = 40
+GRADE_LEVELS = 100  # 2^-100: an x^(-1/2) endpoint singularity (rho' of Beta(a, 1.5)) leaves < 2e-15
 
 
 def _k_pv(v: np.ndarray, eps: float) -> np.ndarray:
@@ -275,7 +275,11 @@ def _pv_inside_fast(f, K: np.ndarray, bs: np.ndarray, r: np.ndarray, D: np.ndarr
         pb = np.sort(pb, axis=1)
     total += _plain_bucketed(pair_for, pb[:, 0], pb[:, 1], lam, m)
     for j in range(1, pb.shape[1] - 1):
-        total += _log_rule_rows(pair_for, pb[:, j], pb[:, j + 1], log_panel)
+        a, b = pb[:, j], pb[:, j + 1]
+        at_pole = a == 0.0  # a kink exactly at the pole: this slot touches s = 0 (bounded integrand)
+        if np.any(at_pole):
+            total += _plain_bucketed(pair_for, np.where(at_pole, a, b), b, lam, max(m, PANEL_NODES))
+        total += _log_rule_rows(pair_for, a, b, log_panel)
     ub = np.stack([r, *[np.clip(np.abs(c - bs), r, D) for c in kinks], D], axis=1)
     if kinks:
         ub = np.sort(ub, axis=1)

@@ -106,10 +106,16 @@ __all__ = [
     "ULP_TOLERANCE",
     "arb_density",
     "ball_distance_ulp",
+    "beta_arb",
     "check_numerics",
     "check_radii",
     "enclosures",
+    "enclosures_for",
     "pv_contour_residue",
+    "rational",
+    "triangular_arb",
+    "truncnorm_arb",
+    "uniform_arb",
     "run_all",
 ]
 
@@ -136,6 +142,14 @@ ULP_TOLERANCE = 4.0
 
 NEWTON_MAX_ITER = 60
 """Newton converges quadratically from the coarse bracket; 60 is a generous cap."""
+
+SCAN_POLES = 64
+"""Interior poles (equally spaced, exact rationals) scanned for the first certified sign change of G
+when :func:`enclosures_for` is given no bracket."""
+
+MAX_INTEGER_SHAPE = 40
+"""Largest Beta shape accepted by :func:`beta_arb` (degree a + b - 2 <= 78 keeps the exact
+expansion and its Arb evaluation cheap and well conditioned at 200 bits)."""
 
 DENSITY_NAMES = ("D1", "D2", "D3", "D4")
 
@@ -246,6 +260,10 @@ class ArbDensity:
     def rho_at(self, b: arb) -> arb:  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def rho_end(self, which: str) -> arb:
+        """rho at b_min (``"lo"``) or b_max (``"hi"``), the one-sided value inside the support."""
+        return self.rho_at(arb(self.lo if which == "lo" else self.hi))
+
     # ---- the paper's objects -----------------------------------------------------
     def _pole(self, K: arb) -> arb:
         s = -1 / K
@@ -262,7 +280,7 @@ class ArbDensity:
         """H(K) = B_0(K) + I_0(K) of eq. (hess_Kstar) (thm:hessian-decomposition)."""
         s = self._pole(K)
         lo, hi = arb(self.lo), arb(self.hi)
-        boundary = (self.rho_at(hi) * hi**2 / (1 + hi * K) - self.rho_at(lo) * lo**2 / (1 + lo * K)) / K
+        boundary = (self.rho_end("hi") * hi**2 / (1 + hi * K) - self.rho_end("lo") * lo**2 / (1 + lo * K)) / K
         integral = -self.pv_cauchy("g", s) / (K * K)
         return boundary + integral
 
@@ -299,6 +317,14 @@ class PiecewisePolynomialDensity(ArbDensity):
     def mass(self) -> arb:
         return sum((_poly_integral(p, a, c) for a, c, p in self.pieces), arb(0))
 
+    def rho_end(self, which: str) -> arb:
+        # the support ends need not be dyadic (arb(9/5) is a ball): use the end pieces directly
+        if which == "lo":
+            a, _, p = self.pieces[0]
+        else:
+            _, a, p = self.pieces[-1]
+        return _poly_eval(p, arb(a))
+
     def rho_at(self, b: arb) -> arb:
         # the endpoints are exact, so pick the piece by exact comparison
         for a, c, p in self.pieces:
@@ -310,8 +336,9 @@ class PiecewisePolynomialDensity(ArbDensity):
 class TruncatedNormalDensity(ArbDensity):
     """rho = exp(-(b - mu)^2/(2 sigma^2))/Z on [lo, hi]; Z by arb erf; PV and log by contours."""
 
-    def __init__(self, name: str, mu: fmpq, sigma: fmpq, lo: fmpq, hi: fmpq):
+    def __init__(self, name: str, mu: fmpq, sigma: fmpq, lo: fmpq, hi: fmpq, depth: fmpq = CONTOUR_DEPTH):
         self.name, self.mu, self.sigma, self.lo, self.hi = name, mu, sigma, lo, hi
+        self.depth = depth
 
     def _consts(self) -> tuple[arb, arb, arb]:
         mu, sig = arb(self.mu), arb(self.sigma)
@@ -336,7 +363,7 @@ class TruncatedNormalDensity(ArbDensity):
         return lambda b: rho(b) * (2 * b - b * b * (b - mu) / (sig * sig))
 
     def _contour_vertex(self, s: arb) -> acb:
-        return acb(s.mid(), -arb(CONTOUR_DEPTH))
+        return acb(s.mid(), -arb(self.depth))
 
     def _path_integral(self, integrand: Callable, s: arb) -> acb:
         v = self._contour_vertex(s)
@@ -404,6 +431,133 @@ def arb_density(name: str) -> ArbDensity:
     raise ValueError(f"name must be one of {DENSITY_NAMES}, got {name!r}")
 
 
+# --------------------------------------------------------------------------------------
+# Arb densities from a family specification (exact rational parameters)
+# --------------------------------------------------------------------------------------
+def rational(x: object, name: str = "parameter") -> fmpq:
+    """An exact fmpq from an int, a Fraction, an fmpq or a decimal / fraction string ('0.3', '3/10').
+
+    Floats are refused (a binary float is not the decimal the user typed): pass the text.
+
+    >>> rational("0.3") == fmpq(3, 10), rational("7/4") == fmpq(7, 4)
+    (True, True)
+    """
+    from fractions import Fraction
+
+    if isinstance(x, fmpq):
+        return x
+    if isinstance(x, bool) or isinstance(x, float):
+        raise ValueError(f"{name} must be given exactly (int, Fraction or decimal string), got the float {x!r}")
+    try:
+        f = Fraction(x) if isinstance(x, (int, Fraction)) else Fraction(str(x).strip())
+    except (ValueError, ZeroDivisionError, TypeError) as exc:
+        raise ValueError(f"{name} must be a rational number such as '0.3' or '3/10', got {x!r}") from exc
+    return fmpq(f.numerator, f.denominator)
+
+
+def _support_q(lo: object, hi: object) -> tuple[fmpq, fmpq]:
+    a, b = rational(lo, "lo (b_min)"), rational(hi, "hi (b_max)")
+    if not (a > 0 and b > a):
+        raise ValueError(f"support must satisfy 0 < b_min < b_max (Assumption 1), got [{a}, {b}]")
+    return a, b
+
+
+def _poly_mul(p: Poly, q: Poly) -> Poly:
+    out = [fmpq(0)] * (len(p) + len(q) - 1)
+    for i, pi in enumerate(p):
+        for j, qj in enumerate(q):
+            out[i + j] += pi * qj
+    return tuple(out)
+
+
+def _poly_pow(p: Poly, k: int) -> Poly:
+    out: Poly = (fmpq(1),)
+    for _ in range(k):
+        out = _poly_mul(out, p)
+    return out
+
+
+def uniform_arb(lo: object, hi: object, name: Optional[str] = None) -> PiecewisePolynomialDensity:
+    """rho = 1/(hi - lo) on [lo, hi], exactly.
+
+    >>> float(uniform_arb("0.5", "1.5").mass().mid())
+    1.0
+    """
+    a, b = _support_q(lo, hi)
+    return PiecewisePolynomialDensity(name or f"uniform@[{a},{b}]", [(a, b, (1 / (b - a),))])
+
+
+def beta_arb(a: object, b: object, lo: object, hi: object, name: Optional[str] = None) -> PiecewisePolynomialDensity:
+    r"""Beta(a, b) on [lo, hi] for *integer* shapes 1 <= a, b <= MAX_INTEGER_SHAPE: a polynomial.
+
+    .. math:: \rho(x) = \frac{t^{a-1}(1-t)^{b-1}}{L\,B(a,b)},\quad t = \frac{x - lo}{L},\quad
+              L = hi - lo,\quad \frac{1}{B(a,b)} = \frac{(a+b-1)!}{(a-1)!\,(b-1)!},
+
+    expanded in powers of x with fmpq coefficients (t = (x - lo)/L, 1 - t = (hi - x)/L).
+
+    >>> d = beta_arb(2, 5, "0.3", "1.8"); float(d.mass().mid())
+    1.0
+    """
+    ia, ib = _integer_shape(a, "a"), _integer_shape(b, "b")
+    lo_q, hi_q = _support_q(lo, hi)
+    L = hi_q - lo_q
+    inv_beta = fmpq(math.factorial(ia + ib - 1), math.factorial(ia - 1) * math.factorial(ib - 1))
+    t = (-lo_q / L, 1 / L)
+    one_minus_t = (hi_q / L, -1 / L)
+    p = _poly_mul(_poly_pow(t, ia - 1), _poly_pow(one_minus_t, ib - 1))
+    c = inv_beta / L
+    return PiecewisePolynomialDensity(name or f"beta({ia},{ib})@[{lo_q},{hi_q}]", [(lo_q, hi_q, tuple(c * q for q in p))])
+
+
+def _integer_shape(x: object, name: str) -> int:
+    q = rational(x, f"{name} (Beta shape)")
+    if q.q != 1 or not (1 <= int(q.p) <= MAX_INTEGER_SHAPE):
+        raise ValueError(
+            f"{name} (Beta shape) must be an integer in [1, {MAX_INTEGER_SHAPE}] for an exact polynomial density, got {q}"
+        )
+    return int(q.p)
+
+
+def triangular_arb(lo: object, apex: object, hi: object, name: Optional[str] = None) -> PiecewisePolynomialDensity:
+    """Triangular on [lo, hi] with apex in [lo, hi]: 2(x - lo)/(L(apex - lo)), then 2(hi - x)/(L(hi - apex)).
+
+    >>> d = triangular_arb("0.4", "0.7", "1.9"); len(d.pieces), float(d.mass().mid())
+    (2, 1.0)
+    """
+    a, b = _support_q(lo, hi)
+    m = rational(apex, "apex")
+    if not (a <= m <= b):
+        raise ValueError(f"apex must lie in [lo, hi] = [{a}, {b}], got {m}")
+    L = b - a
+    pieces = []
+    if m > a:
+        up = 2 / (L * (m - a))
+        pieces.append((a, m, (-up * a, up)))
+    if m < b:
+        down = 2 / (L * (b - m))
+        pieces.append((m, b, (down * b, -down)))
+    return PiecewisePolynomialDensity(name or f"triangular({a},{m},{b})", pieces)
+
+
+def truncnorm_arb(mu: object, sigma: object, lo: object, hi: object, name: Optional[str] = None) -> TruncatedNormalDensity:
+    """N(mu, sigma^2) truncated to [lo, hi] (exact rational mu, sigma); contour depth min(1/4, sigma).
+
+    The depth keeps |exp(-(b - mu)^2/(2 sigma^2))| on the contour below exp(1/2) times its
+    real-axis size, so narrow normals do not lose digits.
+
+    >>> d = truncnorm_arb("1.2", "0.4", "0.5", "2"); round(float(d.rho_at(arb(1)).mid()), 6) > 0
+    True
+    """
+    a, b = _support_q(lo, hi)
+    m = rational(mu, "mu")
+    sg = rational(sigma, "sigma")
+    if not sg > 0:
+        raise ValueError(f"sigma must be > 0, got {sg}")
+    depth = sg if sg < CONTOUR_DEPTH else CONTOUR_DEPTH
+    return TruncatedNormalDensity(name or f"truncnorm({m},{sg})@[{a},{b}]", m, sg, a, b, depth=depth)
+
+
+
 def pv_contour_residue(name: str, which: str, K: str) -> arb:
     """Independent PV route for D3 (contour below the pole minus i pi F(s)), for the tests."""
     dens = arb_density(name)
@@ -424,14 +578,68 @@ def _sign(x: arb) -> int:
     return 0
 
 
-def _certified_bracket(dens: ArbDensity) -> tuple[arb, arb]:
-    a, b = arb(INITIAL_BRACKET[0]).mid(), arb(INITIAL_BRACKET[1]).mid()
+def _kinks(dens: ArbDensity) -> tuple[arb, ...]:
+    if isinstance(dens, PiecewisePolynomialDensity):
+        return tuple(arb(p[0]) for p in dens.pieces[1:])
+    return ()
+
+
+def _on_kink(dens: ArbDensity, K: arb) -> bool:
+    s = -1 / K
+    return any(s.overlaps(k) for k in _kinks(dens))
+
+
+def _to_arb(x: object) -> arb:
+    if isinstance(x, arb):
+        return x
+    if isinstance(x, float):
+        return arb(repr(x))  # a bracket end need not be exact; the certificate re-checks the signs
+    return arb(x)
+
+
+def _scan_bracket(dens: ArbDensity) -> tuple[arb, arb]:
+    """First certified sign change - -> + of G over poles lo + j L/(SCAN_POLES + 1) (K increasing),
+    extended by poles lo + L 2^-k and hi - L 2^-k (k = 7..40) when the grid shows none."""
+    lo, hi = fmpq(dens.lo), fmpq(dens.hi)
+    L = hi - lo
+    grid = [lo + L * fmpq(j, SCAN_POLES + 1) for j in range(1, SCAN_POLES + 1)]
+
+    def changes(poles: list) -> list:
+        ks = [(-1 / arb(p)).mid() for p in sorted(set(poles))]
+        ks = [k for k in ks if not _on_kink(dens, k)]
+        sg = [_sign(dens.grad(k)) for k in ks]
+        if 0 in sg:
+            k0 = ks[sg.index(0)]
+            raise ArithmeticError(f"{dens.name}: sign of G({k0}) not certified at {PREC} bits")
+        return [(ks[i], ks[i + 1]) for i in range(len(ks) - 1) if sg[i] == -1 and sg[i + 1] == 1]
+
+    found = changes(grid)
+    if not found:
+        edges = [lo + L * fmpq(1, 2**k) for k in range(7, 41)] + [hi - L * fmpq(1, 2**k) for k in range(7, 41)]
+        found = changes(grid + edges)
+    if not found:
+        raise ArithmeticError(f"{dens.name}: no certified sign change - -> + of G for poles inside ({lo}, {hi})")
+    if len(found) > 1:
+        raise ArithmeticError(
+            f"{dens.name}: {len(found)} certified sign changes - -> + of G (several local minima); pass bracket= to pick one: "
+            + ", ".join(f"[{x.str(8)}, {y.str(8)}]" for x, y in found)
+        )
+    return found[0]
+
+
+def _certified_bracket(dens: ArbDensity, bracket: Optional[tuple] = None, width: float = COARSE_WIDTH) -> tuple[arb, arb]:
+    if bracket is None:
+        a, b = _scan_bracket(dens)
+        label = "the scan"
+    else:
+        a, b = (_to_arb(x).mid() for x in bracket)
+        label = str(bracket)
     sa, sb = _sign(dens.grad(a)), _sign(dens.grad(b))
     if not (sa == -1 and sb == 1):
-        raise ArithmeticError(f"{dens.name}: no certified sign change of G on {INITIAL_BRACKET} (signs {sa}, {sb})")
-    while b - a > COARSE_WIDTH:
+        raise ArithmeticError(f"{dens.name}: no certified sign change of G on {label} (signs {sa}, {sb})")
+    while b - a > width:
         m = ((a + b) / 2).mid()
-        if isinstance(dens, PiecewisePolynomialDensity) and any((-1 / m).overlaps(arb(p[0])) for p in dens.pieces[1:]):
+        if _on_kink(dens, m):
             m = ((2 * a + b) / 3).mid()  # never evaluate with the pole exactly on a kink
         sm = _sign(dens.grad(m))
         if sm == 0:
@@ -502,10 +710,29 @@ def enclosures(name: str) -> Enclosure:
     >>> e = enclosures("D2"); e.hessian > 0
     True
     """
-    dens = arb_density(name)
+    return enclosures_for(arb_density(name), bracket=INITIAL_BRACKET)
+
+
+def enclosures_for(dens: ArbDensity, bracket: Optional[tuple] = None) -> Enclosure:
+    """Certified balls of K*, H(K*) (eq. hess_Kstar) and J* for any :class:`ArbDensity`.
+
+    ``bracket`` = (K_lo, K_hi) (strings, fmpq or arb; certified G(K_lo) < 0 < G(K_hi) required);
+    by default the first certified sign change - -> + of G over SCAN_POLES interior poles (an
+    ArithmeticError names every bracket if there are several: several local minima).  Then
+    certified bisection, Newton on midpoints and the certificate of the module docstring.
+
+    >>> e = enclosures_for(beta_arb(2, 5, "0.3", "1.8")); e.k_star_rad <= TARGET_RADIUS
+    True
+    """
+    if not isinstance(dens, ArbDensity):
+        raise ValueError(f"dens must be an ArbDensity, got {type(dens).__name__}")
     with flint.ctx.workprec(PREC):
-        a, b = _certified_bracket(dens)
-        m = _newton(dens, a, b)
+        a, b = _certified_bracket(dens, bracket)
+        try:
+            m = _newton(dens, a, b)
+        except ArithmeticError:  # Newton left a wide bracket: shrink it and retry once
+            a, b = _certified_bracket(dens, (a, b), width=COARSE_WIDTH * 1e-6)
+            m = _newton(dens, a, b)
         r = arb(KSTAR_HALF_WIDTH)
         while True:
             k_lo, k_hi = (m - r).mid(), (m + r).mid()

@@ -280,7 +280,6 @@ def check_figure_slope(printed: sp.Expr | None = None) -> CheckResult:
 def check_plug_and_solve_rates() -> CheckResult:
     """prop:plug-and-solve-rate: balance ``h^(2s) ~ 1/(n1 h)`` => ``h ~ n1^(-1/(2s+1))``; then
     ``h^(2s) + 1/n1 = O(n1^(-2s/(2s+1)))`` (1/n1 is smaller) and ``n1 = eta^(-(2s+1)/(2s))``."""
-    n1 = sp.Symbol("n_1", positive=True)
     hx = sp.solve(sp.Eq(2 * s * x, -1 - x), x)[0]  # h = n1^x: exponents of h^(2s) and 1/(n1 h)
     mse_terms = (2 * s * hx, sp.Integer(-1))  # n1-exponents of h^(2s) and 1/n1
     dominant = sp.simplify(mse_terms[0])
@@ -289,7 +288,6 @@ def check_plug_and_solve_rates() -> CheckResult:
     ok = (is_identically_zero(hx + 1 / (2 * s + 1)) and is_identically_zero(dominant + 2 * s / (2 * s + 1))
           and smaller.subs(k, 0) < 0 and is_identically_zero(sp.simplify(smaller + 1 / (2 * s + 1)))
           and is_identically_zero(q + (2 * s + 1) / (2 * s)))
-    del n1
     return make_result("exponent.plug_and_solve_rates", "prop:plug-and-solve-rate proof",
                        "h ~ n1^(-1/(2s+1)); MSE = O(n1^(-2s/(2s+1))); n1 = eta^(-(2s+1)/(2s))",
                        f"h exponent {hx}; MSE exponent {dominant}; 1/n1 smaller by n1^{smaller}; n1 = eta^{q}",
@@ -342,14 +340,13 @@ def check_delta_init_bound() -> CheckResult:
     K0 = sp.Symbol("K_0", real=True)
     Kstar = sp.Integer(0)
     bound = L0 / 2 * (K0 - (Kstar + dd)) ** 2
-    sup = sp.Max(bound.subs(K0, Kstar - dlt), bound.subs(K0, Kstar + dlt))  # convex in K0: max at an endpoint
+    # the bound is convex in K0, so its sup over N_delta is at the endpoint farther from K_eps* = K* + d
     excess = sp.simplify(sp.expand(bound.subs(K0, Kstar - dlt) - L0 * dlt**2 / 2))
     passed = is_identically_zero(excess)
     detail = "" if passed else (
         f"FINDING (minor): sup over N_delta of (L0/2)(K0 - K_eps*)^2 is (L0/2)(delta + |K_eps* - K*|)^2, exceeding "
         f"L0 delta^2/2 by {sp.factor(excess)} whenever K_eps* != K*. Valid computable bound: "
         "Delta_init <= (L0/2)(delta + C_K eps)^2 <= 2 L0 delta^2. Only the log factor of n* changes.")
-    del sup
     return make_result("exponent.delta_init_bound", "alg:density-known-pg, alg:density-unknown-pg (Delta_init)",
                        "L0 delta^2/2", "(L0/2)(delta + |K_eps* - K*|)^2", passed, METHOD_EXP, detail)
 

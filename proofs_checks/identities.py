@@ -579,9 +579,9 @@ def check_hess_ibp_pointwise() -> CheckResult:
     raw_integrand = rho(b) * b**2 * (eps**2 - v**2) / (v**2 + eps**2) ** 2
     e1 = raw_integrand - rho(b) * b**2 * sp.diff(kern, b) / Kreal
     g = 2 * b * rho(b) + b**2 * sp.diff(rho(b), b)
-    e2 = sp.diff(g - sp.diff(rho(b) * b**2, b), b)  # g is d/db[rho b^2]
+    e2 = g - sp.diff(rho(b) * b**2, b)  # g is d/db[rho b^2]
     e3 = sp.diff(rho(b) * b**2 * kern, b) / Kreal - (g * kern / Kreal + raw_integrand)
-    ok = all(is_identically_zero(e) for e in (e1, g - sp.diff(rho(b) * b**2, b), e3))
+    ok = all(is_identically_zero(e) for e in (e1, e2, e3))
     return make_result("identity.hess_ibp_pointwise", "thm:hessian-decomposition proof (integration by parts)",
                    "rho b^2 (eps^2-v^2)/(v^2+eps^2)^2 = rho b^2 K^-1 d_b[v/(v^2+eps^2)]; product rule",
                    f"residuals: {sp.simplify(e1)}, {sp.simplify(e2)}, {sp.simplify(e3)}", ok, METHOD_SIMPLIFY,
@@ -869,7 +869,6 @@ def check_persistence_C1() -> CheckResult:
     """
     K = Kneg
     a = sp.symbols("a0:4", real=True)
-    f = sum(a[i] * s**i for i in range(4))
     near = sum(a[i] * _definite(s**i * K * s / (K**2 * s**2 + eps**2), s, -R, R) for i in range(4))
     # PV at eps = 0: a0 term vanishes by symmetric cutoff, the others are regular
     pv = sum(a[i] * _definite(s ** (i - 1) / K, s, -R, R) for i in range(1, 4))
@@ -879,7 +878,6 @@ def check_persistence_C1() -> CheckResult:
     signed_pred = -sp.pi * a[1] / (K * sp.Abs(K))
     ok_signed = is_identically_zero(c1 - signed_pred)
     mag_ok = is_identically_zero(sp.Abs(c1) - sp.pi * sp.Abs(a[1]) / K**2)
-    del f
     detail = (
         f"exact near-region deviation = c1 eps + O(eps^2) with c1 = {c1} (= -pi f'(0)/(K|K|) = +pi f'(0)/K^2 for K<0), "
         f"eps^2 coefficient finite ({sp.simplify(c2)}). |c1| = pi|f'(0)|/K*^2 = C_1 as printed (correct as a magnitude). "
@@ -906,13 +904,12 @@ def check_persistence_quadratic_bound() -> CheckResult:
     """
     K = Kneg
     M = sp.Symbol("M", positive=True)
-    majorant = M / 2 * sp.Abs(K) * sp.Abs(s) ** 3 / (K**2 * s**2)  # eps = 0 majorant (largest)
+    # |r K s/(K^2 s^2 + eps^2)| <= (M/2)|K||s|^3/(K^2 s^2) (eps = 0 is the largest), integrated:
     correct_bound = 2 * _definite((M / 2 * sp.Abs(K) * s**3 / (K**2 * s**2)), s, 0, R)
     printed_bound = M * R**2 / (2 * K**2)
     # counterexample: r(s) = s^3, ||f''|| = 6R; exact integral at eps = 0
     actual = _definite(s**3 * K * s / (K**2 * s**2), s, -R, R)
     ratio = sp.simplify(sp.Abs(actual) / printed_bound.subs(M, 6 * R))
-    del majorant
     passed = is_identically_zero(correct_bound - printed_bound)
     detail = (
         "" if passed else

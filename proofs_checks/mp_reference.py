@@ -697,10 +697,11 @@ def _k_star_cached(key: tuple, rho: MpDensity, dps: int) -> MpKStar:
         ks, jst = roots[i], js[i]
         res = _grad0(rho, ks)
         hs = _hess0(rho, ks)
+        bstar = -1 / ks
     if abs(res) > mpf(10) ** (-(dps + GUARD_DPS // 2)):
         raise RuntimeError(f"K* root finding did not converge for {rho.name}: residual {mpmath.nstr(res, 5)}")
     return MpKStar(
-        _round(ks, dps), _round(-1 / ks, dps), _round(jst, dps), _round(hs, dps), _round(res, dps),
+        _round(ks, dps), _round(bstar, dps), _round(jst, dps), _round(hs, dps), _round(res, dps),
         tuple(_round(r, dps) for r in roots), dps,
     )
 
@@ -729,25 +730,29 @@ def _k_eps_cached(key: tuple, rho: MpDensity, eps_key, dps: int) -> MpKEpsStar:
         e = _eps(eps_key)
     with mpmath.workdps(_wd(rho, dps) + _extra_guard(e)):
         e = _eps(eps_key)
-        k0 = ks.k_star
-        # Newton on dJ_eps/dK with the raw d^2J_eps/dK^2 (both by direct quadrature)
-        k = k0
+        # one chord step with the finite-part Hessian H(K*) (K_eps* - K* = O(eps)), then the
+        # secant method on dJ_eps/dK (by direct quadrature) to dps + GUARD/2 digits
+        tol = mpf(10) ** (-(dps + GUARD_DPS // 2))
+        k_prev, g_prev = ks.k_star, _grad_eps(rho, ks.k_star, e)
+        k = k_prev - g_prev / ks.hessian
         for _ in range(60):
-            gk = _grad_eps(rho, k, e)
-            hk = _hess_raw(rho, k, e)
-            step = gk / hk
+            g = _grad_eps(rho, k, e)
+            if g == g_prev:
+                break
+            step = g * (k - k_prev) / (g - g_prev)
+            k_prev, g_prev = k, g
             k = k - step
-            if abs(step) < mpf(10) ** (-(dps + GUARD_DPS // 2)) * (1 + abs(k)):
+            if abs(step) < tol * (1 + abs(k)):
                 break
         else:  # pragma: no cover
-            raise RuntimeError(f"Newton for K_eps* did not converge ({rho.name}, eps={eps_key})")
+            raise RuntimeError(f"secant for K_eps* did not converge ({rho.name}, eps={eps_key})")
         res = _grad_eps(rho, k, e)
         j = _cost_eps(rho, k, e)
     return MpKEpsStar(_round(e, dps), _round(k, dps), _round(j, dps), _round(res, dps))
 
 
 def k_eps_star(rho: MpDensity, eps: Exact, dps: int = DEFAULT_DPS) -> MpKEpsStar:
-    """K_eps*: root of dJ_eps/dK (Prop 3.2(a)) by Newton from K* with the raw Hessian; J_eps* = J_eps(K_eps*)."""
+    """K_eps*: root of dJ_eps/dK (Prop 3.2(a)) by the secant method from K*; J_eps* = J_eps(K_eps*)."""
     with mpmath.workdps(30):
         if not _eps(eps) > 0:
             raise ValueError(f"eps must lie in (0, inf), got {eps!r}")

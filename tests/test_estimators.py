@@ -228,7 +228,8 @@ def test_paired_bounded_by_M_S_on_S_K(cg, eps):
     for over in ("support", "S_K"):
         pb = paired_bounds(rho, K, h_prime_over=over)
         assert np.max(vals) <= pb.M_S * (1.0 + BOUND_RTOL), f"{rho.name}, K={K}, eps={eps}, over={over}"
-    assert paired_bounds(rho, K, "S_K").M_S <= paired_bounds(rho, K, "support").M_S
+    # the sup over S_K is a sup over a subset: never larger (up to the rounding of the two searches)
+    assert paired_bounds(rho, K, "S_K").M_S <= paired_bounds(rho, K, "support").M_S * (1.0 + 1e-13)
 
 
 @given(channel_and_gain(), eps_st)

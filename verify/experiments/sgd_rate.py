@@ -67,6 +67,9 @@ STEP_OFFSET = 50  # alpha_n = 2/(mu0 (n + 50))
 ETA_DECADES = 2.5  # "two and a half decades of tolerance"
 N_ETA = 11  # eta grid points (4 per decade)
 CHECKPOINTS_PER_DECADE = 10
+#: N(eta) is read off the median gap on this many log-spaced n (N resolved to ~0.5%); the
+#: envelope sup_{m >= n} G(m) is taken over these points
+DENSE_POINTS = 2000
 
 
 @dataclass(frozen=True)
@@ -112,7 +115,8 @@ class SGDResult:
     gap_tail_exact: np.ndarray
     gap_raw: np.ndarray
     gap_raw_exact: np.ndarray
-    tail_all: np.ndarray  # (n_dens, n_seeds, n_iter) quadratic gaps of K_bar_n at n = 1..n_iter (float32)
+    dense: np.ndarray  # the log-spaced n at which tail_dense is stored
+    tail_dense: np.ndarray  # (n_dens, n_seeds, n_dense) quadratic gaps of K_bar_n at n in dense
     samples_used: np.ndarray
     seconds: float
 
@@ -147,9 +151,10 @@ def run_sgd(mode: str = "quick", seed: int = 0, *, densities: tuple[str, ...] = 
     nd = len(densities)
     shp = (nd, ns, ck.size)
     out = {k: np.empty(shp) for k in ("k_tail", "k_raw", "gap_tail", "gap_tail_exact", "gap_raw", "gap_raw_exact")}
-    tail_all = np.empty((nd, ns, ni), dtype=np.float32)
+    dense = np.unique(np.round(np.geomspace(1.0, ni, DENSE_POINTS)).astype(np.int64))
+    tail_dense = np.empty((nd, ns, dense.size))
     ks, js, hs, mus, used = (np.empty(nd) for _ in range(5))
-    all_n = np.arange(1, ni + 1)
+    all_n = np.unique(np.concatenate([ck, dense]))
     for i, name in enumerate(densities):
         rho = numerics.paper_density(name)
         kr = numerics.k_star(rho)
@@ -172,15 +177,15 @@ def run_sgd(mode: str = "quick", seed: int = 0, *, densities: tuple[str, ...] = 
                 paths.append(res.tail_average_path(all_n)[0])
             its, path = np.stack(rows), np.stack(paths)
             used[i] = res.samples_used
-        out["k_tail"][i] = path[:, ck - 1]
+        out["k_tail"][i] = path[:, np.searchsorted(all_n, ck)]
         out["k_raw"][i] = its[:, ck]
-        tail_all[i] = (kr.hessian / 2 * (path - k) ** 2).astype(np.float32)
+        tail_dense[i] = kr.hessian / 2 * (path[:, np.searchsorted(all_n, dense)] - k) ** 2
         for key, K in (("tail", out["k_tail"][i]), ("raw", out["k_raw"][i])):
             out[f"gap_{key}"][i] = kr.hessian / 2 * (K - k) ** 2
             out[f"gap_{key}_exact"][i] = np.asarray(numerics.cost(rho, K)) - kr.j_star
         del its, path
     return SGDResult(st, tuple(densities), int(seed), ks, js, hs, mus, ck, out["k_tail"], out["k_raw"], out["gap_tail"],
-                     out["gap_tail_exact"], out["gap_raw"], out["gap_raw_exact"], tail_all, used, time.perf_counter() - t0)
+                     out["gap_tail_exact"], out["gap_raw"], out["gap_raw_exact"], dense, tail_dense, used, time.perf_counter() - t0)
 
 
 # ------------------------------------------------------------------ derived numbers
@@ -202,25 +207,24 @@ def gap_slope(r: SGDResult, density: str, averaging: str = "tail", gap: str = "q
                            seed=seed_sequence(r.seed, EXPERIMENT_KEY, 100 + i, 0 if averaging == "tail" else 1))
 
 
-def _envelope_n(G: np.ndarray, etas: np.ndarray, envelope: bool = True) -> np.ndarray:
+def _envelope_n(G: np.ndarray, etas: np.ndarray, n: np.ndarray, envelope: bool = True) -> np.ndarray:
     """N(eta) = min{n: G(m) <= eta for all m >= n} (envelope) or min{n: G(n) <= eta} (first passage);
-    G[n-1] is the gap at n.  nan where never reached."""
+    G[j] is the gap at n[j].  nan where never reached."""
     if envelope:
         env = np.maximum.accumulate(G[::-1])[::-1]  # sup_{m >= n} G(m), nonincreasing
         idx = np.searchsorted(-env, -etas, side="left")  # first n with env <= eta
-        out = (idx + 1).astype(float)
-        out[idx >= G.size] = np.nan
-        return out
+        ok = idx < G.size
+        return np.where(ok, n[np.minimum(idx, G.size - 1)].astype(float), np.nan)
     below = G[None, :] <= etas[:, None]
     hit = below.any(axis=1)
-    return np.where(hit, below.argmax(axis=1) + 1.0, np.nan)
+    return np.where(hit, n[below.argmax(axis=1)].astype(float), np.nan)
 
 
 def eta_grid(r: SGDResult, density: str, decades: float = ETA_DECADES, n_eta: int = N_ETA, aggregate: str = "median") -> np.ndarray:
     """The eta grid of N(eta): from the envelope of the aggregate gap at n_iter/2, ``decades`` upward."""
-    G = _aggregate(r.tail_all[r.index(density)], aggregate)
+    G = _aggregate(r.tail_dense[r.index(density)], aggregate)
     env = np.maximum.accumulate(G[::-1])[::-1]
-    eta_min = float(env[G.size // 2 - 1])
+    eta_min = float(env[int(np.searchsorted(r.dense, r.settings.n_iter // 2))])
     return eta_min * np.logspace(0.0, decades, n_eta)
 
 
@@ -236,42 +240,39 @@ def _aggregate(A: np.ndarray, aggregate: str) -> np.ndarray:
 def n_of_eta(r: SGDResult, density: str, etas: Optional[np.ndarray] = None, aggregate: str = "median", envelope: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """(eta grid, N(eta)) from the aggregate tail-averaged gap curve."""
     e = eta_grid(r, density, aggregate=aggregate) if etas is None else np.asarray(etas, dtype=float)
-    return e, _envelope_n(_aggregate(r.tail_all[r.index(density)], aggregate), e, envelope)
+    return e, _envelope_n(_aggregate(r.tail_dense[r.index(density)], aggregate), e, r.dense, envelope)
 
 
 def sample_complexity_slope(r: SGDResult, density: str, *, aggregate: str = "median", envelope: bool = True,
-                            decades: float = ETA_DECADES) -> SlopeEstimate:
+                            decades: float = ETA_DECADES, n_resamples: int = 1000) -> SlopeEstimate:
     """Slope of log N(eta) vs log eta with a 95% bootstrap interval over seeds (eta grid fixed)."""
     i = r.index(density)
-    A = r.tail_all[i]
+    A = r.tail_dense[i]
     etas = eta_grid(r, density, decades, aggregate=aggregate)
-    Ns = _envelope_n(_aggregate(A, aggregate), etas, envelope)
+    Ns = _envelope_n(_aggregate(A, aggregate), etas, r.dense, envelope)
     ok = np.isfinite(Ns)
     fit = loglog_slope(etas[ok], Ns[ok])
 
     def stat(idx: np.ndarray) -> float:
-        n = _envelope_n(_aggregate(A[idx], aggregate), etas, envelope)
+        n = _envelope_n(_aggregate(A[idx], aggregate), etas, r.dense, envelope)
         m = np.isfinite(n)
         return float(np.polyfit(np.log10(etas[m]), np.log10(n[m]), 1)[0]) if m.sum() >= 2 else math.nan
 
     from verify.experiments.stats import _bootstrap_ci  # one implementation of the seed bootstrap
 
-    ci = _bootstrap_ci(A.shape[0], stat, seed_sequence(r.seed, EXPERIMENT_KEY, 200 + i), 1000)
+    ci = _bootstrap_ci(A.shape[0], stat, seed_sequence(r.seed, EXPERIMENT_KEY, 200 + i), n_resamples)
     return SlopeEstimate(fit.slope, ci, (float(etas[ok].min()), float(etas[ok].max())), int(ok.sum()), A.shape[0], aggregate)
 
 
-def sample_complexity_sensitivity(r: SGDResult, density: str) -> dict[str, float]:
-    """N(eta) slope under alternative definitions (point estimates)."""
-    out: dict[str, float] = {}
-    for agg in ("median", "mean"):
-        for env in (True, False):
-            for dec in (2.0, 2.5, 3.0):
-                i = r.index(density)
-                etas = eta_grid(r, density, dec, aggregate=agg)
-                n = _envelope_n(_aggregate(r.tail_all[i], agg), etas, env)
-                m = np.isfinite(n)
-                out[f"{agg}/{'envelope' if env else 'first-passage'}/{dec:g} decades"] = float(loglog_slope(etas[m], n[m]).slope)
-    return out
+SENSITIVITY_VARIANTS = tuple((agg, env, dec) for agg in ("median", "mean") for env in (True, False) for dec in (2.0, 2.5, 3.0))
+
+
+def sample_complexity_sensitivity(r: SGDResult, density: str, n_resamples: int = 300) -> dict[str, SlopeEstimate]:
+    """N(eta) slope (with its bootstrap CI) under alternative definitions: aggregate median/mean,
+    running envelope / first passage, eta spanning 2, 2.5 or 3 decades."""
+    return {f"{agg}/{'envelope' if env else 'first-passage'}/{dec:g} decades":
+            sample_complexity_slope(r, density, aggregate=agg, envelope=env, decades=dec, n_resamples=n_resamples)
+            for agg, env, dec in SENSITIVITY_VARIANTS}
 
 
 def tail_vs_raw_factor(r: SGDResult, density: str, fit_range: Optional[tuple[float, float]] = None) -> ScalarEstimate:
@@ -298,3 +299,136 @@ def gap_definition_agreement(r: SGDResult, density: str) -> dict[str, float]:
         out[key] = float(np.max(rel[m]))
         out[f"{key}_n1"] = float(rel[0])
     return out
+
+
+# ------------------------------------------------------------------ median over densities
+def _slope_stat(r: SGDResult, density: str, which: str):
+    """idx -> slope of the resampled seeds for one density ('gap' or 'N')."""
+    i = r.index(density)
+    if which == "gap":
+        lo, hi = r.settings.fit_range
+        m = (r.checkpoints >= lo * (1 - 1e-9)) & (r.checkpoints <= hi * (1 + 1e-9))
+        x = np.log10(r.checkpoints[m])
+        Y = r.gap_tail[i][:, m]
+        return lambda idx: float(np.polyfit(x, np.log10(np.median(Y[idx], axis=0)), 1)[0])
+    A = r.tail_dense[i]
+    etas = eta_grid(r, density)
+    le = np.log10(etas)
+
+    def f(idx: np.ndarray) -> float:
+        n = _envelope_n(np.median(A[idx], axis=0), etas, r.dense, True)
+        ok = np.isfinite(n)
+        return float(np.polyfit(le[ok], np.log10(n[ok]), 1)[0]) if ok.sum() >= 2 else math.nan
+
+    return f
+
+
+def median_over_densities(r: SGDResult, which: str, n_resamples: int = 1000) -> ScalarEstimate:
+    """Median over the densities of the gap slopes (which='gap') or N(eta) slopes (which='N'), with a
+    95% bootstrap interval resampling the seeds of every density independently (scipy.stats.bootstrap,
+    one sample per density, paired=False)."""
+    import scipy.stats
+
+    if which not in ("gap", "N"):
+        raise ValueError(f"which must be 'gap' or 'N', got {which!r}")
+    stats = [_slope_stat(r, d, which) for d in r.densities]
+    full = np.arange(r.n_seeds)
+    value = float(np.median([s(full) for s in stats]))
+    rng = np.random.Generator(np.random.PCG64(seed_sequence(r.seed, EXPERIMENT_KEY, 500 + (which == "N"))))
+    res = scipy.stats.bootstrap(tuple(full for _ in stats), lambda *idx: float(np.median([s(np.asarray(j, dtype=int)) for s, j in zip(stats, idx)])),
+                                vectorized=False, paired=False, n_resamples=n_resamples, confidence_level=0.95, method="percentile", rng=rng)
+    return ScalarEstimate(value, (float(res.confidence_interval.low), float(res.confidence_interval.high)), r.n_seeds)
+
+
+# ------------------------------------------------------------------ registry hooks
+def _settings(r: SGDResult, **more) -> dict:
+    st = r.settings
+    out = {"mode": st.mode, "n_seeds": st.n_seeds, "n_iter": st.n_iter, "eps": st.eps, "K0": f"K* + {st.warm_start}",
+           "step": f"2/(mu0 (n + {STEP_OFFSET}))", "N_delta": f"[K* - {st.delta}, K* + {st.delta}]",
+           "mu0 (numerics.local_constants(rho, 0.14).mu0)": {d: float(r.mu0[i]) for i, d in enumerate(r.densities)},
+           "fit range (n)": list(st.fit_range), "gap": "(H/2)(K - K*)^2 (paper); exact J(K) - J* as second method",
+           "aggregate": "median over seeds", "interval": "95% percentile bootstrap over seeds", "note": st.note}
+    out.update(more)
+    return out
+
+
+def hook_gap_slope(ctx, density: str, averaging: str):
+    from verify.experiments import cached_run
+    from verify.registry import Recomputed
+
+    r = cached_run(ctx, "sgd")
+    est = gap_slope(r, density, averaging)
+    ex = gap_slope(r, density, averaging, gap="exact")
+    agree = gap_definition_agreement(r, density)
+    return Recomputed(value=est.slope, interval=est.ci, methods={"quadratic gap (H/2)(K-K*)^2": est.slope, "exact gap J(K)-J* (numerics.cost)": ex.slope},
+                      settings=_settings(r, averaging=averaging),
+                      detail=f"{averaging} slope on n in [{est.x_range[0]:g}, {est.x_range[1]:g}]: {est.slope:.3f} [{est.ci[0]:.3f}, {est.ci[1]:.3f}] "
+                             f"(exact-gap slope {ex.slope:.3f}); median quadratic vs exact gap differ by <= {agree[averaging]:.2%} for n >= 100 "
+                             f"({agree[averaging + '_n1']:.1%} at n = 1, |K - K*| = 0.05).")
+
+
+def hook_gap_slope_median(ctx):
+    from verify.experiments import cached_run
+    from verify.registry import Recomputed
+
+    r = cached_run(ctx, "sgd")
+    est = median_over_densities(r, "gap")
+    per = {d: gap_slope(r, d).slope for d in r.densities}
+    per_ex = {d: gap_slope(r, d, gap="exact").slope for d in r.densities}
+    return Recomputed(value=est.value, interval=est.ci,
+                      methods={"median of quadratic-gap slopes": est.value, "median of exact-gap slopes": float(np.median(list(per_ex.values())))},
+                      settings=_settings(r), detail="Per density: " + ", ".join(f"{d} {v:.3f}" for d, v in per.items()) + ".")
+
+
+def hook_sample_complexity_slope(ctx, density: str):
+    from verify.experiments import cached_run, covers, paper_value
+    from verify.registry import Recomputed
+
+    r = cached_run(ctx, "sgd")
+    est = sample_complexity_slope(r, density)
+    sens = sample_complexity_sensitivity(r, density, n_resamples=300 if r.settings.mode == "full" else 100)
+    pv = paper_value("sample_complexity_slope", density)
+    verdicts = {covers(e.ci, pv) for e in sens.values()}
+    mean_est = sens["mean/envelope/2.5 decades"]
+    reason = None
+    if len(verdicts) > 1:
+        reason = ("N(eta) is not defined in the paper ('running-envelope estimator'), and the verdict changes with the definition: "
+                  "slopes " + ", ".join(f"{k}: {e.slope:.3f} [{e.ci[0]:.3f}, {e.ci[1]:.3f}]" for k, e in sens.items()))
+    e_lo, e_hi = est.x_range
+    return Recomputed(value=est.slope, interval=est.ci,
+                      methods={"median gap, running envelope": est.slope, "mean gap, running envelope": mean_est.slope},
+                      settings=_settings(r, **{"N(eta)": "min{n: median tail-averaged gap G(m) <= eta for all m >= n} on 2000 log-spaced n",
+                                               "eta grid": f"{N_ETA} points, geometric over [{e_lo:.3g}, {e_hi:.3g}] ({ETA_DECADES} decades from G's envelope at n_iter/2)",
+                                               "sensitivity": {k: f"{e.slope:.3f} [{e.ci[0]:.3f}, {e.ci[1]:.3f}]" for k, e in sens.items()}}),
+                      detail=f"N(eta) slope {est.slope:.3f} [{est.ci[0]:.3f}, {est.ci[1]:.3f}].", inconclusive_reason=reason)
+
+
+def hook_sample_complexity_slope_median(ctx):
+    from verify.experiments import cached_run
+    from verify.registry import Recomputed
+
+    r = cached_run(ctx, "sgd")
+    est = median_over_densities(r, "N")
+    per = {d: sample_complexity_slope(r, d, n_resamples=10).slope for d in r.densities}
+    mean_med = float(np.median([sample_complexity_slope(r, d, aggregate="mean", n_resamples=10).slope for d in r.densities]))
+    return Recomputed(value=est.value, interval=est.ci, methods={"median gap envelope": est.value, "mean gap envelope": mean_med},
+                      settings=_settings(r), detail="Per density: " + ", ".join(f"{d} {v:.3f}" for d, v in per.items()) + ".",
+                      inconclusive_reason="N(eta) is not defined in the paper; see the per-density sample_complexity claims for the "
+                                          "dependence of the slope on the definition" if abs(mean_med - est.value) > 0.5 * (est.ci[1] - est.ci[0]) else None)
+
+
+def hook_tail_vs_raw(ctx, density: str):
+    from verify.experiments import cached_run, covers, paper_value
+    from verify.registry import Recomputed
+
+    r = cached_run(ctx, "sgd")
+    est = tail_vs_raw_factor(r, density)
+    wide = tail_vs_raw_factor(r, density, (1e3 if r.settings.mode == "full" else 1e2, float(r.settings.n_iter)))
+    pv = paper_value("tail_vs_raw_gap_factor", density)
+    reason = None
+    if covers(est.ci, pv) != covers(wide.ci, pv):
+        reason = (f"'on average' over which n is unstated: geometric-mean ratio {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}] on the last decade, "
+                  f"{wide.value:.3g} [{wide.ci[0]:.3g}, {wide.ci[1]:.3g}] on n >= {1e3 if r.settings.mode == 'full' else 1e2:g}")
+    return Recomputed(value=est.value, interval=est.ci, methods={"last decade": est.value, "n >= 1e3 (1e2 quick)": wide.value},
+                      settings=_settings(r, ratio="geometric mean over checkpoints of median raw gap / median tail-averaged gap"),
+                      detail=f"raw/tail gap ratio {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}] (last decade).", inconclusive_reason=reason)

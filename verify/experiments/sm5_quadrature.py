@@ -63,13 +63,21 @@ __all__ = [
 CUTOFF_H = 1e-3  # SM5: "symmetric cutoff with fixed tolerance h = 1e-3"
 FD_STEP = 1e-4  # finite-difference step of the naive Hessian (the paper does not state it)
 SWEEP_MIN_DISTANCE = 2e-3  # closest approach of the pole to b_max = 1.5 (keeps [b_s-h, b_s+h] inside)
+#: farthest pole from b_max: b_s = 1.01.  b_s = 1 exactly (mid-support) is excluded: the centre of
+#: [0.5, 1.5] is a node of QUADPACK's 21-point Kronrod rule, so the black box divides by zero there
+SWEEP_MAX_DISTANCE = 0.49
+#: sweep sizes used to show that the black-box maximum depends on the (unstated) sweep points
+SWEEP_SIZES_SENSITIVITY = (12, 60, 240, 1000)
 SCHEMES = ("quadpack", "cutoff", "parity_shell", "cauchy")
-NEWTON_STARTS = (1.0, 0.95, 1.05)  # poles b_s(K_0); the first (midpoint) is the primary start
+#: poles b_s(K_0) of the Newton starts; the first (support midpoint) is the primary one
+#: (off-midpoint poles avoid round numbers: QUADPACK's bisection puts Kronrod centres at 1 +- 0.02 j)
+NEWTON_STARTS = (1.0, 0.9371, 0.9533, 0.9787, 1.0213, 1.0467, 1.0629)
 NEWTON_ITERS = 12  # "residual fixed near 1e1 for twelve iterations"
 
 
 def _f(rho: numerics.Density):
-    return lambda b: b * float(rho.pdf(np.array(b)))
+    """b -> b rho(b) as a numpy float64, so that a node ON the pole gives IEEE inf, not an exception."""
+    return lambda b: np.float64(b) * np.float64(rho.pdf(np.array(b)))
 
 
 def grad_quadpack(rho: numerics.Density, K: float) -> float:
@@ -77,14 +85,15 @@ def grad_quadpack(rho: numerics.Density, K: float) -> float:
     f = _f(rho)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return float(scipy.integrate.quad(lambda b: f(b) / (1.0 + b * K), rho.lo, rho.hi)[0])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return float(scipy.integrate.quad(lambda b: f(b) / (1.0 + np.float64(b) * K), rho.lo, rho.hi)[0])
 
 
 def grad_cutoff(rho: numerics.Density, K: float, h: float = CUTOFF_H) -> float:
     """int over [b_min, b_max] \\ [b_s - h, b_s + h] of b rho/(1+bK) (prop:non-lebesgue-gradient), by quad."""
     f = _f(rho)
     bs = -1.0 / K
-    g = lambda b: f(b) / (1.0 + b * K)
+    g = lambda b: f(b) / (1.0 + np.float64(b) * K)
     total = 0.0
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -157,6 +166,8 @@ class SM5Result:
     mode: str
     sweep: SweepResult
     newton: tuple[NewtonRun, ...]
+    quadpack_max_by_size: dict[int, float]  # black-box max error (vs numerics.grad) for other sweep sizes
+    cutoff_sup: float  # sup over b_s in (b_s: b_max - b_s > h) of the cutoff error (vs numerics.grad)
     k_star_sm5: float
     dps: int
     seconds: float
@@ -171,7 +182,7 @@ class SM5Result:
 def _sweep(n: int, dps: int) -> SweepResult:
     rho = numerics.paper_density("D2")
     md = mpr.mp_density("D2")
-    d = np.geomspace(rho.hi - 1.0, SWEEP_MIN_DISTANCE, n)
+    d = np.geomspace(SWEEP_MAX_DISTANCE, SWEEP_MIN_DISTANCE, n)
     bs = rho.hi - d
     K = -1.0 / bs
     vals = {
@@ -190,8 +201,6 @@ def _sweep(n: int, dps: int) -> SweepResult:
 def newton_runs(starts: tuple[float, ...] = NEWTON_STARTS, iters: int = NEWTON_ITERS, fd_step: float = FD_STEP) -> tuple[NewtonRun, ...]:
     """Naive and parity-shell Newton on SM5 from each start pole (numerics.newton_pv, keep_inside=False)."""
     rho = numerics.paper_density("SM5")
-    lo_k, hi_k = -1.0 / rho.lo, -1.0 / rho.hi
-
     def naive_g(k: float) -> float:
         return grad_quadpack(rho, k)
 
@@ -216,8 +225,6 @@ def newton_runs(starts: tuple[float, ...] = NEWTON_STARTS, iters: int = NEWTON_I
                 nr = numerics.newton_pv(rho, k0, tol=1e-300, max_iter=iters, keep_inside=False)
             its = np.array(nr.iterates)
             out.append(NewtonRun(scheme, b0, its, np.array(nr.residuals), np.array([true_res(k) for k in its]), nr.converged, nr.message))
-        del lo_k, hi_k
-        lo_k, hi_k = -1.0 / rho.lo, -1.0 / rho.hi
     return tuple(out)
 
 
@@ -230,5 +237,89 @@ def run_sm5(mode: str = "quick", *, dps: int | None = None) -> SM5Result:
     dps = dps or (30 if mode == "full" else 20)
     sweep = _sweep(n, dps)
     nw = newton_runs()
+    rho = numerics.paper_density("D2")
+    sizes = SWEEP_SIZES_SENSITIVITY if mode == "full" else SWEEP_SIZES_SENSITIVITY[:1]
+    qmax = {}
+    for m in sizes:
+        K = -1.0 / (rho.hi - np.geomspace(SWEEP_MAX_DISTANCE, SWEEP_MIN_DISTANCE, m))
+        qmax[m] = float(np.max(np.abs(np.array([grad_quadpack(rho, k) for k in K]) - np.asarray(numerics.grad(rho, K)))))
+    dd = CUTOFF_H * (1.0 + np.geomspace(1e-3, 1.0, 13))
+    Kc = -1.0 / (rho.hi - dd)
+    csup = float(np.max(np.abs(np.array([grad_cutoff(rho, k) for k in Kc]) - np.asarray(numerics.grad(rho, Kc)))))
     ks = numerics.k_star(numerics.paper_density("SM5")).k_star
-    return SM5Result(mode, sweep, nw, float(ks), dps, time.perf_counter() - t0)
+    return SM5Result(mode, sweep, nw, qmax, max(csup, sweep.max_error("cutoff")), float(ks), dps, time.perf_counter() - t0)
+
+
+# ------------------------------------------------------------------ registry hooks
+def _settings(r: SM5Result) -> dict:
+    s = r.sweep
+    return {"mode": r.mode, "density": "D2", "sweep": f"{s.b_sing.size} poles, b_max - b_s geometric in [{SWEEP_MIN_DISTANCE:g}, {SWEEP_MAX_DISTANCE:g}]",
+            "cutoff h": CUTOFF_H, "references": f"mp_reference.grad and an mpmath parity shell at {r.dps} digits",
+            "quadpack": "scipy.integrate.quad defaults (limit 50), no points, no weight"}
+
+
+def hook_sweep_max_error(ctx, scheme: str):
+    from verify.experiments import cached_run, paper_value
+    from verify.registry import Recomputed
+
+    r = cached_run(ctx, "sm5")
+    s = r.sweep
+    v1, v2 = s.max_error(scheme, 1), s.max_error(scheme, 2)
+    methods = {"vs mp_reference.grad (subtraction)": v1, "vs mpmath parity shell": v2}
+    med = float(np.median(s.errors[scheme]))
+    reason = None
+    detail = f"max |error| over the sweep {v1:.3g} (median {med:.3g}, min {float(np.min(s.errors[scheme])):.3g})."
+    if scheme == "quadpack":
+        sizes = ", ".join(f"{n} poles: {m:.3g}" for n, m in r.quadpack_max_by_size.items())
+        reason = (f"the maximum of the black-box error is an extreme value over the (unstated) sweep points -- it moves by orders of "
+                  f"magnitude with the number of poles ({sizes}); the median error over the sweep is {med:.2g}, not 'of order 1e1-1e2 uniformly'")
+    elif scheme == "cutoff":
+        pv = paper_value("sm5_pole_sweep_max_error", scheme)
+        first = float(s.errors[scheme][0])
+        if pv is not None and first <= pv <= r.cutoff_sup:
+            reason = (f"the cutoff error grows monotonically as the pole nears b_max (2h|f'(b_s)/K| -> {r.cutoff_sup:.3g} as b_max - b_s -> h), "
+                      f"so its maximum is the error at the sweep's last pole, which the paper does not state; over sweep ends "
+                      f"b_max - b_s in [h, {SWEEP_MAX_DISTANCE}] the maximum ranges over [{first:.3g}, {r.cutoff_sup:.3g}], which contains the paper's value")
+    elif scheme == "parity_shell":
+        scale = float(np.max(np.abs(s.reference)))
+        detail += f" That is {v1 / np.spacing(scale):.1f} ulp of max |dJ/dK| = {scale:.3g} (one ulp = {np.spacing(scale):.2g}): float64 round-off."
+    return Recomputed(value=v1, methods=methods, settings=_settings(r), detail=detail, inconclusive_reason=reason)
+
+
+def hook_newton_residual(ctx, scheme: str):
+    from verify.registry import Recomputed
+    from verify.experiments import cached_run
+
+    r = cached_run(ctx, "sm5")
+    if scheme == "parity_shell":
+        def at6(run: NewtonRun) -> float:
+            res = run.residuals_own
+            return float(res[6]) if res.size > 6 else float(res[-1])
+        main = r.run("parity_shell")
+        vals = {f"pole {n.start_pole:g}": at6(n) for n in r.newton if n.scheme == "parity_shell"}
+        conv = {f"{n.start_pole:g}": int(np.argmax(n.residuals_own <= 1e-13)) for n in r.newton if n.scheme == "parity_shell"}
+        return Recomputed(value=at6(main), methods={"midpoint start (K0 = -1)": at6(main), "median over starts": float(np.median(list(vals.values())))},
+                          settings={"starts (poles b_s(K0))": list(NEWTON_STARTS), "K*": r.k_star_sm5, "tol": "none (runs until the step is below rounding)"},
+                          detail=f"Residual by iteration 6 (the last one if Newton stopped earlier at the rounding floor): {vals}; first iteration with "
+                                 f"residual <= 1e-13: {conv}.")
+    if scheme != "naive":
+        raise ValueError(f"scheme must be 'naive' or 'parity_shell', got {scheme!r}")
+    own, true, dead = [], [], []
+    for n in r.newton:
+        if n.scheme != "naive":
+            continue
+        ro, rt = n.residuals_own[1:NEWTON_ITERS + 1], n.residuals_true[1:NEWTON_ITERS + 1]
+        if ro.size == 0 or not np.all(np.isfinite(ro)):
+            dead.append(f"{n.start_pole:g} ({n.message} at iteration {int(n.residuals_own.size) - 1})")
+            continue
+        own.extend(ro.tolist())
+        true.extend(rt[np.isfinite(rt)].tolist())
+    if not own:
+        raise RuntimeError("no naive Newton run produced finite residuals")
+    v = float(np.median(own))
+    return Recomputed(value=v, methods={"residual as the naive scheme computes it": v, "true residual |numerics.grad| at its iterates": float(np.median(true))},
+                      settings={"starts (poles b_s(K0))": list(NEWTON_STARTS), "finite-difference step": FD_STEP, "iterations": NEWTON_ITERS,
+                                "keep_inside": False},
+                      detail=f"Median residual over iterations 1-{NEWTON_ITERS} of the starts with finite gradients: {v:.3g} (range {min(own):.2g}-{max(own):.2g}); "
+                             f"no progress toward K* = {r.k_star_sm5:.6f}. Starts where the black box hit the pole exactly (a QUADPACK node on b_s -> inf): "
+                             f"{', '.join(dead) or 'none'}.")

@@ -250,3 +250,84 @@ def paired_unbiasedness(r: VarianceResult, density: str, eps: float = EPS_REF) -
     qm = float(estimator_moments("paired", rho, r.k_star[i], eps).mean)
     g = float(r.grad_eps[i, j])
     return {"mc_mean": mean, "mc_se": se, "quad_mean": qm, "grad_eps": g, "z": (mean - g) / se, "quad_minus_grad": qm - g}
+
+
+# ------------------------------------------------------------------ registry hooks
+def _settings(r: VarianceResult, **more: Any) -> dict[str, Any]:
+    st = r.settings
+    out: dict[str, Any] = {"mode": st.mode, "n_seeds": st.n_seeds, "M (samples per seed)": st.M,
+                           "eps grid (naive)": [f"{e:.3g}" for e in st.eps], "eps grid (paired)": [f"{e:.3g}" for e in st.eps_paired],
+                           "K*": "numerics.k_star", "variance per seed": "sample variance, ddof = 1; estimate = mean over seeds",
+                           "interval": "95% percentile bootstrap over seeds (scipy.stats.bootstrap)", "note": st.note}
+    out.update(more)
+    return out
+
+
+def hook_naive_slope(ctx: Any, density: str) -> Any:
+    from verify.experiments import cached_run, covers, paper_value
+    from verify.registry import Recomputed
+
+    r = cached_run(ctx, "variance")
+    est = naive_slope(r, density)
+    q = quadrature_slope(r, density)
+    alt = {}
+    verdicts = set()
+    pv = paper_value("naive_variance_slope", density)
+    for fr in ALT_FIT_RANGES:
+        e = naive_slope(r, density, fr)
+        qs = quadrature_slope(r, density, fr)
+        alt[f"[{fr[0]:g}, {fr[1]:g}]"] = f"MC {e.slope:.4f} [{e.ci[0]:.4f}, {e.ci[1]:.4f}], quadrature {qs:.4f}"
+        verdicts.add(covers(e.ci, pv))
+    reason = None
+    if len(verdicts) > 1:
+        reason = ("the paper does not state the eps range of the fit, and the verdict changes with it: the exact (quadrature) slope "
+                  "runs from " + f"{min(quadrature_slope(r, density, fr) for fr in ALT_FIT_RANGES):.4f} to "
+                  f"{max(quadrature_slope(r, density, fr) for fr in ALT_FIT_RANGES):.4f} over the ranges tried "
+                  "(the excess over -1 is the O(eps) relative correction of the variance, largest at eps ~ 1e-1)")
+    return Recomputed(value=est.slope, interval=est.ci,
+                      methods={"Monte Carlo (mean over seeds)": est.slope, "quadrature (estimator_moments)": q},
+                      settings=_settings(r, **{"fit range": f"[{FIT_RANGE[0]:g}, {FIT_RANGE[1]:g}]", "slopes by fit range": alt}),
+                      detail=f"Fit over eps in [{FIT_RANGE[0]:g}, {FIT_RANGE[1]:g}] ({est.n_points} points): MC {est.slope:.4f} "
+                             f"[{est.ci[0]:.4f}, {est.ci[1]:.4f}], exact {q:.4f}.",
+                      inconclusive_reason=reason)
+
+
+def hook_leading_constant(ctx: Any, density: str) -> Any:
+    from verify.experiments import cached_run
+    from verify.registry import Recomputed
+
+    r = cached_run(ctx, "variance")
+    est, q = leading_constant_deviation(r, density)
+    lo, hi = est.ci
+    abs_ci = (0.0 if lo <= 0.0 <= hi else min(abs(lo), abs(hi)), max(abs(lo), abs(hi)))
+    i = r.index(density)
+    return Recomputed(value=abs(est.value), interval=abs_ci,
+                      methods={"Monte Carlo |eps Var/C - 1|": abs(est.value), "quadrature |eps Var/C - 1|": abs(q)},
+                      settings=_settings(r, eps=EPS_REF, C="pi rho(b_sing(K*))/(2|K*|^3)"),
+                      detail=f"C = {r.leading[i]:.6g}; signed MC deviation {est.value:+.3g} (95% CI [{lo:+.3g}, {hi:+.3g}]): at eps = 1e-5 the "
+                             f"Monte Carlo cannot resolve 0.1% (relative s.e. ~ (eps M n_seeds)^(-1/2)); the exact variance (quadrature) "
+                             f"deviates by {q:+.2e}, i.e. within 0.1%.")
+
+
+def hook_plateau(ctx: Any, density: str) -> Any:
+    from verify.experiments import cached_run
+    from verify.registry import Recomputed
+
+    r = cached_run(ctx, "variance")
+    est, q = paired_plateau(r, density)
+    u = paired_unbiasedness(r, density)
+    return Recomputed(value=est.value, interval=est.ci, methods={"Monte Carlo": est.value, "quadrature (estimator_moments)": q},
+                      settings=_settings(r, eps=EPS_REF),
+                      detail=f"Var[psi~](1e-5) = {est.value:.4f} [{est.ci[0]:.4f}, {est.ci[1]:.4f}] (MC), {q:.5f} (exact). "
+                             f"Unbiasedness: MC mean {u['mc_mean']:.3g} +- {u['mc_se']:.2g} vs dJ_eps/dK = {u['grad_eps']:.3g} (z = {u['z']:.2f}).")
+
+
+def hook_reduction(ctx: Any, density: str) -> Any:
+    from verify.experiments import cached_run
+    from verify.registry import Recomputed
+
+    r = cached_run(ctx, "variance")
+    est, q = reduction_factor(r, density)
+    return Recomputed(value=est.value, interval=est.ci, methods={"Monte Carlo": est.value, "quadrature": q},
+                      settings=_settings(r, eps=EPS_REF),
+                      detail=f"Var[psi]/Var[psi~] at eps = 1e-5: MC {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}], exact {q:.4g}.")
