@@ -746,7 +746,7 @@ def _k_eps_cached(key: tuple, rho: MpDensity, eps_key, dps: int) -> MpKEpsStar:
                 break
         else:  # pragma: no cover
             raise RuntimeError(f"secant for K_eps* did not converge ({rho.name}, eps={eps_key})")
-        res = _grad_eps(rho, k, e)
+        res = g  # the residual one secant step before the (superlinearly smaller) last one
         j = _cost_eps(rho, k, e)
     return MpKEpsStar(_round(e, dps), _round(k, dps), _round(j, dps), _round(res, dps))
 

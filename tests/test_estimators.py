@@ -166,7 +166,9 @@ def test_paired_matches_closed_form_tildepsi_s(cg, eps, us):
     """eq. (tildepsi_s): K s [h(b_s+s) - h(b_s-s)] / ((K^2 s^2 + eps^2)(rho(b_s+s) + rho(b_s-s)))."""
     rho, K = cg
     bs, d, _ = (float(v) for v in pairing_zone(K, rho))
-    s = (2.0 * np.asarray(us) - 1.0) * d
+    # stay 1e-12 inside S_K: at |s| = delta_K exactly, whether B is paired depends on the rounding of
+    # b_sing = -1/K (the two edge distances differ by an ulp when the pole is at the centre) -- a null set
+    s = (2.0 * np.asarray(us) - 1.0) * d * (1.0 - 1e-12)
     s = np.where(np.abs(s) < 1e-6 * d, 1e-6 * d, s)
     h = lambda b: b * rho.pdf(np.clip(b, rho.lo, rho.hi))
     rp, rm = rho.pdf(np.clip(bs + s, rho.lo, rho.hi)), rho.pdf(np.clip(bs - s, rho.lo, rho.hi))

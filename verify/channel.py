@@ -550,7 +550,7 @@ class ChannelReport:
 
 
 def _enclosure(ch: Channel, ks: Any) -> dict:
-    from proofs_checks.arb_enclosures import ball_distance_ulp, enclosures_for
+    from proofs_checks.arb_enclosures import ULP_TOLERANCE, ball_distance_ulp, enclosures_for
 
     if ch.arb is None:
         return {"certified": False, "reason": ch.arb_reason}
@@ -570,7 +570,8 @@ def _enclosure(ch: Channel, ks: Any) -> dict:
     return {"certified": True, "k_star_mid": e.k_star_mid, "k_star_rad": e.k_star_rad, "hessian_mid": e.hessian_mid,
             "hessian_rad": e.hessian_rad, "j_star_mid": e.j_star_mid, "j_star_rad": e.j_star_rad,
             "bracket": list(e.bracket), "method": e.method, "prec_bits": e.prec,
-            "numerics_ulp_distance": dist, "numerics_k_star_in_ball": bool(dist["k_star"] == 0.0), "_ball": e}
+            "numerics_ulp_distance": dist, "ulp_tolerance": ULP_TOLERANCE,
+            "numerics_agrees": bool(all(v <= ULP_TOLERANCE for v in dist.values())), "_ball": e}
 
 
 def _sigma_sq_variance(rho: Any, k0: float, delta: float, eps: float) -> tuple[float, str]:
@@ -701,6 +702,21 @@ def _gap_row(rho: Any, eta: float, K: np.ndarray, j_star: float, seed: int) -> d
     return {"ratio": m, "ratio_ci95": ci, "k_mean": float(np.mean(K)), "k_sd": float(np.std(K)), "ratio_max": float(np.max(gap))}
 
 
+def _verdict(row: dict, judged: bool) -> str:
+    """'holds' if the 95% interval of E[J(K_hat) - J*]/eta lies at or below 1, 'fails' if above, else
+    'inconclusive'; plug-and-solve's rate has no explicit constant, so it is reported, not judged."""
+    if not judged:
+        return "not judged: prop:plug-and-solve-rate gives a rate without explicit constants"
+    ci = row["ratio_ci95"]
+    if ci is None:
+        return "inconclusive (one run: no interval)"
+    if ci[1] <= 1.0:
+        return "guarantee E[J(K_hat)-J*] <= eta holds (95% CI <= 1)"
+    if ci[0] > 1.0:
+        return "GUARANTEE FAILS (95% CI > 1)"
+    return "inconclusive (95% CI contains 1)"
+
+
 def learn(rep: ChannelReport, *, seed: int = 0, seeds: int = 20, k0: Optional[float] = None,
           max_samples: int = DEFAULT_MAX_SAMPLES) -> dict:
     """Run Algorithm 1, Algorithm 2 and plug-and-solve on the channel; E[J(K_hat) - J*]/eta with 95% CI.
@@ -731,6 +747,7 @@ def learn(rep: ChannelReport, *, seed: int = 0, seeds: int = 20, k0: Optional[fl
                          sigma_sq_source=rep.alg1["sigma_sq_source"], max_samples=max_samples, record=False)
             out["algorithm1"] = {"final": _gap_row(rho, eta, r1.k_hat, js, seed + 11), "tail": _gap_row(rho, eta, r1.k_tail_average, js, seed + 12),
                                  "samples_per_run": int(r1.samples_used), "seconds": time.perf_counter() - t}
+            out["algorithm1"]["verdict"] = _verdict(out["algorithm1"]["final"], True)
         except ValueError as exc:
             out["algorithm1"] = {"skipped": " ".join(str(exc).split())}
     else:
@@ -745,6 +762,7 @@ def learn(rep: ChannelReport, *, seed: int = 0, seeds: int = 20, k0: Optional[fl
                          max_samples=max_samples, record=False)
             out["algorithm2"] = {"final": _gap_row(rho, eta, r2.k_hat, js, seed + 21), "tail": _gap_row(rho, eta, r2.k_tail_average, js, seed + 22),
                                  "samples_per_run": int(r2.samples_used), "h_mean": float(np.mean(r2.h)), "seconds": time.perf_counter() - t}
+            out["algorithm2"]["verdict"] = _verdict(out["algorithm2"]["final"], True)
         except ValueError as exc:
             out["algorithm2"] = {"skipped": " ".join(str(exc).split())}
         t = time.perf_counter()
@@ -754,6 +772,7 @@ def learn(rep: ChannelReport, *, seed: int = 0, seeds: int = 20, k0: Optional[fl
             r3 = pas_fn(x, KDE_S, rho.support, K0, search_interval=interval, c_h=a2["c_h"])
             out["plug_and_solve"] = {"final": _gap_row(rho, eta, r3.k_hat, js, seed + 31), "n1": int(r3.n1),
                                      "roots_found": int(np.sum(r3.found)), "seconds": time.perf_counter() - t}
+            out["plug_and_solve"]["verdict"] = _verdict(out["plug_and_solve"]["final"], False)
         except ValueError as exc:
             out["plug_and_solve"] = {"skipped": " ".join(str(exc).split())}
     else:
@@ -847,8 +866,7 @@ def _learn_lines(L: dict, eta: float) -> list[str]:
         ci = "n/a" if f["ratio_ci95"] is None else f"[{_g(f['ratio_ci95'][0], 3)}, {_g(f['ratio_ci95'][1], 3)}]"
         extra = f"; tail average {_g(r['tail']['ratio'], 3)}" if "tail" in r else ""
         n = r.get("samples_per_run", r.get("n1"))
-        out.append(f"  {label:<15} E[J(K_hat)-J*]/eta = {_g(f['ratio'], 3)}  95% CI {ci}{extra}; {n} samples/run; "
-                   f"{'guarantee holds' if f['ratio'] <= 1 else 'GUARANTEE FAILS'} (eta = {eta:g})")
+        out.append(f"  {label:<15} E[J(K_hat)-J*]/eta = {_g(f['ratio'], 3)}  95% CI {ci}{extra}; {n} samples/run; {r['verdict']}")
     return out
 
 
@@ -865,8 +883,8 @@ def summary_text(rep: ChannelReport) -> str:
         L.append(f"  certified: K* in {e['k_star_mid']} +/- {_g(e['k_star_rad'], 3)}; H in {e['hessian_mid'][:22]} +/- {_g(e['hessian_rad'], 3)}; "
                  f"J* in {e['j_star_mid'][:22]} +/- {_g(e['j_star_rad'], 3)}")
         u = e["numerics_ulp_distance"]
-        L.append(f"  numerics vs ball: K* {_g(u['k_star'], 3)} ulp, H {_g(u['hessian'], 3)} ulp, J* {_g(u['j_star'], 3)} ulp outside "
-                 f"({'K* inside the ball' if e['numerics_k_star_in_ball'] else 'K* outside the ball'})")
+        L.append(f"  numerics' float64 values lie {_g(u['k_star'], 3)} (K*), {_g(u['hessian'], 3)} (H), {_g(u['j_star'], 3)} (J*) ulp "
+                 f"from the balls: {'within' if e['numerics_agrees'] else 'OUTSIDE'} the {_g(e['ulp_tolerance'])}-ulp tolerance")
     else:
         L.append(f"  {e['reason']}")
     dd = d["delta"]
@@ -955,10 +973,6 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-class _Parser(argparse.ArgumentParser):
-    pass
-
-
 def main(argv: Optional[list[str]] = None) -> int:
     """``verify channel ...``: 0 on success, 2 on bad input (one-line message on stderr)."""
     parser = build_parser()
@@ -996,8 +1010,9 @@ def main(argv: Optional[list[str]] = None) -> int:
         return fail(str(exc))
     except OSError as exc:
         return fail(f"cannot write a report: {exc}")
-    except Exception as exc:  # an internal failure: keep the traceback for the developer, still exit 2
-        traceback.print_exc()
+    except Exception as exc:  # an internal failure: one line (the traceback with VERIFY_DEBUG=1), still exit 2
+        if os.environ.get("VERIFY_DEBUG"):
+            traceback.print_exc()
         return fail(f"internal error: {type(exc).__name__}: {exc}")
 
 

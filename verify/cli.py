@@ -6,7 +6,7 @@ itself failed (a check that could not run, an exception) or bad arguments.
 Examples
 --------
 ``verify`` (quick audit of every claim), ``verify --full``, ``verify --claim 'sec6.setup.*' --json out.json``,
-``verify --list``, ``python -m verify --version``.
+``verify --list``, ``python -m verify --version``; ``verify channel SPEC`` (any channel: verify/channel.py).
 """
 
 from __future__ import annotations
@@ -56,6 +56,12 @@ def _dps(s: str) -> int:
 
 
 def main(argv: Optional[list[str]] = None) -> int:
+    if argv is None:
+        argv = sys.argv[1:]
+    if argv and argv[0] == "channel":  # ``verify channel SPEC ...``: see verify/channel.py
+        from verify.channel import main as channel_main
+
+        return channel_main(list(argv[1:]))
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
