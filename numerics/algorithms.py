@@ -55,17 +55,18 @@ Example
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable, Optional, Sequence, Union
 
 import numpy as np
 from numpy._core import umath as _umath  # the clip/minimum ufuncs without np.clip's Python wrapper
 
 from numerics.density import Density
-from numerics.estimators import SUPPORT_SLACK, naive_psi
+from numerics.estimators import SUPPORT_SLACK
+from numerics.optimum import NewtonResult, newton_pv
 from numerics.population import cost, hessian
 from numerics.streams import DirectStream, GainStream
-from numerics.validation import check_eps, check_finite_array, check_gain, check_int_at_least, check_positive
+from numerics.validation import check_eps, check_gain, check_int_at_least, check_positive
 
 __all__ = [
     "Estimator",
@@ -86,6 +87,8 @@ __all__ = [
     "prelim_constants",
     "PreliminaryResult",
     "preliminary_phase",
+    "newton_density_known",
+    "DEFAULT_MAX_SAMPLES",
     "DEFAULT_BLOCK_SAMPLES",
 ]
 
@@ -345,7 +348,7 @@ def _run(
         for j in range(nb):
             g = estimator(Bb[j], K[:, None])
             gm = g[:, 0] if batch == 1 else g.mean(axis=1)
-            K = K - step_list[n] * gm
+            K = _umath.clip(K - step_list[n] * gm, lo, hi)
             n += 1
             if its is not None:
                 its[n] = K
@@ -865,3 +868,24 @@ def preliminary_phase(
         iterates=None if its is None else np.stack(its, axis=1), target=(t_lo, t_hi), step=step, batch=batch,
         max_iter=max_iter, k0=k,
     )
+
+
+# =============================================================================
+# 6a. Newton on the density-known PV equation (section 5.6)
+# =============================================================================
+def newton_density_known(rho: Density, k_warm: float, *, tol: float = 1e-13, max_iter: int = 50) -> NewtonResult:
+    """Newton on PV int b rho(b)/(1 + bK) db = 0 with the closed-form finite-part Hessian (section 5.6
+    "Rate parity vs. Newton"): quadratic convergence, O(log log(1/eta)) iterations, zero samples.
+
+    A thin wrapper of :func:`numerics.newton_pv` (the step is halved if it would take the pole out of
+    the support).  Default ``tol`` = 1e-13: the PV gradient's own rounding floor is ~1.5e-15 on D2, so
+    newton_pv's default 1e-15 is never met and it runs to max_iter.
+
+    >>> import numerics
+    >>> d2 = numerics.paper_density("D2"); ks = numerics.k_star(d2).k_star
+    >>> abs(newton_density_known(d2, ks + 0.05).k - ks) < 1e-12
+    True
+    """
+    if not isinstance(rho, Density):
+        raise ValueError(f"rho must be a numerics.Density, got {type(rho).__name__}")
+    return newton_pv(rho, float(check_gain(k_warm, "k_warm")), tol=tol, max_iter=max_iter)

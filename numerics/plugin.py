@@ -15,10 +15,11 @@ r"""Density-unknown algorithms: Algorithm 2 (KDE plug-in PG), the parametric MLE
 
 Vectorization over seeds.  The stream is batched (n_seeds runs).  Each run builds its own density
 estimate (a Python loop over runs, once); in the iteration phase the plug-in estimator of each run
-is evaluated on that run's (N,) mini-batch (a loop over runs per iteration: n* ~ 30-45 iterations
-of N ~ 10^3-10^5 samples, so the loop costs n_seeds * n* calls of O(N) vectorized work -- at
-eta = 2e-3, 200 runs, it is ~5% of the run time; stacking the binned KDE tables into one array would
-save only that).  The KDE pdf is the binned-FFT evaluation (numerics.kde, error <= 1e-6 max rho_hat)
+is evaluated on that run's (N,) mini-batch (a loop over runs per iteration: n* ~ 15-45 iterations
+of N ~ 10^2-10^5 samples, so n_seeds * n* calls of O(N) vectorized work).  Measured (cProfile,
+D2, eta = 2e-3, 60 runs, 5.3 s in all): KDE builds 2.2 s, binned KDE evaluation 2.6 s, the Python
+loop over runs ~0.2 s -- stacking the binned tables into one (n_seeds, G) array would save only
+that ~4%, so it is not done.  The KDE pdf is the binned-FFT evaluation (numerics.kde, error <= 1e-6 max rho_hat)
 and is clipped at 0 for the pairing weights (an order-s >= 4 kernel can go negative; for s = 2 the
 biweight is nonnegative and the clip is a no-op).
 
@@ -37,7 +38,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
@@ -46,7 +47,6 @@ import scipy.stats
 
 from numerics.algorithms import (
     Algorithm1Result,
-    ProjectedPGResult,
     _check_eta,
     _check_k0,
     _check_L0,
@@ -57,7 +57,6 @@ from numerics.algorithms import (
     _validated_block,
     algorithm1,
     nbhd,
-    plugin_estimator,
     projected_pg,
 )
 from numerics.density import Density

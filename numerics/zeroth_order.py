@@ -154,38 +154,67 @@ def _gain_per_run(K: Any, n_seeds: Optional[int]) -> np.ndarray:
 
 
 def _fast_sampler(rho: "Density"):
-    """An exact sampler of rho for the families whose scipy sampler is slow (same law, other bits).
+    """An exact sampler ``fill(g, out)`` of rho into a preallocated row (same law as ``rho.sample``, other bits).
 
-    uniform: lo + (hi - lo) U;  beta(a, b) on [lo, hi]: lo + (hi - lo) Beta(a, b) (numpy);
-    truncnorm(mu, sigma): rejection from N(mu, sigma^2) (exact; acceptance = rho's mass, 0.90 for D3).
-    Other families fall back to ``rho.sample``.  ``tests/test_zeroth_order.py`` KS-tests each.
+    uniform: lo + (hi - lo) U;  Beta(2, 2) on [lo, hi]: the exact inverse cdf
+    x = 1/2 + sin(arcsin(2U - 1)/3) of F(x) = 3x^2 - 2x^3 (F(1/2 + sin p) = (1 + sin 3p)/2);
+    other beta: numpy's Beta sampler; truncnorm(mu, sigma): rejection from N(mu, sigma^2) (exact;
+    acceptance = the mass of [lo, hi], 0.90 for D3).  Other families fall back to ``rho.sample``.
+    scipy's truncated-normal sampler costs ~2 us per draw, numpy's Beta ~60 ns, these ~5-35 ns.
+    ``tests/test_zeroth_order.py`` KS-tests each against ``rho.cdf``.
     """
     lo, hi = float(rho.lo), float(rho.hi)
+    w = hi - lo
     fam = getattr(rho, "family", "")
     if fam == "uniform":
-        return lambda g, n: lo + (hi - lo) * g.random(n)
+        def fill_uniform(g: np.random.Generator, out: np.ndarray) -> None:
+            g.random(out=out)
+            out *= w
+            out += lo
+
+        return fill_uniform
     if fam == "beta":
         a, b = (float(v) for v in rho.params)
-        return lambda g, n: lo + (hi - lo) * g.beta(a, b, n)
+        if a == 2.0 and b == 2.0:
+            def fill_beta22(g: np.random.Generator, out: np.ndarray) -> None:
+                g.random(out=out)
+                out *= 2.0
+                out -= 1.0
+                np.arcsin(out, out=out)
+                out /= 3.0
+                np.sin(out, out=out)
+                out += 0.5
+                out *= w
+                out += lo
+                np.clip(out, lo, hi, out=out)  # rounding at u -> 0 or 1
+
+            return fill_beta22
+
+        def fill_beta(g: np.random.Generator, out: np.ndarray) -> None:
+            out[:] = lo + w * g.beta(a, b, out.size)
+
+        return fill_beta
     if fam == "truncnorm":
-        mu, sig = (float(v) for v in rho.params)
         import scipy.special
 
+        mu, sig = (float(v) for v in rho.params)
         p = float(scipy.special.ndtr((hi - mu) / sig) - scipy.special.ndtr((lo - mu) / sig))
 
-        def trunc(g: np.random.Generator, n: int) -> np.ndarray:
-            out = np.empty(n)
-            filled = 0
+        def fill_truncnorm(g: np.random.Generator, out: np.ndarray) -> None:
+            n, filled = out.size, 0
             while filled < n:
                 need = n - filled
                 x = mu + sig * g.standard_normal(int(need / p * 1.02) + 32)
                 x = x[(x >= lo) & (x <= hi)][:need]
                 out[filled : filled + x.size] = x
                 filled += x.size
-            return out
 
-        return trunc
-    return lambda g, n: rho.sample(g, n)
+        return fill_truncnorm
+
+    def fill_generic(g: np.random.Generator, out: np.ndarray) -> None:
+        out[:] = rho.sample(g, out.size)
+
+    return fill_generic
 
 
 class DirectCostOracle:
@@ -206,13 +235,21 @@ class DirectCostOracle:
             raise ValueError(f"sampler must be 'fast' or 'density', got {sampler!r}")
         self.n_seeds = n_seeds if n_seeds is None else check_int_at_least("n_seeds", n_seeds, 1)
         self._rngs = make_generators(seed, n_seeds)
-        self._draw = _fast_sampler(rho) if sampler == "fast" else (lambda g, n: rho.sample(g, n))
+        if sampler == "fast":
+            self._fill = _fast_sampler(rho)
+        else:
+            def fill(g: np.random.Generator, out: np.ndarray) -> None:
+                out[:] = rho.sample(g, out.size)
+
+            self._fill = fill
         self.samples_used = 0
 
     def costs(self, K: Any, m: int) -> np.ndarray:
         k = _gain_per_run(K, self.n_seeds)
         m = check_int_at_least("m", m, 1)
-        c = np.stack([np.asarray(self._draw(g, m), dtype=float) for g in self._rngs])  # B (private)
+        c = np.empty((len(self._rngs), m))
+        for i, g in enumerate(self._rngs):
+            self._fill(g, c[i])  # B_t (private to the oracle)
         c *= np.atleast_1d(k)[:, None]
         c += 1.0
         np.abs(c, out=c)

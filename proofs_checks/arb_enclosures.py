@@ -17,6 +17,12 @@ For the four test densities of section 6 ("Setup") -- D1 uniform, D2 Beta(2, 2),
 
 * :math:`J^* = J(K^*) = \int \rho(b)\log|1+bK^*|\,db` (eq. ``cost_param``).
 
+Any channel: :func:`enclosures_for` certifies the same three balls for any :class:`ArbDensity`
+(first certified sign change of G over :data:`SCAN_POLES` interior poles, or a given bracket);
+:func:`uniform_arb`, :func:`beta_arb` (integer shapes: an exact polynomial), :func:`triangular_arb`
+and :func:`truncnorm_arb` build them from exact rational parameters (:func:`rational`);
+``enclosures(name)`` is ``enclosures_for(arb_density(name), bracket=INITIAL_BRACKET)``.
+
 Independence: nothing here imports :mod:`numerics`; the densities are re-encoded from the
 paper's text (exact rationals, or :math:`\sigma = 3/10` for D3). Only :func:`check_numerics`
 imports :mod:`numerics`, to compare its float64 output with the balls.
@@ -495,8 +501,8 @@ def beta_arb(a: object, b: object, lo: object, hi: object, name: Optional[str] =
 
     expanded in powers of x with fmpq coefficients (t = (x - lo)/L, 1 - t = (hi - x)/L).
 
-    >>> d = beta_arb(2, 5, "0.3", "1.8"); float(d.mass().mid())
-    1.0
+    >>> beta_arb(2, 5, "0.3", "1.8").mass().contains(1)    # rigorous at any precision
+    True
     """
     ia, ib = _integer_shape(a, "a"), _integer_shape(b, "b")
     lo_q, hi_q = _support_q(lo, hi)
@@ -521,8 +527,8 @@ def _integer_shape(x: object, name: str) -> int:
 def triangular_arb(lo: object, apex: object, hi: object, name: Optional[str] = None) -> PiecewisePolynomialDensity:
     """Triangular on [lo, hi] with apex in [lo, hi]: 2(x - lo)/(L(apex - lo)), then 2(hi - x)/(L(hi - apex)).
 
-    >>> d = triangular_arb("0.4", "0.7", "1.9"); len(d.pieces), float(d.mass().mid())
-    (2, 1.0)
+    >>> d = triangular_arb("0.4", "0.7", "1.9"); len(d.pieces), d.mass().contains(1)
+    (2, True)
     """
     a, b = _support_q(lo, hi)
     m = rational(apex, "apex")

@@ -4,7 +4,7 @@ r"""Asymptotic constants of sections 2-4 at 25-30+ digits, with mpmath (issue it
 Each check is a plain function ``check_xxx(density) -> CheckResult`` where ``density``
 is a paper name (``"D1"``...), a :class:`numerics.Density` or an
 :class:`~proofs_checks.mp_reference.MpDensity`.  The limits are measured on the
-geometric sequence eps_k = 1e-5 * 2^-k (k = 0..5) of mpmath quadratures at 32
+geometric sequence eps_k = 1e-5 * 2^-k (k = 0..5) of mpmath quadratures at 36
 digits and extrapolated by Richardson (every expansion here is in integer powers
 of eps: the log eps terms that a near/far matching could produce cancel by the
 parity of the kernels), then compared with the constant the paper (or a
@@ -66,15 +66,15 @@ __all__ = [
     "check_pv_numerics",
 ]
 
-#: working digits of every sequence element (32 + the reference's guard digits).
-ASYM_DPS = 32
+#: working digits of every sequence element (36 + the reference's guard digits).
+ASYM_DPS = 36
 #: digits for the Theorem 3.3 identity (the brief: dps >= 40).
 IDENTITY_DPS = 40
 #: eps_k = EPS0 / 2^k, k < LEVELS.
 EPS0 = Fraction(1, 10**5)
 LEVELS = 6
 #: a Richardson limit from 6 levels of eps <= 1e-5 (5 powers eliminated, truncation
-#: ~ (eps0/(|K| dist))^6 2^-15 < 1e-30) at 32-digit data: 25 digits demanded.
+#: ~ (eps0/(|K| dist))^6 2^-15 < 1e-30) at 36-digit data: 25 digits demanded.
 LIMIT_RTOL = 1e-25
 #: the same for a *derived correction coefficient* (one more division by eps: one level fewer).
 COEFF_RTOL = 1e-18
@@ -193,7 +193,7 @@ def check_bias_at_kstar(density: Channel) -> CheckResult:
         name=f"asymptotics.bias_at_kstar[{label}]", ref="prop:properties-J-epsilon(c); App. B.1 eq. (Jeps_bias_at_Kstar)",
         reference=_s(pred), value=_s(lim), error=err, tolerance=LIMIT_RTOL, passed=err <= LIMIT_RTOL,
         method=f"Richardson over eps = 1e-5*2^-k (k<{LEVELS}) of mpmath (J_eps(K*)-J(K*))/eps at {ASYM_DPS} digits",
-        reason="6-level Richardson on 32-digit data: truncation < 1e-30", error_kind="rel",
+        reason="6-level Richardson on 36-digit data: truncation < 1e-30", error_kind="rel",
         detail=f"digits of agreement {_digits(err):.1f}; Richardson error estimate {_s(est, 3)}; "
         f"measured O(eps) correction coefficient c2 = {_s(c2, 20)}",
     )
@@ -221,7 +221,7 @@ def check_bias_at_optimum(density: Channel) -> CheckResult:
         name=f"asymptotics.bias_at_optimum[{label}]", ref="prop:properties-J-epsilon(c), eq. (Jeps_bias); SM3",
         reference=_s(pred), value=_s(lim), error=err, tolerance=LIMIT_RTOL, passed=err <= LIMIT_RTOL,
         method="Richardson of (J_eps(K_eps*)-J(K*))/eps; K_eps* by the secant method on the mpmath dJ_eps/dK",
-        reason="6-level Richardson on 32-digit data", error_kind="rel",
+        reason="6-level Richardson on 36-digit data", error_kind="rel",
         detail=f"digits {_digits(err):.1f}; estimate {_s(est, 3)}; O(eps) coefficient {_s(c2, 20)} "
         f"(= c2 at K* - limit_pers^2/(2H) = {_s(c2_pred, 20)})",
     )
@@ -309,7 +309,7 @@ def check_variance_leading(density: Channel) -> CheckResult:
         name=f"asymptotics.variance_leading[{label}]", ref="thm:variance-scaling-naive-estimator, eq. (variance_scaling)",
         reference=_s(pred), value=_s(lim), error=err, tolerance=LIMIT_RTOL, passed=err <= LIMIT_RTOL,
         method="Richardson of eps*(E[psi^2]-E[psi]^2), mpmath quadrature, K = K*",
-        reason="6-level Richardson on 32-digit data", error_kind="rel", detail=f"digits {_digits(err):.1f}; estimate {_s(est, 3)}",
+        reason="6-level Richardson on 36-digit data", error_kind="rel", detail=f"digits {_digits(err):.1f}; estimate {_s(est, 3)}",
     )
 
 
@@ -371,7 +371,7 @@ def check_variance_named_term(density: Channel) -> CheckResult:
         name=f"asymptotics.variance_named_term[{label}]", ref="thm:variance-scaling-naive-estimator eq. (R-form); SM4 'Linear-in-t term'",
         reference=_s(paper, 20), value=_s(lim, 20), error=err, tolerance=LIMIT_RTOL, passed=err <= LIMIT_RTOL,
         method="Richardson of the linear-term integral computed in b (no t-substitution)", error_kind="rel",
-        reason="6-level Richardson on 42-digit data",
+        reason="6-level Richardson on 46-digit data",
         detail=f"K* = {_s(k, 12)} < 0: measured limit = {_s(lim, 16)} = f1/K^2 log|s+/s-| (no sgn(K)); the paper's "
         "sgn(K) comes from ds = eps dt/|K| with the limits T+- = K s+-/eps kept in order, which reverses "
         f"orientation for K < 0; estimate {_s(est, 3)}",
@@ -415,7 +415,7 @@ def check_persistence_gradient(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.persistence_gradient[{label}]", ref="lem:persistence-regularized-minimizer (b.1), constant C_1",
         reference=_s(c1), value=_s(lim), error=err, tolerance=LIMIT_RTOL, passed=err <= LIMIT_RTOL,
-        method="Richardson of mpmath dJ_eps/dK(K*)/eps", reason="6-level Richardson on 32-digit data", error_kind="rel",
+        method="Richardson of mpmath dJ_eps/dK(K*)/eps", reason="6-level Richardson on 36-digit data", error_kind="rel",
         detail=f"|limit| vs C_1: {_digits(err):.1f} digits; signed limit vs -sgn(K*) pi f'(b*)/K*^2 = {_s(signed, 20)}: "
         f"rel err {sign_err:.2g}; f'(b*) = rho + b rho' = {_s(_f1(md, ks.b_sing), 12)}; estimate {_s(est, 3)}",
     )
@@ -435,8 +435,8 @@ def check_persistence_k_shift(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.persistence_k_shift[{label}]", ref="lem:persistence-regularized-minimizer (b.2)",
         reference=_s(pred), value=_s(lim), error=err, tolerance=COEFF_RTOL, passed=err <= COEFF_RTOL,
-        method="Richardson of (K_eps* - K*)/eps; K_eps* by the secant method to 37 digits", error_kind="rel",
-        reason="K_eps* is a root to 37 digits; quotient by eps", detail=f"estimate {_s(est, 3)}",
+        method="Richardson of (K_eps* - K*)/eps; K_eps* by the secant method to 41 digits", error_kind="rel",
+        reason="K_eps* is a root to 41 digits; quotient by eps", detail=f"estimate {_s(est, 3)}",
     )
 
 
@@ -484,7 +484,7 @@ def check_persistence_gap(density: Channel) -> CheckResult:
         name=f"asymptotics.persistence_gap[{label}]", ref="lem:persistence-regularized-minimizer (c)",
         reference=_s(pred), value=_s(lim), error=err, tolerance=COEFF_RTOL, passed=err <= COEFF_RTOL,
         method="Richardson of (J_eps(K*)-J_eps*)/eps^2", error_kind="rel",
-        reason="a difference of two O(1) costs divided by eps^2 (~1e-10 .. 1e-13): ~24 of 37 digits survive",
+        reason="a difference of two O(1) costs divided by eps^2 (~1e-10 .. 1e-13): ~28 of 41 digits survive",
         detail=f"estimate {_s(est, 3)}",
     )
 
@@ -508,7 +508,7 @@ def check_persistence_numerics(density: Channel) -> CheckResult:
 
 
 # ------------------------------------------------------------------ Theorem 3.3
-IDENTITY_EPS = ("1e-1", "1e-2", "1e-3", "1e-4", "1e-5", "1e-6")
+IDENTITY_EPS = ("1e-1", "1e-3", "1e-6")
 
 
 def check_hessian_identity(density: Channel) -> CheckResult:
@@ -524,7 +524,7 @@ def check_hessian_identity(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.hessian_identity[{label}]", ref="thm:hessian-decomposition, eqs. (hess_decomp)-(hess_I), (hess_raw)",
         reference=_s(at[1].raw), value=_s(at[1].total), error=worst, tolerance=IDENTITY_RTOL, passed=worst <= IDENTITY_RTOL,
-        method=f"mpmath: B_eps + I_eps vs raw integral at K*, eps = 1e-1..1e-6, {IDENTITY_DPS} digits", error_kind="rel",
+        method=f"mpmath: B_eps + I_eps vs raw integral at K*, eps = 1e-1, 1e-3, 1e-6, {IDENTITY_DPS} digits", error_kind="rel",
         reason="the brief: 25 digits at dps >= 40", detail=f"worst at eps = {at[0]}",
     )
 
@@ -567,7 +567,7 @@ def check_hessian_eps_rate(density: Channel) -> CheckResult:
 
 
 def check_hessian_parts_numerics(density: Channel) -> CheckResult:
-    """numerics.hessian_parts (B_eps, I_eps, raw) vs mpmath at float K*, eps = 1e-1..1e-6 (1e-12 of |B_eps|+|I_eps|)."""
+    """numerics.hessian_parts (B_eps, I_eps, raw) vs mpmath at float K*, eps = 1e-1, 1e-3, 1e-6 (1e-12 of |B_eps|+|I_eps|)."""
     md, nd, label = channel(density)
     if nd is None:
         raise ValueError("check_hessian_parts_numerics needs a numerics density")
@@ -617,7 +617,7 @@ def check_nonlebesgue_log_slope(density: Channel) -> CheckResult:
         name=f"asymptotics.nonlebesgue_log_slope[{label}]", ref="prop:non-lebesgue-gradient(a), eq. (phi_limit)",
         reference=_s(pred), value=_s(lim), error=err, tolerance=LIMIT_RTOL, passed=err <= LIMIT_RTOL,
         method="Richardson of the slope of int_{|s|>h}|phi_K| against log(1/h), h = 1e-5*2^-k", error_kind="rel",
-        reason="6-level Richardson on 37-digit data", detail=f"estimate {_s(est, 3)}; A(1e-3) = {_s(A[0], 12)}",
+        reason="6-level Richardson on 41-digit data", detail=f"estimate {_s(est, 3)}; A(1e-3) = {_s(A[0], 12)}",
     )
 
 

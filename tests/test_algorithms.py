@@ -337,3 +337,31 @@ def test_bad_inputs_raise_value_errors():
     with pytest.raises(ValueError, match="max_samples"):
         algorithm2(1e-4, st_(), s=2, support=D2.support, delta=DELTA, k_center=ks, k0=ks, c_R=0.6, c_1=0.5, c_h=1.0,
                    C_sigma=1.0, mu0=C2.mu0, L0=C2.L0, cb_bar=5.0, tau=0.422, max_samples=1000)
+
+
+#: Newton on D2 from K* + 0.05: res_{k+1}/res_k^2 ~ 0.1-0.16; 1.0 leaves a 6x margin, a linearly
+#: convergent iteration violates it by the third step.
+NEWTON_C = 1.0
+
+
+def test_newton_density_known_converges_quadratically():
+    from numerics.algorithms import newton_density_known
+
+    r = newton_density_known(D2, KS2.k_star + 0.05)
+    assert r.converged and abs(r.k - KS2.k_star) < 1e-12
+    res = np.array(r.residuals)
+    assert np.all(res[1:5] <= NEWTON_C * res[:4] ** 2), res
+
+
+def test_sm2_preliminary_phase_stalls_when_argmin_J1_is_outside_N_delta():
+    """Finding: SGD on J_1 converges to argmin J_1, not K*.  On D1, argmin J_1 - K* = -0.083, so with
+    delta = 0.05 (an admissible basin radius: lem:uniform-PL-constant holds for every smaller delta)
+    the phase of prop:preliminary-phase-sample-cost-eta never enters N_delta; its proof assumes it does."""
+    d1 = numerics.paper_density("D1")
+    ks = numerics.k_star(d1).k_star
+    pc = prelim_constants(d1, (-1.3, -0.7))
+    assert abs(pc.k1_star - ks) > 0.05
+    r = preliminary_phase(DirectStream(d1, 1, n_seeds=8), -1.3, target=(ks - 0.05, ks + 0.05), step=1.0 / pc.L1,
+                          batch=1000, max_iter=200)
+    assert not np.any(r.entered)
+    assert np.all(np.abs(r.k_entry - pc.k1_star) < 0.02)  # it settles at argmin J_1 instead

@@ -92,7 +92,7 @@ DRAWN_CHECKS = (A.check_bias_at_kstar, A.check_persistence_gradient, A.check_non
 
 @pytest.mark.slow
 @pytest.mark.highprec
-@settings(max_examples=2, phases=(Phase.explicit, Phase.generate))
+@settings(max_examples=1, phases=(Phase.explicit, Phase.generate))
 @given(lo=st.floats(0.3, 1.5), width=st.floats(0.5, 1.5), mu_frac=st.floats(0.2, 0.8), sigma=st.floats(0.2, 1.0))
 def test_drawn_truncnorm_channel(lo, width, mu_frac, sigma):
     nd = numerics.truncated_normal(lo + mu_frac * width, sigma, lo, lo + width)

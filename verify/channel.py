@@ -952,8 +952,16 @@ def write_markdown(rep: ChannelReport, path: str | Path) -> None:
 # =============================================================================
 # command line
 # =============================================================================
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse with a one-line usage error (``verify channel: error: ...``) and exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        print(f"verify channel: error: {message} (see verify channel --help)", file=sys.stderr)
+        raise SystemExit(2)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="verify channel", description="K*, local constants and algorithm parameters for any actuation channel.")
+    p = _OneLineParser(prog="verify channel", description="K*, local constants and algorithm parameters for any actuation channel.")
     p.add_argument("spec", nargs="?", help="beta:2,5@0.3,1.8 | truncnorm:MU,SIGMA@LO,HI | triangular:LO,APEX,HI | uniform:LO,HI | D1..D4, SM5 | MODULE:FUNCTION")
     p.add_argument("--support", metavar="LO,HI", help="support of a MODULE:FUNCTION pdf (required there) or of --gains-file data")
     p.add_argument("--gains-file", metavar="PATH", help="observed gains, one per line (or a CSV with --column)")

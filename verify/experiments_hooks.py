@@ -158,3 +158,6 @@ def sm6_kink_unaware_hessian(ctx: AuditContext) -> Recomputed:
 
 
 HOOKS: tuple[str, ...] = tuple(n for n in __all__ if n != "HOOKS")
+
+# Importing the figure module registers the experiments' figure hook (verify --figures DIR).
+import verify.experiments.figures  # noqa: E402,F401

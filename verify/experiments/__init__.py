@@ -18,7 +18,12 @@ from __future__ import annotations
 import importlib
 from typing import Any, Optional
 
-__all__ = ["EXPERIMENTS", "cached_run", "paper_value", "covers"]
+__all__ = ["EXPERIMENTS", "PARALLEL_WORKERS", "cached_run", "run_all", "paper_value", "covers"]
+
+#: worker processes for the full-scale runs (the brief's machine has 2 cores)
+PARALLEL_WORKERS = 2
+#: longest first, so that the pool stays busy
+_ORDER = ("plugin", "sgd", "variance", "sm5", "sm6")
 
 #: experiment name -> (module, entry point)
 EXPERIMENTS: dict[str, tuple[str, str]] = {
@@ -31,17 +36,54 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {
 _SEEDED = ("variance", "sgd", "plugin")
 
 
+def _run_one(name: str, mode: str, seed: int) -> Any:
+    mod, fn = EXPERIMENTS[name]
+    f = getattr(importlib.import_module(mod), fn)
+    return f(mode, seed=seed) if name in _SEEDED else f(mode)
+
+
+def _key(name: str, mode: str, seed: int) -> tuple:
+    return ("verify.experiments", name, mode, seed)
+
+
+def run_all(mode: str, seed: int = 0, workers: int = PARALLEL_WORKERS) -> dict[str, Any]:
+    """Every experiment, in ``workers`` processes (1 = sequentially in this process).  A failed
+    experiment maps to its exception."""
+    if workers <= 1:
+        out: dict[str, Any] = {}
+        for n in _ORDER:
+            try:
+                out[n] = _run_one(n, mode, seed)
+            except Exception as exc:  # reported per experiment
+                out[n] = exc
+        return out
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futs = {n: pool.submit(_run_one, n, mode, seed) for n in _ORDER}
+        res = {}
+        for n, f in futs.items():
+            try:
+                res[n] = f.result()
+            except Exception as exc:
+                res[n] = exc
+        return res
+
+
 def cached_run(ctx: Any, name: str) -> Any:
-    """The result of experiment ``name`` for ``ctx.mode`` / ``ctx.seed``, computed once per context."""
+    """The result of experiment ``name`` for ``ctx.mode`` / ``ctx.seed``, computed once per context.
+
+    In full mode the first request runs ALL experiments in :data:`PARALLEL_WORKERS` processes
+    (the paper-scale runs take minutes each) and caches every result."""
     if name not in EXPERIMENTS:
         raise ValueError(f"name must be one of {sorted(EXPERIMENTS)}, got {name!r}")
-    mod, fn = EXPERIMENTS[name]
-
-    def run() -> Any:
-        f = getattr(importlib.import_module(mod), fn)
-        return f(ctx.mode, seed=ctx.seed) if name in _SEEDED else f(ctx.mode)
-
-    return ctx.cached(("verify.experiments", name, ctx.mode, ctx.seed), run)
+    key = _key(name, ctx.mode, ctx.seed)
+    if ctx.mode == "full" and key not in ctx.cache and PARALLEL_WORKERS > 1:
+        for n, res in run_all(ctx.mode, ctx.seed).items():
+            k = _key(n, ctx.mode, ctx.seed)
+            if k not in ctx.cache:
+                ctx.cache[k] = ("exc", res) if isinstance(res, Exception) else ("ok", res)
+    return ctx.cached(key, lambda: _run_one(name, ctx.mode, ctx.seed))
 
 
 _PAPER: dict[tuple, Any] = {}

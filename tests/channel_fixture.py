@@ -1,0 +1,32 @@
+"""Channels for tests/test_channel.py's MODULE:FUNCTION forms of ``verify channel``."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import numerics
+
+__all__ = ["beta25", "wavy_pdf", "unnormalized_pdf", "broken", "NOT_CALLABLE"]
+
+
+def beta25() -> numerics.Density:
+    """A function returning a numerics.Density: Beta(2, 5) on [0.3, 1.8]."""
+    return numerics.beta(2.0, 5.0, 0.3, 1.8)
+
+
+def wavy_pdf(b: np.ndarray) -> np.ndarray:
+    """rho(b) = 1 + sin(2 pi (b - 1/2))/2 on [0.5, 1.5]: smooth, positive, integral 1 (a pdf; needs --support)."""
+    return 1.0 + 0.5 * np.sin(2.0 * np.pi * (np.asarray(b) - 0.5))
+
+
+def unnormalized_pdf(b: np.ndarray) -> np.ndarray:
+    """Integrates to 2 on [0.5, 1.5]: from_callable must refuse it."""
+    return np.full_like(np.asarray(b, dtype=float), 2.0)
+
+
+def broken() -> numerics.Density:
+    """A zero-argument function that does not return a Density."""
+    return 42  # type: ignore[return-value]
+
+
+NOT_CALLABLE = 3

@@ -1,0 +1,202 @@
+"""Tests of the section-6 / SM5 / SM6 experiments (quick modes only; <= 60 s on 2 cores).
+
+Each experiment runs once per session in quick mode (module fixtures); the determinism and
+vectorization checks use even smaller runs.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from verify.experiments import plugin_rates, sgd_rate, sm5_quadrature, sm6_auxiliary, stats, variance
+from verify.registry import AuditContext, Recomputed
+
+#: a least-squares slope from noiseless power-law data is exact up to float64 rounding of log10
+SLOPE_RTOL = 1e-10
+#: synthetic noisy curves: 5% log-normal noise per point over 3 decades; the 95% interval of the
+#: slope is ~ +-0.03 wide, so a slope 0.2 off the truth must fall outside it
+WRONG_SLOPE_OFFSET = 0.2
+
+
+@pytest.fixture(scope="module")
+def var_result():
+    return variance.run_variance("quick", seed=0)
+
+
+@pytest.fixture(scope="module")
+def sgd_result():
+    return sgd_rate.run_sgd("quick", seed=0)
+
+
+@pytest.fixture(scope="module")
+def plugin_result():
+    return plugin_rates.run_plugin("quick", seed=0)
+
+
+@pytest.fixture(scope="module")
+def sm5_result():
+    return sm5_quadrature.run_sm5("quick")
+
+
+@pytest.fixture(scope="module")
+def sm6_result():
+    return sm6_auxiliary.run_sm6("quick")
+
+
+# ------------------------------------------------------------------ stats helpers
+def test_loglog_slope_exact():
+    x = np.geomspace(1e-5, 1e-1, 9)
+    fit = stats.loglog_slope(x, 7.0 * x ** -1.25)
+    assert math.isclose(fit.slope, -1.25, rel_tol=SLOPE_RTOL)
+    assert fit.n_points == 9
+    sub = stats.loglog_slope(x, 7.0 * x ** -1.25, (1e-4, 1e-2))
+    assert sub.n_points == 5 and sub.x_range == pytest.approx((1e-4, 1e-2))
+
+
+def test_bootstrap_slope_covers_truth_and_excludes_wrong():
+    rng = np.random.default_rng(11)
+    x = np.geomspace(1.0, 1e3, 12)
+    truth = -0.9
+    Y = 3.0 * x**truth * np.exp(0.05 * rng.standard_normal((30, x.size)))
+    est = stats.bootstrap_slope(x, Y, aggregate="median", seed=np.random.SeedSequence(3))
+    assert est.ci[0] <= truth <= est.ci[1]
+    assert not (est.ci[0] <= truth + WRONG_SLOPE_OFFSET <= est.ci[1])
+    again = stats.bootstrap_slope(x, Y, aggregate="median", seed=np.random.SeedSequence(3))
+    assert again == est  # seeded -> identical interval
+
+
+def test_stats_validation():
+    with pytest.raises(ValueError, match="x_range"):
+        stats.loglog_slope([1.0, 2.0], [1.0, 2.0], (2.0, 1.0))
+    with pytest.raises(ValueError, match="positive"):
+        stats.loglog_slope([1.0, 2.0], [1.0, -2.0])
+    with pytest.raises(ValueError, match="aggregate"):
+        stats.bootstrap_slope([1.0, 2.0], np.ones((3, 2)), aggregate="mode")
+    lo, med, hi = stats.iqr_band(np.arange(12.0).reshape(4, 3))
+    assert np.all(lo <= med) and np.all(med <= hi)
+
+
+# ------------------------------------------------------------------ shapes and finiteness
+def test_variance_shapes(var_result):
+    r = var_result
+    nd, ns = len(r.densities), r.n_seeds
+    assert r.mc_naive.shape == (nd, ns, r.eps.size)
+    assert r.mc_paired.shape == (nd, ns, r.eps_paired.size)
+    for a in (r.mc_naive, r.mc_paired, r.quad_naive, r.quad_paired, r.leading):
+        assert np.all(np.isfinite(a)) and np.all(a > 0)
+    for d in r.densities:
+        s = variance.naive_slope(r, d)
+        assert math.isfinite(s.slope) and s.ci[0] <= s.slope <= s.ci[1]
+        u = variance.paired_unbiasedness(r, d)
+        assert abs(u["z"]) < 5.0  # prop:unbiased-variance-psi-tilde(a): E[psi~] = dJ_eps/dK
+
+
+def test_sgd_shapes(sgd_result):
+    r = sgd_result
+    assert r.k_tail.shape == (len(r.densities), r.n_seeds, r.checkpoints.size)
+    assert r.tail_dense.shape[:2] == (len(r.densities), r.n_seeds)
+    for a in (r.gap_tail, r.gap_raw, r.gap_tail_exact):
+        assert np.all(np.isfinite(a)) and np.all(a >= -1e-15)
+    for d in r.densities:
+        e, N = sgd_rate.n_of_eta(r, d)
+        assert np.all(np.isfinite(N)) and np.all(np.diff(N) <= 0)  # N(eta) is nonincreasing in eta
+        assert math.isfinite(sgd_rate.gap_slope(r, d).slope)
+
+
+def test_plugin_shapes(plugin_result):
+    r = plugin_result
+    for s in plugin_rates.SCHEMES:
+        assert r.gap[s].shape == (r.budget[s].size, r.n_seeds)
+        assert np.all(np.isfinite(r.gap[s])) and np.all(r.gap[s] >= -1e-15)
+    assert np.all(np.diff(r.budget["alg2"]) > 0)
+
+
+def test_sm5_shapes(sm5_result):
+    r = sm5_result
+    assert set(r.sweep.errors) == set(sm5_quadrature.SCHEMES)
+    assert np.all(np.isfinite(r.sweep.reference))
+    # the parity shell agrees with both mpmath references to float64 round-off, the black box does not
+    assert r.sweep.max_error("parity_shell") < 1e-12 < r.sweep.max_error("quadpack")
+    ps = r.run("parity_shell")
+    assert ps.residuals_own[-1] < 1e-12
+
+
+def test_sm6_values(sm6_result):
+    r = sm6_result
+    assert r.deltas.size == r.mu0.size == r.L0.size
+    assert math.isfinite(r.hessian_kink_aware) and math.isfinite(r.hessian_central_difference)
+    assert 0.0 < r.delta_mu0_zero < 0.3
+
+
+# ------------------------------------------------------------------ determinism / vectorization
+def test_variance_deterministic_and_vectorization_invariant():
+    a = variance.run_variance("quick", seed=5, n_seeds=2, M=2000, densities=("D2",))
+    b = variance.run_variance("quick", seed=5, n_seeds=2, M=2000, densities=("D2",))
+    c = variance.run_variance("quick", seed=5, n_seeds=2, M=2000, densities=("D2",), vectorized=False)
+    d = variance.run_variance("quick", seed=6, n_seeds=2, M=2000, densities=("D2",))
+    assert np.array_equal(a.mc_naive, b.mc_naive) and np.array_equal(a.mc_paired, b.mc_paired)
+    assert np.array_equal(a.mc_naive, c.mc_naive)
+    assert not np.array_equal(a.mc_naive, d.mc_naive)
+
+
+def test_sgd_deterministic_and_vectorization_invariant():
+    kw = dict(densities=("D2",), n_seeds=2, n_iter=300)
+    a = sgd_rate.run_sgd("quick", seed=4, **kw)
+    b = sgd_rate.run_sgd("quick", seed=4, **kw)
+    c = sgd_rate.run_sgd("quick", seed=4, vectorized=False, **kw)
+    assert np.array_equal(a.k_tail, b.k_tail)
+    assert np.array_equal(a.k_raw, c.k_raw)
+
+
+def test_plugin_deterministic():
+    kw = dict(n_seeds=2, schemes=("oracle", "plug_and_solve"))
+    a = plugin_rates.run_plugin("quick", seed=2, **kw)
+    b = plugin_rates.run_plugin("quick", seed=2, **kw)
+    for s in kw["schemes"]:
+        assert np.array_equal(a.gap[s], b.gap[s])
+
+
+def test_bad_mode():
+    with pytest.raises(ValueError, match="mode"):
+        variance.variance_settings("medium")
+    with pytest.raises(ValueError, match="mode"):
+        sgd_rate.sgd_settings("slow")
+
+
+# ------------------------------------------------------------------ hooks and figures
+@pytest.fixture(scope="module")
+def ctx(var_result, sgd_result, plugin_result, sm5_result, sm6_result):
+    c = AuditContext("quick", seed=0)
+    for name, res in (("variance", var_result), ("sgd", sgd_result), ("plugin", plugin_result), ("sm5", sm5_result), ("sm6", sm6_result)):
+        c.cache[("verify.experiments", name, "quick", 0)] = ("ok", res)
+    return c
+
+
+@pytest.mark.slow
+def test_hooks_return_recomputed(ctx):
+    import verify.experiments_hooks as H
+
+    calls = [("naive_variance_slope", "D1"), ("naive_variance_leading_constant", "D2"), ("paired_variance_plateau", "D3"),
+             ("variance_reduction", "D1"), ("sgd_gap_slope", "D2", "tail"), ("sgd_gap_slope", "D2", "raw"), ("sgd_gap_slope_median",),
+             ("sample_complexity_slope", "D4"), ("sample_complexity_slope_median",), ("tail_vs_raw_gap_factor", "D2"),
+             ("plugin_slope", "alg2"), ("plugin_slope", "oracle"), ("plugin_gap_ratio", "max"), ("plugin_budget_offset_decades",),
+             ("sm5_pole_sweep_max_error", "cutoff"), ("sm5_newton_residual", "naive"), ("sm5_newton_residual", "parity_shell"),
+             ("sm6_kink_unaware_hessian",)]
+    for name, *args in calls:
+        rec = getattr(H, name)(ctx, *args)
+        assert isinstance(rec, Recomputed), name
+        assert isinstance(rec.value, float) and math.isfinite(rec.value), (name, rec.value)
+        assert len(rec.methods) >= 2, name
+
+
+def test_figures_written(ctx, tmp_path):
+    from verify.experiments import figures
+
+    paths = figures.write_all(ctx, tmp_path)
+    assert [p.name for p in paths] == list(figures.FIGURE_NAMES)
+    for p in paths:
+        head = p.read_bytes()[:8]
+        assert head == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000

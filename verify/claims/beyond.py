@@ -1,0 +1,185 @@
+"""Section 5.1 / section 1.4: first-order against zeroth-order policy gradient (verify.beyond.zeroth_order).
+
+The paper says (section 5.1, and "Comparison with multiplicative-noise LQR" in section 1.4) that the
+single-transition first-order oracle gives Õ(1/eta) (Algorithm 1; Algorithm 2: Õ(eta^-(2s+1)/(2s)))
+while the zeroth-order two-point finite-difference estimation of the LQR literature "leads to"
+Õ(1/eta^2), because "the finite-difference bias (proportional to delta^2) and the Monte Carlo
+variance of the difference (proportional to 1/delta^2) ... combine to produce the Õ(1/eta^2) rate".
+
+Claims per density D1-D3 (measured by :func:`verify.beyond.zeroth_order.run_comparison`, one run per
+audit, cached in the AuditContext):
+
+* ``sec5.1.<method>.slope.<D>`` (rate): the exponent p of N ~ G^p, N the transitions per run and G
+  the achieved E[J(K_hat) - J*], with the log factor of n* divided out (the Õ), 95% bootstrap
+  interval over seeds; confirmed when the paper's exponent lies in it;
+* ``sec5.1.<method>.guarantee.<D>`` (inequality): E[J(K_hat) - J*]/eta <= 1 on the whole eta grid;
+
+and one exact claim, ``sec5.1.zeroth_order.bias_variance_exponent``: the exponent the paper's own two
+ingredients give (sympy and Fraction arithmetic).
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+import sympy
+
+from verify.registry import AuditContext, Claim, Recomputed
+
+__all__ = ["claims", "SLOPE_CLAIMS"]
+
+_REF_51 = "sec5.1 (51-single-transition-closed-form-gradient-oracle); sec1.4 'Comparison with multiplicative-noise LQR'"
+
+#: (method, paper exponent of N in eta, reference, statement) -- the paper_value column is what the paper says
+SLOPE_CLAIMS: tuple[tuple[str, float, str, str], ...] = (
+    ("first_order", -1.0, "thm:sample-complexity-density-known; " + _REF_51,
+     "The first-order (oracle paired-estimator) projected PG, Algorithm 1, needs Õ(1/eta) transitions."),
+    ("algorithm2", -1.25, "thm:total-sample-complexity-pl-basin (s = 2: -(2s+1)/(2s))",
+     "Algorithm 2 (KDE plug-in pairing, s = 2) needs Õ(eta^-(2s+1)/(2s)) = Õ(eta^-5/4) transitions."),
+    ("zeroth_order_literature", -2.0, _REF_51,
+     "The zeroth-order two-point PG needs Õ(1/eta^2) transitions (radius r ~ eta^1/2, as the literature prescribes)."),
+    ("zeroth_order_c3", -2.0, _REF_51,
+     "The zeroth-order two-point PG needs Õ(1/eta^2) transitions -- tested with the radius r ~ eta^1/4 that J's "
+     "local C^3 smoothness allows."),
+)
+GUARANTEE_REFS = {
+    "first_order": "thm:sample-complexity-density-known",
+    "algorithm2": "thm:total-sample-complexity-pl-basin",
+    "zeroth_order_literature": "sec5.1 (zeroth-order rule of numerics.zeroth_order, literature prescription)",
+    "zeroth_order_c3": "sec5.1 (zeroth-order rule of numerics.zeroth_order, C^3 prescription)",
+}
+DENSITIES = ("D1", "D2", "D3")
+
+
+def _comparison(ctx: AuditContext) -> Any:
+    from verify.beyond.zeroth_order import cached_comparison
+
+    return cached_comparison(ctx)
+
+
+def _fmt_ci(ci: tuple[float, float]) -> str:
+    return f"[{ci[0]:.3g}, {ci[1]:.3g}]"
+
+
+def _slope(method: str, density: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        from verify.beyond.zeroth_order import METHOD_LABELS, guarantee, raw_slope, tilde_slope
+
+        r = _comparison(ctx)
+        run = r.run(density, method)
+        s = tilde_slope(run, ctx.seed)
+        raw = raw_slope(run, ctx.seed)
+        g = guarantee(run, ctx.seed)
+        p = run.params
+        capped = [bool(getattr(q, "radius_capped", False)) for q in p]
+        settings = {
+            "method": METHOD_LABELS[method],
+            "eta grid": [float(e) for e in run.etas],
+            "N per run": [int(n) for n in run.samples],
+            "N~ (n* frozen at the largest eta)": [float(x) for x in run.n_tilde()],
+            "mean gap E[J(K_hat) - J*]": [float(x) for x in run.mean_gap],
+            "n_seeds": run.n_seeds,
+            "mode": r.settings.mode,
+            "fit": "p = 1/b, b = OLS slope of log10 G on log10 N~; percentile bootstrap over seeds",
+            "delta (N_delta)": r.settings.delta,
+            "K0": "K* + 0.05",
+            "note": r.settings.note,
+        }
+        if method.startswith("zeroth_order"):
+            settings["smoothing radius r"] = [float(q.radius) for q in p]
+            settings["radius capped at delta/2"] = capped
+        if method == "first_order":
+            settings["sigma^2 (sup over N_delta of Var psi~)"] = [float(x) for x in run.sigma_sq]
+        methods = {
+            "measured: N~ vs achieved gap (claim value)": s.slope,
+            "measured: raw N vs achieved gap (logs kept)": raw.slope,
+            "parameter rule: N~ vs target eta": s.prescribed,
+            "parameter rule: raw N vs target eta": raw.prescribed,
+        }
+        detail = (f"{density}, {run.n_seeds} seeds, eta in [{run.etas.min():.3g}, {run.etas.max():.3g}]: exponent "
+                  f"{s.slope:.3g} {_fmt_ci(s.ci)} (achieved-gap slope b = {s.gap_slope:.3g} {_fmt_ci(s.gap_slope_ci)}); "
+                  f"with logs {raw.slope:.3g} {_fmt_ci(raw.ci)}; the parameter rule gives {s.prescribed:.3g} "
+                  f"({raw.prescribed:.3g} with logs); max E[gap]/eta = {float(g.ratio.max()):.3g}.")
+        if any(capped):
+            detail += f" The radius is capped at delta/2 at {sum(capped)} of {len(capped)} eta (constant-radius regime)."
+        if not s.informative:
+            return Recomputed(value=s.slope, methods=methods, interval=None, detail=detail, settings=settings,
+                              inconclusive_reason=(f"at {run.n_seeds} seeds the bootstrap interval of the achieved-gap slope "
+                                                   f"{_fmt_ci(s.gap_slope_ci)} contains 0, so N cannot be fitted against the "
+                                                   "achieved accuracy at this sample size (run verify --full)"))
+        return Recomputed(value=s.slope, methods=methods, interval=s.ci, detail=detail, settings=settings)
+
+    return recompute
+
+
+def _guarantee(method: str, density: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        from verify.beyond.zeroth_order import guarantee
+
+        r = _comparison(ctx)
+        run = r.run(density, method)
+        g = guarantee(run, ctx.seed)
+        w = g.worst
+        hi_all = float(g.ci[:, 1].max())
+        tail = (run.gaps_tail / run.etas[None, :]).mean(axis=0)
+        detail = (f"{density}, {g.n_seeds} seeds: E[J(K_hat) - J*]/eta = "
+                  + ", ".join(f"{x:.3g} {_fmt_ci(tuple(c))} at eta = {e:.3g}" for x, c, e in zip(g.ratio, g.ci, g.etas))
+                  + f"; tail average of the last half: {', '.join(f'{x:.3g}' for x in tail)}.")
+        return Recomputed(value=float(g.ratio[w]), methods={"mean over seeds (worst eta)": float(g.ratio[w])},
+                          interval=(float(g.ci[:, 0].max()), hi_all), detail=detail,
+                          settings={"eta grid": [float(e) for e in g.etas], "n_seeds": g.n_seeds,
+                                    "interval": "(max over eta of the lower 95% bounds, max over eta of the upper bounds)",
+                                    "K_hat": "K^(n*), the algorithm's output", "mode": r.settings.mode})
+
+    return recompute
+
+
+def _bias_variance_exponent(ctx: AuditContext) -> Recomputed:
+    """The exponent of N in eta implied by 'finite-difference bias ~ delta^2, variance ~ 1/delta^2'.
+
+    PL-SGD with gradient bias beta and variance v per step has floor ~ beta^2/mu + v/(mu m)
+    (thm:total-sample-complexity-pl-basin, Steps 3-5): with beta = C delta^2 and v = V/delta^2,
+    beta^2 <= c eta forces delta = (c eta)^(1/4)/sqrt(C) and m = V/(c eta delta^2) ~ eta^-3/2.
+    Reading the delta^2 as a *function-value* smoothing bias (L delta^2 <= eta, an L-smooth cost)
+    gives delta ~ eta^(1/2) and m ~ eta^-2 -- the rate the paper quotes.
+    """
+    eta, C, V, c, L = sympy.symbols("eta C V c L", positive=True)
+    delta_grad = (c * eta) ** sympy.Rational(1, 4) / sympy.sqrt(C)
+    m_grad = V / (c * eta * delta_grad**2)
+    p_grad = sympy.limit(sympy.log(m_grad) / sympy.log(eta), eta, 0)
+    delta_val = sympy.sqrt(eta / L)
+    m_val = V / (c * eta * delta_val**2)
+    p_val = sympy.limit(sympy.log(m_val) / sympy.log(eta), eta, 0)
+    f_grad = Fraction(-1) + Fraction(-2) * Fraction(1, 4)  # eta^-1 from the variance budget, delta^-2 = eta^-1/2
+    ok = sympy.Rational(f_grad.numerator, f_grad.denominator) == p_grad
+    return Recomputed(
+        value=float(p_grad), methods={"sympy (gradient bias ~ delta^2)": str(p_grad), "fractions": str(f_grad),
+                                      "sympy (function-value bias ~ delta^2)": str(p_val)},
+        passed=bool(ok),
+        detail=(f"With the gradient bias of the central difference ~ delta^2 (C^3 cost) and Var ~ 1/(m delta^2), the "
+                f"per-iteration sample size is m ~ eta^({p_grad}) (delta ~ eta^(1/4)); only the L-smooth reading "
+                f"(function-value bias L delta^2 <= eta, i.e. gradient bias ~ delta) gives eta^({p_val}). "
+                "See the measured sec5.1.zeroth_order_c3.slope.* claims."),
+        settings={"PL-SGD floor": "beta^2/(2 mu0) + Var/(2 mu0 m) (thm:total-sample-complexity-pl-basin Steps 3-5)"},
+    )
+
+
+def claims() -> list[Claim]:
+    out: list[Claim] = []
+    for method, pv, ref, st in SLOPE_CLAIMS:
+        for d in DENSITIES:
+            out.append(Claim(id=f"sec5.1.{method}.slope.{d}", ref=ref, statement=f"{st} ({d}; N against the achieved accuracy)",
+                             kind="rate", section="sec5", paper_value=pv, recompute=_slope(method, d)))
+    for method, _, _, _ in SLOPE_CLAIMS:
+        for d in DENSITIES:
+            out.append(Claim(id=f"sec5.1.{method}.guarantee.{d}", ref=GUARANTEE_REFS[method],
+                             statement=f"E[J(K_hat) - J*] <= eta at every eta of the grid ({method}, {d}).",
+                             kind="inequality", section="sec5", paper_value=1.0, relation="<=", recompute=_guarantee(method, d)))
+    out.append(Claim(id="sec5.1.zeroth_order.bias_variance_exponent", ref=_REF_51,
+                     statement=("The finite-difference bias (proportional to delta^2) and the Monte-Carlo variance "
+                                "(proportional to 1/delta^2) combine to produce the Õ(1/eta^2) rate."),
+                     kind="rate", section="sec5", paper_value=-2.0, recompute=_bias_variance_exponent))
+    return out
