@@ -117,6 +117,7 @@ EPS_CASES = [("D1", Q(-5, 6), Q(1, 10)), ("D1", Q(-5, 6), Q(1, 10**6)), ("D2", Q
              ("D4", Q(-31, 32), Q(1, 10**4)), ("D1", Q(-1, 2), Q(1, 100))]
 
 
+@pytest.mark.slow
 @pytest.mark.highprec
 @pytest.mark.parametrize("name,K0,eps", EPS_CASES, ids=[f"{n}-K={k}-eps={e}" for n, k, e in EPS_CASES])
 def test_J_eps_and_derivatives_match_sympy_closed_form(name, K0, eps):

@@ -104,3 +104,20 @@ def test_moreau_stochastic_gradient_unbiased_in_the_limit(rng):
     est = moreau_stochastic_grad(d2, K, 1e-2, B)
     ref = moreau_grad(d2, K, 1e-2)
     assert abs(est.mean() - ref) < 5 * est.std() / np.sqrt(est.size) + 0.05 * abs(ref)
+
+
+def test_regularization_comparison_quick(tmp_path):
+    """The section 5.6 comparison: Cauchy bias ~ C_b eps, Moreau bias 0, risk-sensitive numerator
+    variance infinite exactly for theta <= 1/2; the figure is written."""
+    from verify.beyond.regularization import compare_regularizations, plot_regularizations
+
+    d = compare_regularizations("D2", quick=True, seed=1)
+    cb = numerics.local_constants(numerics.paper_density("D2"), 0.14).cb_bar_kstar
+    # J_eps* - J* = C_b eps + O(eps^2): within 2% at eps = 1e-3
+    assert abs(d.cauchy_bias[-1] / d.eps[-1] / cb - 1) < 0.02
+    assert max(abs(b) for b in d.moreau_bias) < 1e-12
+    for th, v in zip(d.theta, d.rs_numerator_var):
+        assert (v == np.inf) == (th <= 0.5)
+    assert d == compare_regularizations("D2", quick=True, seed=1)  # seeded
+    plot_regularizations(d, str(tmp_path / "r.png"))
+    assert (tmp_path / "r.png").stat().st_size > 10_000

@@ -100,6 +100,9 @@ WARM_START = 0.05  # K_0 = K* + 0.05 (section 6)
 S_SMOOTHNESS = 2  # Algorithm 2's s for D1-D3 (rho in C^2; section 6 uses s = 2)
 VARIANCE_GRID = 57  # gains over N_delta for Algorithm 1's sigma^2 (as numerics.plugin.guarantee_ratios)
 FIRST_ORDER_MAX_SAMPLES = 10**8
+#: relative time per transition of DirectCostOracle's exact samplers (measured: uniform ~6 ns, Beta(2,2)
+#: inverse cdf ~30 ns, truncated-normal rejection ~35 ns per draw on the CI machine)
+SAMPLER_WEIGHT = (("D1", 1.0), ("D2", 4.0), ("D3", 4.0))
 
 SETTINGS_NOTE = (
     "eta grids (factor-2 ladders) per method and density: first-order and Algorithm 2 on {5e-2, 2.5e-2, 1.25e-2} "
@@ -115,17 +118,20 @@ SETTINGS_NOTE = (
 
 @dataclass(frozen=True)
 class SeedBudget:
-    """Runs per (method, density): n = clip(floor(budget / cost), lo, hi), where cost is the sum over the
-    eta grid of the per-run ``unit`` ("transitions", or "iterations" for Algorithm 2, whose per-run KDE
-    evaluation per iteration dominates its time), computed from the parameter rule before running."""
+    """Runs per (method, density): n = clip(floor(budget / (weight * cost)), lo, hi), where cost is the sum
+    over the eta grid of the per-run ``unit`` ("transitions", or "iterations" for Algorithm 2, whose per-run
+    KDE evaluation per iteration dominates its time), computed from the parameter rule before running;
+    ``weight`` is the density's relative cost per unit (:data:`SAMPLER_WEIGHT` for the cost oracle)."""
 
     unit: str
     budget: float
     lo: int
     hi: int
+    weights: tuple[tuple[str, float], ...] = ()
 
-    def seeds(self, cost: float) -> int:
-        return int(min(self.hi, max(self.lo, math.floor(self.budget / max(1.0, float(cost))))))
+    def seeds(self, cost: float, density: str = "") -> int:
+        w = dict(self.weights).get(density, 1.0)
+        return int(min(self.hi, max(self.lo, math.floor(self.budget / max(1.0, w * float(cost))))))
 
 
 @dataclass(frozen=True)
@@ -154,16 +160,16 @@ def comparison_settings(mode: str) -> ComparisonSettings:
         c3 = {"D1": _ladder(0.4, 3), "D2": _ladder(0.05, 3), "D3": _ladder(0.05, 3)}
         budgets = {"first_order": SeedBudget("transitions", 3e6, 16, 256),
                    "algorithm2": SeedBudget("iterations", 3e2, 3, 32),
-                   "zeroth_order_literature": SeedBudget("transitions", 5e6, 4, 24),
-                   "zeroth_order_c3": SeedBudget("transitions", 5e6, 4, 24)}
+                   "zeroth_order_literature": SeedBudget("transitions", 2.5e7, 4, 24, SAMPLER_WEIGHT),
+                   "zeroth_order_c3": SeedBudget("transitions", 2.5e7, 4, 24, SAMPLER_WEIGHT)}
     elif mode == "full":
         fo = tuple(float(x) for x in np.geomspace(5e-2, 2e-3, 6))
         lit = {"D1": _ladder(0.2, 5), "D2": _ladder(0.05, 4), "D3": _ladder(0.05, 4)}
         c3 = {"D1": _ladder(0.4, 5), "D2": _ladder(0.05, 5), "D3": _ladder(0.05, 5)}
-        budgets = {"first_order": SeedBudget("transitions", 8e7, 32, 512),
-                   "algorithm2": SeedBudget("iterations", 1.5e4, 8, 128),
-                   "zeroth_order_literature": SeedBudget("transitions", 1.5e8, 8, 96),
-                   "zeroth_order_c3": SeedBudget("transitions", 1.5e8, 8, 96)}
+        budgets = {"first_order": SeedBudget("transitions", 4e7, 16, 512),
+                   "algorithm2": SeedBudget("iterations", 4e3, 8, 64),
+                   "zeroth_order_literature": SeedBudget("transitions", 3e8, 8, 64, SAMPLER_WEIGHT),
+                   "zeroth_order_c3": SeedBudget("transitions", 3e8, 8, 64, SAMPLER_WEIGHT)}
     else:
         raise ValueError(f"mode must be 'quick' or 'full', got {mode!r}")
     etas: dict[tuple[str, str], tuple[float, ...]] = {}
@@ -264,7 +270,7 @@ def _run_method(method: str, name: str, di: int, mi: int, st: ComparisonSettings
     etas = st.etas[(method, name)]
     Kgrid = np.linspace(zc.k_star - st.delta, zc.k_star + st.delta, VARIANCE_GRID)
     plan, sig, cost = _plan(method, rho, etas, st, c, zc, Kgrid)
-    ns = st.budgets[method].seeds(cost)
+    ns = st.budgets[method].seeds(cost, name)
     k0 = zc.k_star + st.warm_start
     n_eta = len(etas)
     gaps, gaps_t = np.empty((ns, n_eta)), np.empty((ns, n_eta))

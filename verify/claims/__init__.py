@@ -6,6 +6,7 @@
 * :mod:`verify.claims.rates` -- tab:complexity_bounds_matched rows and every exponent of sections 4-5 and SM2
 * :mod:`verify.claims.algorithms` -- alg:density-known-pg, alg:density-unknown-pg, label wrappers of proofs_checks
 * :mod:`verify.claims.checks` -- one claim per check of the proofs_checks suites
+* :mod:`verify.claims.regularization` -- section 1.2 risk-sensitive family, section 5.6 "Why this regularization"
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import importlib
 
 __all__ = ["MODULES", "collect"]
 
-MODULES = ("sec6_numerics", "supplement_numerics", "theory", "rates", "algorithms", "checks")
+MODULES = ("sec6_numerics", "supplement_numerics", "theory", "rates", "algorithms", "checks", "beyond", "regularization")
 
 
 def collect() -> list:

@@ -20,11 +20,9 @@ ingredients give (sympy and Fraction arithmetic).
 
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 from typing import Any
 
-import numpy as np
 import sympy
 
 from verify.registry import AuditContext, Claim, Recomputed

@@ -1,0 +1,185 @@
+"""Claims of section 1.2 (risk-sensitive family) and section 5.6 "Why this regularization".
+
+The paper states two checkable facts about beta^theta (its gradient formula, and beta^theta -> J
+as theta -> 0) and argues qualitatively about the three regularizations.  The measured comparison
+(:mod:`verify.beyond.regularization`) turns the qualitative statements into claims with evidence.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mpmath
+
+from verify.claims import _sources as src
+from verify.registry import AuditContext, Claim, Recomputed, register_figure
+
+__all__ = ["claims"]
+
+S12 = "section 1.2 (Position in the risk-sensitive family)"
+S56 = "section 5.6 par:why-Cauchy-regularization"
+#: gains at which the gradient formula is checked (pole inside and outside the support)
+GAINS = (-1.2, -0.9, -0.75, 0.4)
+THETAS = (1.0, 0.3, 0.01)
+
+
+def _mp_beta(rho, K, theta):
+    """theta^{-1} log ∫ rho |1+bK|^theta db with mpmath, split at the pole and the kinks (caller's precision)."""
+    K = mpmath.mpf(K)
+    bs = -1 / K
+    pts = sorted(set([rho.lo, rho.hi, *rho.kinks] + ([bs] if rho.lo < bs < rho.hi else [])))
+    m = mpmath.quad(lambda b: rho.pdf(b) * abs(1 + b * K) ** theta, pts)
+    return mpmath.log(m) / theta
+
+
+def _gradient_formula(name: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        from numerics.regularizations import risk_sensitive_grad
+
+        rho = src.density(ctx, name)
+        mrho = src.mp_density(ctx, name)
+        worst, rows = 0.0, []
+        with mpmath.workdps(max(ctx.mp_dps, 20)):
+            for K in GAINS:
+                for th in THETAS:
+                    ref = float(mpmath.diff(lambda k: _mp_beta(mrho, k, th), mpmath.mpf(K)))
+                    val = float(risk_sensitive_grad(rho, K, th))
+                    err = abs(val - ref) / max(1.0, abs(ref))
+                    worst = max(worst, err)
+                    rows.append((K, th, val, ref))
+        K, th, val, ref = rows[-1]
+        return Recomputed(
+            value=worst,
+            methods={"numerics: E[|v|^theta b/v]/E[|v|^theta] (power-kernel quadrature)": val,
+                     "mpmath.diff of beta^theta (tanh-sinh, split at the pole)": ref},
+            passed=worst <= 1e-9,
+            detail=f"max relative difference {worst:.2e} over K in {GAINS} x theta in {THETAS} (last row K={K}, theta={th}).",
+        )
+
+    return recompute
+
+
+def _limit_theta0(name: str):
+    def recompute(ctx: AuditContext) -> Recomputed:
+        mrho = src.mp_density(ctx, name)
+        ks = src.kstar(ctx, name)
+        K = ks.k_star
+        with mpmath.workdps(max(ctx.mp_dps, 30)):
+            Km = mpmath.mpf(K)
+            bs = -1 / Km
+            pts = sorted(set([mrho.lo, mrho.hi, *mrho.kinks, bs]))
+            logv = lambda b: mpmath.log(abs(1 + b * Km))
+            J = mpmath.quad(lambda b: mrho.pdf(b) * logv(b), pts)
+            m2 = mpmath.quad(lambda b: mrho.pdf(b) * logv(b) ** 2, pts)
+            half_var = (m2 - J**2) / 2
+            ths = [mpmath.mpf(10) ** (-k) for k in (6, 7, 8)]
+            ratios = [(_mp_beta(mrho, Km, t) - J) / t for t in ths]
+            # Richardson in theta (the ratio is half_var + O(theta))
+            lim = ratios[-1] + (ratios[-1] - ratios[-2]) / 9
+            err = abs(lim - half_var)
+        return Recomputed(
+            value=float(lim),
+            methods={"mpmath: Richardson limit of (beta^theta - J)/theta": float(lim),
+                     "mpmath: Var[log|1+BK*|]/2 (cumulant expansion)": float(half_var)},
+            passed=bool(err <= 1e-10 * max(1.0, abs(half_var))) and abs(float(ratios[-1] * ths[-1])) < 1e-7,
+            detail=f"beta^theta(K*) - J(K*) = theta Var[log|v|]/2 + O(theta^2): (beta-J)/theta -> {float(lim):.12f}, "
+                   f"Var/2 = {float(half_var):.12f}; so beta^theta -> J linearly in theta.",
+        )
+
+    return recompute
+
+
+def _comparison(ctx: AuditContext, name: str = "D2"):
+    from verify.beyond.regularization import compare_regularizations
+
+    return ctx.cached(("regularization_comparison", name, ctx.mode, ctx.seed),
+                      lambda: compare_regularizations(name, quick=ctx.quick, seed=ctx.seed))
+
+
+def _rs_estimation(ctx: AuditContext) -> Recomputed:
+    d = _comparison(ctx)
+    inf_thetas = [t for t, v in zip(d.theta, d.rs_numerator_var) if not math.isfinite(v)]
+    fin = [(t, v) for t, v in zip(d.theta, d.rs_numerator_var) if math.isfinite(v)]
+    holds = bool(inf_thetas) and all(t <= 0.5 for t in inf_thetas) and all(t > 0.5 for t, _ in fin)
+    return Recomputed(
+        value="holds" if holds else "fails",
+        methods={f"Var single-sample numerator, theta={t:g}": v for t, v in zip(d.theta, d.rs_numerator_var)}
+        | {f"MC Var ratio estimator (batch {d.rs_batch}), theta={t:g}": v for t, v in zip(d.theta, d.rs_ratio_var)},
+        passed=holds,
+        detail="The single-sample numerator |v|^theta B/v of the beta^theta gradient has infinite variance at K* for every "
+               f"theta <= 1/2 (E ∫ |b - b_sing|^(2theta-2) diverges) and the batch-{d.rs_batch} ratio estimator's variance grows "
+               f"from {d.rs_ratio_var[0]:.3g} (theta={d.theta[0]:g}) to {d.rs_ratio_var[-1]:.3g} (theta={d.theta[-1]:g}): "
+               "sample-level estimation is indeed harder than for the Cauchy form, whose paired estimator stays at "
+               f"{max(d.cauchy_var_paired):.3g}.",
+    )
+
+
+def _moreau_no_bias(ctx: AuditContext) -> Recomputed:
+    d = _comparison(ctx)
+    worst = max(abs(b) for b in d.moreau_bias)
+    return Recomputed(
+        value=worst,
+        methods={"numerics: min J^M_eps - J* (prox by Newton)": worst,
+                 "Cauchy J_eps* - J* at the same eps": d.cauchy_bias[-1]},
+        passed=worst <= 1e-12,
+        detail=f"The Moreau envelope's minimum equals J* exactly (bias {worst:.1e} for eps in {d.eps}), whereas the Cauchy "
+               f"bias is {d.cauchy_bias[-1]:.3g} at eps={d.eps[-1]:g} (= C_b eps); but its stochastic gradient needs an inner "
+               f"prox solve ({d.moreau_inner} samples per gradient here, per-sample variance "
+               f"{d.moreau_var[-1] * d.moreau_inner:.3g} using psi~ inside): no single-sample estimator.",
+    )
+
+
+def _cauchy_variance_uniform(ctx: AuditContext) -> Recomputed:
+    d = _comparison(ctx)
+    growth = d.cauchy_var_naive[-1] / d.cauchy_var_naive[0]
+    flat = max(d.cauchy_var_paired) / min(d.cauchy_var_paired)
+    holds = growth > 10 * (d.eps[0] / d.eps[-1]) ** 0.5 and flat < 2.0
+    return Recomputed(
+        value="holds" if holds else "fails",
+        methods={f"Var psi, eps={e:g}": v for e, v in zip(d.eps, d.cauchy_var_naive)}
+        | {f"Var psi~, eps={e:g}": v for e, v in zip(d.eps, d.cauchy_var_paired)},
+        passed=holds,
+        detail=f"Cauchy form: Var[psi] grows {growth:.3g}x from eps={d.eps[0]:g} to {d.eps[-1]:g} while Var[psi~] stays within a "
+               f"factor {flat:.3g}: the parity structure the paper credits to this regularization gives an O(1) estimator.",
+    )
+
+
+def _plot(ctx: AuditContext, outdir: str) -> list[str]:
+    import os
+
+    from verify.beyond.regularization import plot_regularizations
+
+    path = os.path.join(outdir, "regularizations.png")
+    plot_regularizations(_comparison(ctx), path)
+    return [path]
+
+
+register_figure("regularizations", _plot)
+
+
+def claims() -> list[Claim]:
+    out = []
+    for name in ("D1", "D2", "D3"):
+        out.append(Claim(
+            id=f"sec1.2.risk_sensitive.gradient_formula.{name}", ref=S12,
+            statement="d beta^theta/dK = E[|1+BK|^theta B/(1+BK)] / E[|1+BK|^theta] for every theta > 0.",
+            kind="identity", section="sec1", paper_value="holds", recompute=_gradient_formula(name)))
+        out.append(Claim(
+            id=f"sec1.2.risk_sensitive.limit_theta0.{name}", ref=S12,
+            statement="beta^theta(K) -> J(K) as theta -> 0 (checked at K*, 30 digits, with the rate).",
+            kind="identity", section="sec1", paper_value="holds", recompute=_limit_theta0(name)))
+    out.append(Claim(
+        id="sec5.6.why_regularization.risk_sensitive_estimation", ref=S56,
+        statement="The risk-sensitive form complicates sample-level gradient estimation (measured: infinite single-sample "
+                  "variance for theta <= 1/2, growing ratio-estimator variance as theta -> 0).",
+        kind="inequality", section="sec5", paper_value="holds", recompute=_rs_estimation))
+    out.append(Claim(
+        id="sec5.6.why_regularization.moreau", ref=S56,
+        statement="The Moreau envelope is generic (no bias at the optimum) but has no closed-form single-sample estimator.",
+        kind="inequality", section="sec5", paper_value="holds", recompute=_moreau_no_bias))
+    out.append(Claim(
+        id="sec5.6.why_regularization.cauchy_parity", ref=S56,
+        statement="The Cauchy form preserves the parity structure: its paired estimator has O(1) variance as eps -> 0 while "
+                  "the naive one diverges.",
+        kind="inequality", section="sec5", paper_value="holds", recompute=_cauchy_variance_uniform))
+    return out
