@@ -116,14 +116,17 @@ class Density:
         """Support endpoints and kinks, sorted: where the pdf is not analytic."""
         return (self.lo, *self.kinks, self.hi)
 
-    def pdf(self, b: np.ndarray | float) -> np.ndarray:
-        """rho(b), vectorized; zero outside ``[lo, hi]``."""
+    def _masked(self, fn: ArrayFn, b: np.ndarray | float) -> np.ndarray:
         b = np.asarray(b, dtype=float)
         inside = (b >= self.lo) & (b <= self.hi)
         out = np.zeros_like(b)
         if np.any(inside):
-            out[inside] = self._pdf(b[inside])
+            out[inside] = fn(b[inside])
         return out
+
+    def pdf(self, b: np.ndarray | float) -> np.ndarray:
+        """rho(b), vectorized; zero outside ``[lo, hi]``."""
+        return self._masked(self._pdf, b)
 
     def pdf_inside(self, b: np.ndarray) -> np.ndarray:
         """rho(b) for points the caller guarantees lie in ``[lo, hi]`` (no masking: the quadrature's fast path)."""
@@ -135,12 +138,7 @@ class Density:
 
     def dpdf(self, b: np.ndarray | float) -> np.ndarray:
         """rho'(b), vectorized; zero outside ``[lo, hi]``; the right derivative at a kink."""
-        b = np.asarray(b, dtype=float)
-        inside = (b >= self.lo) & (b <= self.hi)
-        out = np.zeros_like(b)
-        if np.any(inside):
-            out[inside] = self._dpdf(b[inside])
-        return out
+        return self._masked(self._dpdf, b)
 
     def cdf(self, b: np.ndarray | float) -> np.ndarray:
         """Pr(B <= b)."""

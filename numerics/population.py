@@ -179,15 +179,21 @@ def _check_hessian_exists(rho: Density, k: np.ndarray) -> None:
                 )
 
 
+def _decomposition(rho: Density, k: np.ndarray, eps: float) -> tuple[np.ndarray, np.ndarray]:
+    """(B_eps, I_eps) on a flat array of validated gains, after the existence check at eps = 0."""
+    if eps == 0.0:
+        _check_hessian_exists(rho, k)
+    B = _boundary_term(rho, k, eps)
+    I = -_integral(rho, _f_g(rho), k, "pv" if eps == 0.0 else "reg", eps, 1) / k
+    return B, I
+
+
 def hessian_parts(rho: Density, K: ArrayLike, eps: float) -> HessianParts:
     """B_eps(K), I_eps(K) of Theorem 3.3 and the raw integral of eq. (hess_raw)."""
     rho = _check_density(rho)
     eps = check_eps(eps)
     k, shape, scalar = _gains(K)
-    if eps == 0.0:
-        _check_hessian_exists(rho, k)
-    B = _boundary_term(rho, k, eps)
-    I = -_integral(rho, _f_g(rho), k, "pv" if eps == 0.0 else "reg", eps, 1) / k
+    B, I = _decomposition(rho, k, eps)
     raw: Optional[ArrayLike]
     if eps == 0.0 and np.any(np.isin(pole_position(rho, k), (0, 2, 3))):
         raw = None
@@ -208,8 +214,5 @@ def hessian(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
     rho = _check_density(rho)
     eps = check_eps(eps)
     k, shape, scalar = _gains(K)
-    if eps == 0.0:
-        _check_hessian_exists(rho, k)
-    B = _boundary_term(rho, k, eps)
-    I = -_integral(rho, _f_g(rho), k, "pv" if eps == 0.0 else "reg", eps, 1) / k
+    B, I = _decomposition(rho, k, eps)
     return _shape(B + I, shape, scalar)

@@ -154,7 +154,8 @@ def test_cost_variance_uniform_closed_form(K):
 def test_cost_variance_monte_carlo(rho):
     K, n = -0.95, 400_000
     c = DirectCostOracle(rho, 13, None).costs(K, n)
-    se = c.var() * math.sqrt(2.0 / n) * 2.0  # sd of the sample variance of a heavy-ish (log) law: kurtosis allowance x2
+    d = c - c.mean()
+    se = math.sqrt((np.mean(d**4) - np.mean(d**2) ** 2) / n)  # CLT sd of the sample variance: sqrt((mu4 - sigma^4)/n)
     assert abs(c.var() - cost_variance(rho, K)) <= Z_TOL * se
 
 
