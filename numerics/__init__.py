@@ -59,3 +59,18 @@ __all__ += [
     "ClosedLoopStream",
     "DirectStream",
 ]
+
+from numerics.algorithms import algorithm1, naive_pg, preliminary_phase, projected_pg, robbins_monro
+from numerics.plugin import algorithm2, guarantee_ratios, mle_plugin, plug_and_solve
+
+__all__ += [
+    "algorithm1",
+    "naive_pg",
+    "preliminary_phase",
+    "projected_pg",
+    "robbins_monro",
+    "algorithm2",
+    "guarantee_ratios",
+    "mle_plugin",
+    "plug_and_solve",
+]

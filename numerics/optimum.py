@@ -115,6 +115,10 @@ def newton_pv(
             msg = "Hessian zero or not finite"
             break
         step = gk / hk
+        if abs(step) <= 4.0 * np.spacing(abs(k)):
+            # the residual is at its rounding floor (about 1e-15 for the parity shell): stop here
+            converged, msg = True, "step at rounding level"
+            break
         k_new = k - step
         if keep_inside:
             for _ in range(60):

@@ -130,6 +130,7 @@ class ClosedLoopStream:
     ) -> None:
         self.a = check_growth_factor(a)
         self._direct = DirectStream(rho, seed, n_seeds=n_seeds)
+        self.rho = rho
         self.n_seeds = self._direct.n_seeds
         shape = () if n_seeds is None else (self.n_seeds,)
         x = check_finite_array("x0", x0)

@@ -23,7 +23,8 @@ The two-point estimator
     g_hat(K) = ( mean_{i<=m} c_i(K + r) - mean_{i<=m} c'_i(K - r) ) / (2 r)
 
 uses 2m *independent* transitions (the closed loop runs one gain at a time: there are no common
-random numbers, unlike the two-point setting of Malik et al.).  It is unbiased for the derivative
+random numbers, whereas the two evaluations of the two-point setting of Malik et al. share their
+randomness).  It is unbiased for the derivative
 of the r-smoothed cost
 
     J_r(K) = (1/(2r)) int_{-r}^{r} J(K + v) dv,     J_r'(K) = (J(K + r) - J(K - r)) / (2r),
@@ -39,8 +40,9 @@ Parameter prescriptions (PL-SGD on J_r with the local constants mu0, L0 of N_del
 a_n := E[J_r(K_n) - min J_r] <= gamma^n Delta_bar + Var/(2 mu0), gamma = 1 - mu0/L0,
 Delta_bar = L0 delta^2/2 as in Algorithm 1):
 
-* ``"literature"`` (r ~ eta^{1/2}; Fazel et al. Lemma on smoothing, Malik et al. sec. 3 with
-  r ~ sqrt(eps/L)): only L0-smoothness is used.  J is convex on N_delta (mu0 > 0), so
+* ``"literature"`` (r ~ eta^{1/2}): only L0-smoothness is used, as in the smoothing analyses of
+  Fazel et al. (2018) and Malik et al. (2019), where an L-smooth cost has function-value smoothing
+  bias O(L r^2), so the radius must shrink like sqrt(eta/L).  J is convex on N_delta (mu0 > 0), so
   0 <= J_r - J <= L0 r^2/6 (E[u^2] = 1/3 for u ~ U[-1, 1]), and
   J(K_hat) - J* <= (J_r(K_hat) - min J_r) + L0 r^2/6.  Each of the three terms gets eta/3:
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
+import numpy as np
 import sympy
 
 from verify.registry import AuditContext, Claim, Recomputed
@@ -103,6 +104,23 @@ def _slope(method: str, density: str):
                   f"({raw.prescribed:.3g} with logs); max E[gap]/eta = {float(g.ratio.max()):.3g}.")
         if any(capped):
             detail += f" The radius is capped at delta/2 at {sum(capped)} of {len(capped)} eta (constant-radius regime)."
+        if method == "algorithm2":
+            cR = r.settings.alg2_constants[0]
+            rcap = [bool(q.R < cR * q.eta ** (1.0 / (2 * q.s)) * (1 - 1e-12)) for q in p]
+            settings["pairing radius R"] = [float(q.R) for q in p]
+            settings["R capped at tau/2"] = rcap
+            if any(rcap):
+                detail += (f" R = tau/2 (capped) at {sum(rcap)} of {len(rcap)} eta: there N = O(1/(R eta)) grows like "
+                           "1/eta (pre-asymptotic regime of the rule).")
+        if method.startswith("zeroth_order") and "first_order" in r.methods:
+            fo = r.run(density, "first_order")
+            common = [e for e in run.etas if np.any(np.isclose(fo.etas, e, rtol=1e-12))]
+            if common:
+                e = max(common)
+                nz = float(run.samples[np.isclose(run.etas, e, rtol=1e-12)][0])
+                n1 = float(fo.samples[np.isclose(fo.etas, e, rtol=1e-12)][0])
+                settings[f"N zeroth / N first-order at eta = {e:g}"] = nz / n1
+                detail += f" At eta = {e:g}: {nz:.3g} transitions against Algorithm 1's {n1:.3g} ({nz / n1:.3g}x)."
         if not s.informative:
             return Recomputed(value=s.slope, methods=methods, interval=None, detail=detail, settings=settings,
                               inconclusive_reason=(f"at {run.n_seeds} seeds the bootstrap interval of the achieved-gap slope "
