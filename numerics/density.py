@@ -346,11 +346,20 @@ def triangular(lo: float, apex: float, hi: float, name: Optional[str] = None) ->
     up = 2.0 / (L * (apex - lo)) if apex > lo else 0.0
     down = 2.0 / (L * (hi - apex)) if apex < hi else 0.0
 
+    # rising branch on [lo, apex), falling on [apex, hi]; with the apex on an endpoint one branch is the
+    # whole support (including that endpoint, where rho = 2/L)
+    if apex >= hi:
+        rising = lambda x: np.ones(np.shape(x), dtype=bool)
+    elif apex <= lo:
+        rising = lambda x: np.zeros(np.shape(x), dtype=bool)
+    else:
+        rising = lambda x: x < apex
+
     def pdf(x: np.ndarray) -> np.ndarray:
-        return np.where(x < apex, up * (x - lo), down * (hi - x))
+        return np.where(rising(x), up * (x - lo), down * (hi - x))
 
     def dpdf(x: np.ndarray) -> np.ndarray:
-        return np.where(x < apex, up, -down)
+        return np.where(rising(x), up, -down)
 
     interior = lo < apex < hi
     return Density(

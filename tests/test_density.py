@@ -115,3 +115,12 @@ def test_from_callable_matches_builtin():
 def test_bad_density_input(build, match):
     with pytest.raises(ValueError, match=match):
         build()
+
+
+def test_triangular_with_apex_on_an_endpoint():
+    """Found by tests/test_accuracy.py: the apex on b_max must carry rho(b_max) = 2/L, not 0."""
+    up = numerics.triangular(0.5, 1.5, 1.5)
+    down = numerics.triangular(0.5, 0.5, 1.5)
+    np.testing.assert_allclose(up.pdf(np.array([0.5, 1.0, 1.5])), [0.0, 1.0, 2.0])
+    np.testing.assert_allclose(down.pdf(np.array([0.5, 1.0, 1.5])), [2.0, 1.0, 0.0])
+    assert up.kinks == () and down.kinks == ()

@@ -111,6 +111,20 @@ def test_closed_loop_and_direct_oracles_agree_in_distribution():
     np.testing.assert_allclose(cl, dc, rtol=0, atol=CLOSED_LOOP_ATOL)
 
 
+#: closed-loop vs direct runs of the whole algorithm: cost differences 1e-12 enter g_hat divided by 2r ~ 0.13,
+#: and the projected iteration contracts them (step 1/L0 < 1/H)
+CLOSED_LOOP_RUN_TOL = 1e-9
+
+
+def test_algorithm_fed_by_the_closed_loop():
+    k0 = ZC3.k_star + 0.05
+    cl = ClosedLoopCostOracle(ClosedLoopStream(D3, 1.0, k0, seed=17, n_seeds=2))
+    a = zeroth_order_pg(0.05, cl, ZC3, k0=k0)
+    b = zeroth_order_pg(0.05, DirectCostOracle(D3, 17, 2, sampler="density"), ZC3, k0=k0)
+    np.testing.assert_allclose(a.iterates, b.iterates, rtol=0, atol=CLOSED_LOOP_RUN_TOL)
+    assert a.samples_used == b.samples_used == 2 * a.params.m * a.params.n_star
+
+
 # ------------------------------------------------------------------ unbiased for the smoothed gradient
 def test_unbiased_for_smoothed_gradient_and_variance():
     K, r, m, n = ZC3.k_star + 0.03, 0.02, 20_000, 64

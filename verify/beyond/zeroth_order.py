@@ -43,9 +43,9 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 import scipy.stats
@@ -436,7 +436,7 @@ def guarantee(run: MethodRun, seed: int = 0) -> GuaranteeResult:
 # ------------------------------------------------------------------ figure
 def plot_comparison(result: ComparisonResult, path: Path) -> Path:
     """N against the achieved E[J(K_hat) - J*] (95% intervals) for every method, one log-log axis per
-    density; measured tilde slopes in the legend; dotted: N against the target eta."""
+    density; the measured exponents (:func:`tilde_slope`) in the legend; dotted: N against the target eta."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -446,7 +446,7 @@ def plot_comparison(result: ComparisonResult, path: Path) -> Path:
               "zeroth_order_c3": "tab:purple"}
     markers = {"first_order": "o", "algorithm2": "^", "zeroth_order_literature": "s", "zeroth_order_c3": "D"}
     nd = len(result.densities)
-    fig, axes = plt.subplots(1, nd, figsize=(5.2 * nd, 4.4), squeeze=False)
+    fig, axes = plt.subplots(1, nd, figsize=(5.4 * nd, 5.6), squeeze=False)
     for ax, d in zip(axes[0], result.densities):
         for m in result.methods:
             run = result.run(d, m)
@@ -455,15 +455,16 @@ def plot_comparison(result: ComparisonResult, path: Path) -> Path:
             lo, hi = g.ci[:, 0] * run.etas, g.ci[:, 1] * run.etas
             G = run.mean_gap
             ax.errorbar(G, run.samples, xerr=[G - lo, hi - G], color=colors[m], marker=markers[m], ms=5, lw=1.4, capsize=2,
-                        label=f"{METHOD_LABELS[m]}: slope {sl.slope:.2f} [{sl.ci[0]:.2f}, {sl.ci[1]:.2f}]")
-            ax.plot(run.etas, run.samples, ls=":", color=colors[m], lw=1, alpha=0.7)
+                        label=f"{METHOD_LABELS[m]}: {sl.slope:.2f} [{sl.ci[0]:.2f}, {sl.ci[1]:.2f}]")
+            ax.plot(run.etas, run.samples, ls=":", color=colors[m], lw=1, alpha=0.6)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("E[J(K_hat) - J*]  (dotted: target eta)")
         ax.set_ylabel("N (transitions per run)")
         ax.set_title(f"{d}: N against accuracy ({result.settings.mode})")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=6.5, loc="upper right")
+        ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.16), title_fontsize=6.5,
+                  title="exponent of N in G = E[gap] (log of n* removed), 95% CI")
     fig.tight_layout()
     path = Path(path)
     fig.savefig(path, dpi=130)
