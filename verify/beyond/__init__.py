@@ -1,12 +1,7 @@
-"""Measurements beyond the paper's own experiments, each testing a comparison the paper argues in prose.
+"""Measurements beyond the paper: the comparisons it only argues.
 
-* :mod:`verify.beyond.zeroth_order` -- section 5.1 / section 1.4 ("Comparison with multiplicative-noise
-  LQR"): N(eta) of the first-order paired-estimator PG (Algorithm 1), Algorithm 2 and the zeroth-order
-  two-point PG of the LQR literature (numerics.zeroth_order) on D1-D3, on one axis.
-
-The claims built on these measurements are registered by :mod:`verify.claims.beyond`.
+* :mod:`verify.beyond.zeroth_order` -- section 5.1: first-order (oracle, Algorithm 2) against
+  zeroth-order two-point policy gradient, N(eta) on one axis.
+* :mod:`verify.beyond.regularization` -- section 5.6 "Why this regularization": Cauchy, Moreau
+  and risk-sensitive regularizations, bias at the optimum and estimator variance.
 """
-
-from __future__ import annotations
-
-__all__: list[str] = []
