@@ -139,6 +139,29 @@ def newton_pv(
     return NewtonResult(tuple(its), tuple(res), converged, msg)
 
 
+#: floats on each side of the polished root used to locate the root below the residual's noise
+ROOT_NEIGHBOURS = 8
+
+
+def _nearest_float_root(rho: Density, k: float) -> float:
+    """The float nearest the root, from the gradient at k and its 2*ROOT_NEIGHBOURS float neighbours.
+
+    Near the root dJ/dK(K_i) = H (K_i - K*) + noise, the noise being a few ulp of the O(1) partial
+    integrals; the residual's minimum is then a coin toss between adjacent floats.  The least-squares
+    root of the line through the 17 values averages the noise out.
+    """
+    steps = np.arange(-ROOT_NEIGHBOURS, ROOT_NEIGHBOURS + 1, dtype=float)
+    Ks = k + steps * np.spacing(abs(k))
+    G = np.asarray(grad(rho, Ks))
+    slope, intercept = np.polyfit(Ks - k, G, 1)
+    if not (np.isfinite(slope) and slope > 0):
+        return k
+    shift = -intercept / slope
+    if abs(shift) > ROOT_NEIGHBOURS * np.spacing(abs(k)):
+        return k
+    return float(k + shift)
+
+
 def k_star(rho: Density) -> KStarResult:
     """K*: the PV first-order point with b_sing(K*) inside (b_min, b_max) (lem:strict-cusp-optimum).
 
@@ -170,7 +193,7 @@ def k_star(rho: Density) -> KStarResult:
         nr = newton_pv(rho, r, tol=1e-16, max_iter=4)
         # keep the Newton iterate only when it lowers the residual
         best = min(zip(nr.residuals, nr.iterates))[1]
-        polished.append(best)
+        polished.append(_nearest_float_root(rho, best))
         newtons.append(nr)
     H = np.asarray(hessian(rho, np.array(polished)))
     J = np.asarray(cost(rho, np.array(polished)))

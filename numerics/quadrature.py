@@ -270,7 +270,8 @@ def _pv_inside_fast(f, K: np.ndarray, bs: np.ndarray, r: np.ndarray, D: np.ndarr
         return lambda t: f(b_ + s_ * t) / (k_ * s_ * t)
 
     total = np.zeros(K.shape)
-    pb = np.stack([np.zeros_like(r), *[np.clip(np.abs(c - bs), 0.0, r) for c in kinks], r], axis=1)
+    kd = [one_plus_cK(c, K) / K for c in kinks]  # c - b_sing, error-free (a rounded b_sing would shift the kink)
+    pb = np.stack([np.zeros_like(r), *[np.clip(np.abs(x), 0.0, r) for x in kd], r], axis=1)
     if kinks:
         pb = np.sort(pb, axis=1)
     total += _plain_bucketed(pair_for, pb[:, 0], pb[:, 1], lam, m)
@@ -280,13 +281,13 @@ def _pv_inside_fast(f, K: np.ndarray, bs: np.ndarray, r: np.ndarray, D: np.ndarr
         if np.any(at_pole):
             total += _plain_bucketed(pair_for, np.where(at_pole, a, b), b, lam, max(m, PANEL_NODES))
         total += _log_rule_rows(pair_for, a, b, log_panel)
-    ub = np.stack([r, *[np.clip(np.abs(c - bs), r, D) for c in kinks], D], axis=1)
+    ub = np.stack([r, *[np.clip(np.abs(x), r, D) for x in kd], D], axis=1)
     if kinks:
         ub = np.sort(ub, axis=1)
     # is there a kink strictly between the pole and b_s + side * r ?
     blocked = np.zeros(K.shape, dtype=bool)
-    for c in kinks:
-        off = (c - bs) * side
+    for x in kd:
+        off = x * side
         blocked |= (off > 0) & (off <= r)
     free = ~blocked
     if np.any(free):
@@ -402,7 +403,7 @@ def pole_integral(
         side = np.where(left <= right, 1.0, -1.0)
         pair = family(True, Ki, bi, side)
         # paired shell [0, r], split at the kinks' distances from the pole
-        pb = np.sort(np.stack([np.zeros_like(r), *[np.clip(np.abs(c - bi), 0.0, r) for c in kinks], r], axis=1), axis=1)
+        pb = np.sort(np.stack([np.zeros_like(r), *[np.clip(np.abs(one_plus_cK(c, Ki) / Ki), 0.0, r) for c in kinks], r], axis=1), axis=1)
         total = np.zeros_like(r)
         nslot = pb.shape[1] - 1
         for j in range(nslot):
@@ -416,7 +417,7 @@ def pole_integral(
                 total += _segment("log", pair, np.maximum(a, b * T_FLOOR), b, False, gr, lam=lam)
         # unpaired remainder t in [r, D] on side `side`
         one = family(False, Ki, bi, side)
-        ub = np.sort(np.stack([r, *[np.clip(np.abs(c - bi), r, D) for c in kinks], D], axis=1), axis=1)
+        ub = np.sort(np.stack([r, *[np.clip(np.abs(one_plus_cK(c, Ki) / Ki), r, D) for c in kinks], D], axis=1), axis=1)
         nslot = ub.shape[1] - 1
         for j in range(nslot):
             total += _segment("log", one, ub[:, j], ub[:, j + 1], False, any_sing and j == nslot - 1, lam=lam)
@@ -432,7 +433,7 @@ def pole_integral(
             side = np.where(bn < lo, 1.0, -1.0)
             dmin = np.where(side > 0, -d_lo[outside][near], -d_hi[outside][near])
             one = family(False, Kn, bn, side)
-            br = np.sort(np.stack([dmin, *[np.abs(c - bn) for c in kinks], dmin + L], axis=1), axis=1)
+            br = np.sort(np.stack([dmin, *[np.abs(one_plus_cK(c, Kn) / Kn) for c in kinks], dmin + L], axis=1), axis=1)
             acc = np.zeros_like(Kn)
             nslot = br.shape[1] - 1
             for j in range(nslot):
@@ -455,7 +456,7 @@ def pole_integral(
         Ke, be = K[on_edge], bs[on_edge]
         side = np.where(d_lo[on_edge] == 0, 1.0, -1.0)
         one = family(False, Ke, be, side)
-        br = np.sort(np.stack([np.zeros_like(Ke), *[np.abs(c - be) for c in kinks], np.full_like(Ke, L)], axis=1), axis=1)
+        br = np.sort(np.stack([np.zeros_like(Ke), *[np.abs(one_plus_cK(c, Ke) / Ke) for c in kinks], np.full_like(Ke, L)], axis=1), axis=1)
         acc = np.zeros_like(Ke)
         nslot = br.shape[1] - 1
         for j in range(nslot):
