@@ -409,12 +409,30 @@ def hook_sample_complexity_slope_median(ctx):
 
     r = cached_run(ctx, "sgd")
     est = median_over_densities(r, "N")
+    from verify.experiments import paper_value
+
     per = {d: sample_complexity_slope(r, d, n_resamples=10).slope for d in r.densities}
     mean_med = float(np.median([sample_complexity_slope(r, d, aggregate="mean", n_resamples=10).slope for d in r.densities]))
+    variants = {}
+    for agg, env, dec in SENSITIVITY_VARIANTS:
+        vals = []
+        for d in r.densities:
+            etas = eta_grid(r, d, dec, aggregate=agg)
+            n = _envelope_n(_aggregate(r.tail_dense[r.index(d)], agg), etas, r.dense, env)
+            m = np.isfinite(n)
+            vals.append(loglog_slope(etas[m], n[m]).slope)
+        variants[f"{agg}/{'envelope' if env else 'first-passage'}/{dec:g} decades"] = float(np.median(vals))
+    pv = paper_value("sample_complexity_slope_median")
+    lo_v, hi_v = min(variants.values()), max(variants.values())
+    reason = None
+    if pv is not None and lo_v <= pv <= hi_v:
+        reason = ("N(eta) is not defined in the paper, and the median slope moves across the paper's value with the definition: "
+                  + ", ".join(f"{k}: {v:.3f}" for k, v in variants.items()))
     return Recomputed(value=est.value, interval=est.ci, methods={"median gap envelope": est.value, "mean gap envelope": mean_med},
-                      settings=_settings(r), detail="Per density: " + ", ".join(f"{d} {v:.3f}" for d, v in per.items()) + ".",
-                      inconclusive_reason="N(eta) is not defined in the paper; see the per-density sample_complexity claims for the "
-                                          "dependence of the slope on the definition" if abs(mean_med - est.value) > 0.5 * (est.ci[1] - est.ci[0]) else None)
+                      settings=_settings(r, **{"median slope by N(eta) definition": variants}),
+                      detail="Per density: " + ", ".join(f"{d} {v:.3f}" for d, v in per.items())
+                             + f". Across N(eta) definitions the median slope ranges over [{lo_v:.3f}, {hi_v:.3f}].",
+                      inconclusive_reason=reason)
 
 
 def hook_tail_vs_raw(ctx, density: str):
