@@ -159,6 +159,11 @@ def judge(claim: Claim, rec: Recomputed) -> Outcome:
             return out("error", "claim has no numeric paper_value.")
         if lo <= pv <= hi:
             return out("confirmed", f"Paper's {claim.printed or _fmt(pv)} lies in the recomputed 95% interval [{lo:.4g}, {hi:.4g}] (estimate {_fmt(rec.value)}).", (x - pv) if x is not None else None)
+        if rule == "value.monte_carlo" and claim.printed is not None:
+            # a printed Monte-Carlo figure stands for every value that rounds to it
+            half = printed_half_unit(claim.printed)
+            if lo <= pv + half and hi >= pv - half:
+                return out("confirmed", f"The recomputed 95% interval [{lo:.4g}, {hi:.4g}] contains values that round to the printed {claim.printed} (estimate {_fmt(rec.value)}).", (x - pv) if x is not None else None)
         gap = lo - pv if pv < lo else pv - hi
         return out("discrepancy", f"Paper's {claim.printed or _fmt(pv)} lies outside the recomputed 95% interval [{lo:.4g}, {hi:.4g}] by {gap:.3g} (estimate {_fmt(rec.value)}).", (x - pv) if x is not None else gap)
 

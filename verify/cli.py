@@ -101,6 +101,10 @@ def main(argv: Optional[list[str]] = None) -> int:
         if args.figures:
             out = Path(args.figures)
             out.mkdir(parents=True, exist_ok=True)
+            import verify.experiments_hooks  # noqa: F401  (registers the experiments' figure hooks)
+            import verify.beyond.zeroth_order  # noqa: F401
+            import verify.claims.regularization  # noqa: F401
+
             hooks = figure_hooks()
             if not hooks and not args.quiet:
                 print("verify: no figure hooks registered (experiments not available yet); no figures written", file=sys.stderr)

@@ -98,7 +98,8 @@ TOLERANCES: Mapping[str, Tolerance] = {
     "value.monte_carlo": Tolerance(
         "value.monte_carlo",
         "value",
-        "the paper's number lies inside the recomputed 95% interval (over seeds)",
+        "the paper's number lies inside the recomputed 95% interval (over seeds), or, for a number "
+        "printed to few digits, the interval meets the set of values that round to it",
         "a Monte-Carlo figure is a random variable; a printed realization is confirmed when it is "
         "a plausible draw of the same experiment",
     ),

@@ -104,10 +104,26 @@ def run_suite(module: str, mode: str = "quick", dps: int = 20, seed: int = 0) ->
     out: list[Any] = []
     for fn in fns:
         try:
-            out.append(fn())
+            if _takes_density(fn):
+                # per-density checks (proofs_checks.asymptotics): D2 in the quick audit, D1-D3 in full
+                out.append([fn(name) for name in SUITE_DENSITIES[mode]])
+            else:
+                out.append(fn())
         except Exception as exc:  # the check could not run
             out.append(f"EXCEPTION: {type(exc).__name__}: {exc}")
     return out
+
+
+#: densities on which per-density proofs_checks run: the quick audit (60 s budget) takes D2 only
+SUITE_DENSITIES = {"quick": ("D2",), "full": ("D1", "D2", "D3")}
+
+
+def _takes_density(fn: Callable[..., Any]) -> bool:
+    try:
+        params = inspect.signature(fn).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    return any(p.default is inspect.Parameter.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) for p in params)
 
 
 def prefetch(ctx: AuditContext, modules: list[str]) -> None:

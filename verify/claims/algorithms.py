@@ -150,12 +150,12 @@ def claims() -> list[Claim]:
         ineq(f"{a2}.iteration_rule", f"{a2}; thm:total-sample-complexity-pl-basin Step 5", "n* = ceil((L0/mu0) log(4 Delta/eta)) makes gamma^n* Delta <= eta/4.", _nstar_budget(4), 1.0, "<="),
     ]
     wrapped = [
-        ("lem:uniform-PL-constant.b.joint_continuity", "asymptotics", (), ("lem:uniform-PL-constant",), "sec3", "d2J_eps/dK2 is jointly continuous on N_delta x [0, eps0] (checks citing lem:uniform-PL-constant)."),
+        ("lem:uniform-PL-constant.b.joint_continuity", "proof_steps", (), ("lem:uniform-PL-constant",), "sec3", "d2J_eps/dK2 is jointly continuous on N_delta x [0, eps0] (checks citing lem:uniform-PL-constant)."),
         ("def:cauchy-regularized-log-growth-cost.checks", "identities", (), ("prop:properties-J-epsilon (a)", "hess_raw"), "sec3", "J_eps of eq. (reg_cost) is smooth and J_eps -> J (checks citing def:cauchy-regularized-log-growth-cost)."),
         ("def:symmetric-pairing-estimator.checks", "identities", (), ("eq. (tildepsi_s)", "prop:unbiased-variance-psi-tilde (a)"), "sec4", "The paired estimator's closed form eq. (tildepsi_s) (checks citing def:symmetric-pairing-estimator)."),
-        ("lem:pointwise-bound-delta.checks", "asymptotics", (), ("lem:pointwise-bound-delta",), "sec4", "|Delta(b_sing + s)| <= C_Delta nu' |s| (checks citing lem:pointwise-bound-delta)."),
-        ("prop:uniform-bias-bound.checks", "asymptotics", (), ("prop:uniform-bias-bound",), "sec4", "The plug-in bias is <= C_beta nu' R (checks citing prop:uniform-bias-bound)."),
-        ("prop:uniform-variance-bound.checks", "asymptotics", (), ("prop:uniform-variance-bound",), "sec4", "Var of the plug-in estimator <= C_sigma/R (checks citing prop:uniform-variance-bound)."),
+        ("lem:pointwise-bound-delta.checks", "proof_steps", (), ("lem:pointwise-bound-delta",), "sec4", "|Delta(b_sing + s)| <= C_Delta nu' |s| (checks citing lem:pointwise-bound-delta)."),
+        ("prop:uniform-bias-bound.checks", "proof_steps", (), ("prop:uniform-bias-bound",), "sec4", "The plug-in bias is <= C_beta nu' R (checks citing prop:uniform-bias-bound)."),
+        ("prop:uniform-variance-bound.checks", "proof_steps", (), ("prop:uniform-variance-bound",), "sec4", "Var of the plug-in estimator <= C_sigma/R (checks citing prop:uniform-variance-bound)."),
     ]
     for cid, mod, names, refs, sec, st in wrapped:
         out.append(Claim(id=cid, ref=f"proofs_checks.{mod}" + (f"; {', '.join(refs)}" if refs else ""), statement=st, kind="identity", section=sec,

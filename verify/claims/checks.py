@@ -16,7 +16,7 @@ from verify.registry import AuditContext, Claim, Recomputed
 
 __all__ = ["claims", "SUITES"]
 
-SUITES = ("identities", "exponents", "asymptotics", "arb_enclosures")
+SUITES = ("identities", "exponents", "asymptotics", "arb_enclosures", "proof_steps")
 
 
 def _one(module: str, index: int):

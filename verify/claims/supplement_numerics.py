@@ -110,7 +110,7 @@ def claims() -> list[Claim]:
         hook_claim("sm6.kink.kink_unaware", sm6, "A kink-unaware integrator returns H_4 ~ 25.9.", "SM6", "value", 25.9,
                    "sm6_kink_unaware_hessian", printed="25.9"),
         Claim(id="sm6.kink.factor_two", ref=sm6, statement="25.9 over-estimates 12.96 by a factor close to two.", kind="value",
-              section="SM6", paper_value=2.0, printed="2", rule="value.approx", recompute=_ratio_kink),
+              section="SM6", paper_value=2.0, printed="2", recompute=_ratio_kink),
         Claim(id="sm6.kink.central_difference", ref=sm6, statement="A central second difference of J at K* (h = 2e-4) agrees with the parity-shell (kink-aware) H_4 to 1e-3 relative.",
               kind="inequality", section="SM6", paper_value=1e-3, relation="<=", recompute=_central_difference_agreement),
         Claim(id="sm6.basin.kstar.D2", ref=basin, statement="For D2, K* = -0.928.", kind="value", section="SM6", paper_value=-0.928,
