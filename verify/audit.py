@@ -266,7 +266,7 @@ def run_audit(
         if suites:
             from verify.claims._sources import prefetch
 
-            prefetch(ctx, sorted(suites, key=lambda m: m != "identities"))  # the slowest suite first
+            prefetch(ctx, sorted(suites, key=lambda m: (m != "asymptotics", m != "identities")))  # the slowest suites first
         # claims that read a background suite run last, so the worker overlaps the rest
         order = [i for i, c in enumerate(claims) if not c.prefetch] + [i for i, c in enumerate(claims) if c.prefetch]
         done: dict[int, Outcome] = {}

@@ -212,7 +212,7 @@ class AuditContext:
         self._executor: Any = None
 
     def background(self, key: Any, fn: Callable[..., Any], *args: Any) -> None:
-        """Start ``fn(*args)`` in a worker process (one worker: the machine has 2 cores); a later
+        """Start ``fn(*args)`` in one of two worker processes (the machine has 2 cores); a later
         ``cached(key, ...)`` waits for it instead of computing inline.  No-op when not parallel."""
         if not self.parallel or key in self.cache or key in self._futures:
             return
@@ -221,7 +221,7 @@ class AuditContext:
 
         if self._executor is None:
             try:
-                self._executor = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("fork"))
+                self._executor = ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("fork"))
             except (ValueError, OSError):  # no fork on this platform: compute inline later
                 self.parallel = False
                 return

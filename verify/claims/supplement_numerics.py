@@ -140,8 +140,10 @@ def claims() -> list[Claim]:
                    2.6e-2, "sm5_pole_sweep_max_error", "cutoff", printed="2.6e-2"),
         hook_claim("sm5.sweep.parity_shell", "fig:SM-quadrature(a); SM5", "Parity-shell quadrature: max error over the sweep 1.0e-16 (machine precision).",
                    "SM5", "value", 1.0e-16, "sm5_pole_sweep_max_error", "parity_shell", printed="1.0e-16", rule="value.approx"),
+        # "reaching residual 2.6e-14 by iteration 6 and machine-precision floor thereafter": a residual
+        # reached, i.e. an upper bound at iteration 6 (a lower residual confirms it)
         hook_claim("sm5.newton.parity_residual", "fig:SM-quadrature(b); SM5 'Newton-on-PV'", "Parity-shell Newton reaches residual 2.6e-14 by iteration 6.",
-                   "SM5", "value", 2.6e-14, "sm5_newton_residual", "parity_shell", printed="2.6e-14", rule="value.approx"),
+                   "SM5", "inequality", 2.6e-14, "sm5_newton_residual", "parity_shell", printed="2.6e-14", relation="<="),
         hook_claim("sm5.newton.naive_residual", "fig:SM-quadrature(b); SM5", "Naive black-box Newton: residual fluctuates near 1e1 for twelve iterations.",
                    "SM5", "value", 1e1, "sm5_newton_residual", "naive", printed="1e1", rule="value.approx"),
     ]
