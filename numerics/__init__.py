@@ -1,5 +1,18 @@
-"""Fast, vectorized float64 implementation of every object and algorithm of the paper."""
+"""Fast, vectorized float64 implementation of every object and algorithm of the paper.
 
+Population level (sections 2-3): :func:`cost`, :func:`grad`, :func:`hessian`, :func:`hessian_parts`,
+:func:`k_star`, :func:`newton_pv`, :func:`local_constants`, over the channel densities of
+:mod:`numerics.density`, all through the parity-shell quadrature of :mod:`numerics.quadrature`.
+Stochastic side (sections 4-6): the closed loop (:mod:`numerics.closed_loop`), sample streams
+(:mod:`numerics.streams`), the estimators (:mod:`numerics.estimators`), order-s KDE
+(:mod:`numerics.kde`), the algorithms (:mod:`numerics.algorithms`, :mod:`numerics.plugin`),
+the zeroth-order baseline (:mod:`numerics.zeroth_order`) and the alternative regularizations
+(:mod:`numerics.regularizations`).
+"""
+
+from numerics.algorithms import algorithm1, naive_pg, preliminary_phase, projected_pg, robbins_monro
+from numerics.closed_loop import ClosedLoopResult, observe_gains, simulate_closed_loop
+from numerics.constants import LocalConstants, bias_coefficient, local_constants, pole_margin, sigma_star_sq_bound
 from numerics.density import (
     PAPER_DENSITY_NAMES,
     AssumptionReport,
@@ -11,8 +24,16 @@ from numerics.density import (
     truncated_normal,
     uniform,
 )
+from numerics.estimators import estimator_moments, naive_psi, paired_psi, plugin_paired_psi, weight_discrepancy
+from numerics.kde import KDE, algorithm2_bandwidth, kde, lemma_bandwidth, order_s_kernel
+from numerics.optimum import KStarResult, NewtonResult, k_star, newton_pv, stationary_interval
+from numerics.plugin import algorithm2, guarantee_ratios, mle_plugin, plug_and_solve
+from numerics.population import HessianParts, b_sing, cost, grad, hessian, hessian_parts, pole_position
+from numerics.quadrature import pole_integral
+from numerics.streams import ClosedLoopStream, DirectStream
 
 __all__ = [
+    # densities
     "PAPER_DENSITY_NAMES",
     "AssumptionReport",
     "Density",
@@ -22,30 +43,31 @@ __all__ = [
     "triangular",
     "truncated_normal",
     "uniform",
-]
-
-from numerics.population import HessianParts, b_sing, cost, grad, hessian, hessian_parts, pole_position
-from numerics.quadrature import pole_integral
-
-__all__ += ["HessianParts", "b_sing", "cost", "grad", "hessian", "hessian_parts", "pole_position", "pole_integral"]
-
-from numerics.optimum import KStarResult, NewtonResult, k_star, newton_pv, stationary_interval
-
-__all__ += ["KStarResult", "NewtonResult", "k_star", "newton_pv", "stationary_interval"]
-
-from numerics.constants import LocalConstants, bias_coefficient, local_constants, pole_margin, sigma_star_sq_bound
-
-__all__ += ["LocalConstants", "bias_coefficient", "local_constants", "pole_margin", "sigma_star_sq_bound"]
-
-from numerics.closed_loop import ClosedLoopResult, observe_gains, simulate_closed_loop
-from numerics.estimators import estimator_moments, naive_psi, paired_psi, plugin_paired_psi, weight_discrepancy
-from numerics.kde import KDE, algorithm2_bandwidth, kde, lemma_bandwidth, order_s_kernel
-from numerics.streams import ClosedLoopStream, DirectStream
-
-__all__ += [
+    # population level
+    "HessianParts",
+    "b_sing",
+    "cost",
+    "grad",
+    "hessian",
+    "hessian_parts",
+    "pole_position",
+    "pole_integral",
+    "KStarResult",
+    "NewtonResult",
+    "k_star",
+    "newton_pv",
+    "stationary_interval",
+    "LocalConstants",
+    "bias_coefficient",
+    "local_constants",
+    "pole_margin",
+    "sigma_star_sq_bound",
+    # stochastic side
     "ClosedLoopResult",
     "observe_gains",
     "simulate_closed_loop",
+    "ClosedLoopStream",
+    "DirectStream",
     "estimator_moments",
     "naive_psi",
     "paired_psi",
@@ -56,14 +78,7 @@ __all__ += [
     "kde",
     "lemma_bandwidth",
     "order_s_kernel",
-    "ClosedLoopStream",
-    "DirectStream",
-]
-
-from numerics.algorithms import algorithm1, naive_pg, preliminary_phase, projected_pg, robbins_monro
-from numerics.plugin import algorithm2, guarantee_ratios, mle_plugin, plug_and_solve
-
-__all__ += [
+    # algorithms
     "algorithm1",
     "naive_pg",
     "preliminary_phase",

@@ -16,8 +16,9 @@ class CheckResult:
 
     name: stable identifier (e.g. ``"identity.frullani"``).
     ref: where the paper states it (section, label, equation).
-    reference: the value obtained by the independent method (sympy, mpmath, Arb).
-    value: the value numerics computes in float64 (or the other side of the identity).
+    reference: the reference side: the value obtained by the independent method (mpmath, Arb,
+        a closed form) or, for a symbolic identity, the expression the paper prints.
+    value: the side under test: numerics' float64 value, or what sympy derives.
     error: |value - reference| (absolute or relative, as ``error_kind`` says), or None.
     tolerance: the agreement demanded, with ``reason``.
     passed: whether ``error <= tolerance`` (or the identity simplified to 0).
