@@ -9,7 +9,8 @@ the pole by plain ``quad``), with fast scalar pdfs written with ``math``.  The H
 eq. (hess_Kstar): the boundary term plus QAWC on g = 2b rho + b^2 rho'.  Both run at
 epsabs = 1e-14, epsrel = 1e-13; the printed max difference between the two shows they agree
 at that accuracy.  The ratio is (baseline time per gain) / (vectorized time per gain), measured
-in the same run.
+in the same run; each side is the best of several repetitions (15 vectorized, 3 baseline), so
+that another process on the machine cannot decide the ratio.
 """
 
 from __future__ import annotations
@@ -97,8 +98,8 @@ def main(argv=None) -> int:
         K = -1.0 / poles
         Kb = K[: args.baseline_gains]
         for qty, vec, base in (("grad", numerics.grad, baseline_grad), ("hessian", numerics.hessian, baseline_hessian)):
-            tv, yv = timed(vec, rho, K)
-            tb, yb = timed(base, rho, name, Kb, repeat=1)
+            tv, yv = timed(vec, rho, K, repeat=15)
+            tb, yb = timed(base, rho, name, Kb, repeat=3)
             per_v = tv / K.size * 1e6
             per_b = tb / Kb.size * 1e6
             diff = float(np.max(np.abs(yv[: Kb.size] - yb) / np.maximum(1.0, np.abs(yb))))

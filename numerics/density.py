@@ -297,6 +297,7 @@ def beta(a: float, b: float, lo: float, hi: float, name: Optional[str] = None) -
         params=(a, b),
         scale=L / max(1.0, (a + b - 2.0) / 6.0),
         poly_degree=int(a + b - 2.0) if int_powers else None,
+
     )
 
 

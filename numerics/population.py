@@ -25,10 +25,12 @@ True
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Optional, Union
 
 import numpy as np
+import scipy.special
 
 from numerics.density import Density
 from numerics.quadrature import one_plus_cK, pole_integral
@@ -76,11 +78,52 @@ def pole_position(rho: Density, K: np.ndarray) -> np.ndarray:
 
 
 # The quadrature only evaluates f at nodes inside [b_min, b_max], so the unmasked fast path is safe.
+def _powi(x: np.ndarray, k: int) -> np.ndarray:
+    out = np.ones_like(x)
+    for _ in range(k):
+        out = out * x
+    return out
+
+
+def _fast_h_g(rho: Density):
+    """(h, g) = (b rho, 2 b rho + b^2 rho') as fused closures for the uniform and integer-shape Beta
+    families, in factored form (relative accuracy near the endpoints where rho vanishes)."""
+    L = rho.hi - rho.lo
+    lo = rho.lo
+    if rho.family == "uniform":
+        c = 1.0 / L
+        return (lambda b: c * b), (lambda b: 2.0 * c * b)
+    if rho.family == "beta" and rho.poly_degree is not None and max(rho.params) <= 17:
+        a, bb = rho.params
+        ia, ib = int(a) - 1, int(bb) - 1
+        c0 = math.exp(-float(scipy.special.betaln(a, bb))) / L
+
+        def h(b: np.ndarray) -> np.ndarray:
+            t = (b - lo) / L
+            return c0 * b * _powi(t, ia) * _powi(1.0 - t, ib)
+
+        def g(b: np.ndarray) -> np.ndarray:
+            t = (b - lo) / L
+            u = 1.0 - t
+            rho_ = _powi(t, ia) * _powi(u, ib)
+            d_ = (ia * _powi(t, ia - 1) * _powi(u, ib) if ia else 0.0) - (ib * _powi(t, ia) * _powi(u, ib - 1) if ib else 0.0)
+            return c0 * b * (2.0 * rho_ + b * d_ / L)
+
+        return h, g
+    return None
+
+
 def _f_h(rho: Density):
+    fast = _fast_h_g(rho)
+    if fast is not None:
+        return fast[0]
     return lambda b: b * rho.pdf_inside(b)
 
 
 def _f_g(rho: Density):
+    fast = _fast_h_g(rho)
+    if fast is not None:
+        return fast[1]
     return lambda b: b * (2.0 * rho.pdf_inside(b) + b * rho.dpdf_inside(b))
 
 

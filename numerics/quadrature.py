@@ -57,6 +57,8 @@ KernelName = Literal["pv", "reg", "log", "reglog", "raw"]
 
 #: Gauss--Legendre order of one panel.
 PANEL_NODES = 14
+#: Gauss-Legendre nodes on a remainder slot [a, b] with b <= 2a (error ~ 5.8^(-2m) for the 1/t factor).
+FAR_SLOT_NODES = 12
 #: length of one panel in u = log(t) on the logarithmic pieces.
 LOG_PANEL = 1.0
 #: below this fraction of the slot length the paired/log integrand is neglected (log kernel at eps = 0).
@@ -302,10 +304,17 @@ def _pv_inside_fast(f, K: np.ndarray, bs: np.ndarray, r: np.ndarray, D: np.ndarr
         with np.errstate(divide="ignore"):
             part = part + (np.where(free, f0 * np.log(t1 / r), 0.0) if kinks else f0 * np.log(t1 / r))
         total += side * part / K
-    if np.any(blocked):
-        total += _log_rule_rows(one_for, np.where(blocked, ub[:, 0], 0.0), np.where(blocked, ub[:, 1], 0.0), log_panel)
-    for j in range(1, ub.shape[1] - 1):
-        total += _log_rule_rows(one_for, ub[:, j], ub[:, j + 1], log_panel)
+    for j in range(ub.shape[1] - 1):
+        a, b = ub[:, j], ub[:, j + 1]
+        use = blocked if j == 0 else np.ones(K.shape, dtype=bool)
+        # a slot with b <= 2a keeps its distance from the pole: 1/t is analytic well beyond it (Bernstein
+        # ellipse parameter >= 3 + sqrt 8), so plain Gauss-Legendre of f/(K sigma t) converges fast
+        near = use & (b > 2.0 * a)
+        far = use & ~near & (b > a)
+        if np.any(far):
+            total += _plain_bucketed(one_for, np.where(far, a, 0.0), np.where(far, b, 0.0), lam, FAR_SLOT_NODES)
+        if np.any(near):
+            total += _log_rule_rows(one_for, np.where(near, a, 0.0), np.where(near, b, 0.0), log_panel)
     return total
 
 
@@ -313,18 +322,19 @@ def _log_rule_rows(phi_for, a: np.ndarray, b: np.ndarray, log_panel: float) -> n
     """int_a^b phi dt in u = log t (rows with b > a > 0), panels of length log_panel, grouped by count."""
     res = np.zeros(a.shape)
     live = (b > a) & (a > 0)
-    if not np.any(live):
+    idx = np.flatnonzero(live)
+    if idx.size == 0:
         return res
-    length = np.zeros(a.shape)
-    length[live] = np.log(b[live]) - np.log(a[live])
+    la = np.log(a[idx])
+    length = np.log(b[idx]) - la
     counts = np.maximum(1, np.ceil(length / log_panel).astype(int))
-    for P in np.unique(counts[live]):
-        rows = live & (counts == P)
-        phi = phi_for(rows)
+    for P in np.unique(counts):
+        sel = counts == P
+        rows = idx[sel]
         x, w = composite_rule(int(P), PANEL_NODES)
-        u = np.log(a[rows])[:, None] + length[rows][:, None] * x[None, :]
-        t = np.exp(u)
-        res[rows] = length[rows] * ((phi(t) * t) @ w)
+        # t e^... : exp(u) = a * exp(length * x); one exp per node row
+        t = np.exp(la[sel][:, None] + length[sel][:, None] * x[None, :])
+        res[rows] = length[sel] * ((phi_for(rows)(t) * t) @ w)
     return res
 
 
@@ -360,7 +370,7 @@ def pole_integral(
     where ``f`` is not smooth; ``endpoint_singular`` flags endpoints where
     ``f`` is not analytic; ``scale`` is the length on which ``f`` varies (panels are no longer);
     ``poly_degree``: ``f`` is a polynomial of this degree between its kinks (Gauss--Legendre is
-    then exact with ceil(degree/2) + 1 nodes on the bounded pieces of the principal value).
+    then exact with ceil(degree/2) nodes on the bounded pieces of the principal value).
     """
     K = np.asarray(K, dtype=float)
     lam = float(scale)
@@ -391,7 +401,7 @@ def pole_integral(
             if poly_degree is None:
                 m_fast, log_panel = PANEL_NODES, LOG_PANEL
             else:
-                m_fast = max(2, (poly_degree + 1) // 2 + 1)
+                m_fast = max(2, (poly_degree + 1) // 2)  # exact: the bounded integrands have degree deg - 1 <= 2m - 1
                 log_panel = min(4.0, 8.0 / max(poly_degree, 1))
             out[inside] = _pv_inside_fast(f, Ki, bi, r, D, side, kinks, lam, m_fast, log_panel)
             inside = np.zeros_like(inside)
