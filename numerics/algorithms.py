@@ -66,7 +66,7 @@ from numerics.estimators import SUPPORT_SLACK
 from numerics.optimum import NewtonResult, newton_pv
 from numerics.population import cost, hessian
 from numerics.streams import DirectStream, GainStream
-from numerics.validation import check_eps, check_gain, check_int_at_least, check_positive
+from numerics.validation import check_eps, check_eta, check_gain, check_int_at_least, check_positive
 
 __all__ = [
     "Estimator",
@@ -600,14 +600,7 @@ def algorithm1_parameters(
                                 L0 * delta * delta / 2.0, N * n_star)
 
 
-def _check_eta(eta: Any) -> float:
-    try:
-        x = float(eta)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"eta (target accuracy) must be a real number, got {eta!r}") from exc
-    if not (math.isfinite(x) and 0.0 < x < 1.0):
-        raise ValueError(f"eta (target accuracy) must lie in the open interval (0, 1), got {x!r}")
-    return x
+_check_eta = check_eta  # one rule for every algorithm (numerics.validation)
 
 
 def _check_L0(L0: Any) -> float:

@@ -19,6 +19,7 @@ __all__ = [
     "check_positive",
     "check_int_at_least",
     "check_open_unit",
+    "check_eta",
 ]
 
 
@@ -102,3 +103,8 @@ def check_int_at_least(name: str, value: Any, minimum: int = 1) -> int:
     if value < minimum:
         raise ValueError(f"{name} must be an integer >= {minimum} (valid range: [{minimum}, inf)), got {value!r}")
     return int(value)
+
+
+def check_eta(eta: Any) -> float:
+    """The target accuracy eta of the algorithms: a float in the open interval (0, 1)."""
+    return check_open_unit("eta (target accuracy)", eta)

@@ -83,7 +83,7 @@ from typing import TYPE_CHECKING, Any, Optional, Protocol, Union, runtime_checka
 
 import numpy as np
 
-from numerics.validation import check_finite_array, check_gain, check_int_at_least, check_positive
+from numerics.validation import check_eta, check_finite_array, check_gain, check_int_at_least, check_positive
 
 if TYPE_CHECKING:  # pragma: no cover
     from numerics.density import Density
@@ -480,14 +480,7 @@ class ZerothOrderParameters:
     bound_total: float
 
 
-def _check_eta(eta: Any) -> float:
-    try:
-        x = float(eta)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"eta (target accuracy) must be a real number, got {eta!r}") from exc
-    if not (math.isfinite(x) and 0.0 < x < 1.0):
-        raise ValueError(f"eta (target accuracy) must lie in the open interval (0, 1), got {x!r}")
-    return x
+_check_eta = check_eta  # one rule for every algorithm (numerics.validation)
 
 
 def zeroth_order_parameters(eta: float, constants: ZerothOrderConstants, prescription: str = "literature") -> ZerothOrderParameters:

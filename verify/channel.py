@@ -610,7 +610,8 @@ def analyze(ch: Channel, eta: float = DEFAULT_ETA, *, delta: Optional[float] = N
     ``alg2_constants``: (c_R, c_1, c_h); default: section 6's.
     """
     import numerics
-    from numerics.algorithms import _check_eta, algorithm1_parameters
+    from numerics.algorithms import algorithm1_parameters
+    from numerics.validation import check_eta as _check_eta
 
     t0 = time.perf_counter()
     eta = _check_eta(eta)
