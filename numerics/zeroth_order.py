@@ -500,10 +500,10 @@ def zeroth_order_parameters(eta: float, constants: ZerothOrderConstants, prescri
     gamma = 1.0 - mu0 / L0
     if prescription == "literature":
         r_rule = math.sqrt(2.0 * eta / L0)
-        share_var, share_contr = 3.0, 3.0  # eta/3 each
+        share_contr = 3.0  # contraction, variance floor and smoothing bias get eta/3 each
     else:
         r_rule = (9.0 * mu0 * eta) ** 0.25 / math.sqrt(L3)
-        share_var, share_contr = 8.0, 8.0  # eta/8 each (a <= eta/4, doubled in g <= 2a + c^2)
+        share_contr = 8.0  # eta/8 each (a <= eta/4, doubled in g <= 2a + c^2)
     r = min(r_rule, constants.radius_cap)
     capped = r < r_rule
     if prescription == "literature":

@@ -555,7 +555,6 @@ def check_hessian_eps_rate(density: Channel) -> CheckResult:
         rpp = mpmath.diff(md.dpdf, b)
         gp = 2 * md.pdf(b) + 4 * b * md.dpdf(b) + b * b * rpp
         pred = mpmath.pi * gp / abs(ks.k_star) ** 3
-        order = mpmath.log(abs((seq[-2] * 2) / seq[-1] if seq[-1] != 0 else 1), 2)
     err = _rel(lim, pred)
     return CheckResult(
         name=f"asymptotics.hessian_eps_rate[{label}]", ref="thm:hessian-decomposition (limit eps -> 0 to eq. hess_Kstar)",

@@ -1018,7 +1018,7 @@ def check_persistence_far_identity(density: str) -> CheckResult:
     r = _equal("persistence_far_identity", density, f"{_PE} (b.1) proof: far-region difference = -eps^2 rho b/((1+bK*)((1+bK*)^2+eps^2)) = O(eps^2)",
                worst, POINT_RTOL * 1e3, "pointwise on 400 far-region points; far integral by scipy.integrate.quad",
                "the left side subtracts two O(1) numbers whose difference is O(eps^2): relative to the terms, ~1e-13",
-               detail=f"|far part|/eps^2 = " + ", ".join(f"{x:.4g}" for x in ratios) + f" <= majorant (b_max-b_min) sup rho|b|/|v|^3 = {bound:.4g}: {ok_far}")
+               detail="|far part|/eps^2 = " + ", ".join(f"{x:.4g}" for x in ratios) + f" <= majorant (b_max-b_min) sup rho|b|/|v|^3 = {bound:.4g}: {ok_far}")
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and ok_far)})
 
 

@@ -15,7 +15,7 @@ import platform
 import xml.etree.ElementTree as ET
 from importlib import resources
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any
 
 from verify.audit import AuditResult, Outcome
 from verify.registry import SECTION_ORDER, VERDICTS
