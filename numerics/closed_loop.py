@@ -262,11 +262,8 @@ def closed_loop_from_gains(gains: Any, a: Any, K: Any, x0: Any = 1.0) -> ClosedL
 
 def predicted_growth_rate(rho: "Density", a: Any, K: Any) -> float:
     """log|a| + J(K), the almost-sure growth rate of section 1.1, with J from ``numerics.cost``."""
-    import numerics
+    from numerics.population import cost
 
-    cost = getattr(numerics, "cost", None)
-    if cost is None:
-        raise NotImplementedError("numerics.cost is not available yet; compute J(K) by quadrature instead")
     return math.log(abs(check_growth_factor(a))) + float(cost(rho, float(check_gain(K)), 0.0))
 
 
@@ -284,8 +281,7 @@ def simulate_closed_loop(
 
     Gains are drawn by :class:`numerics.streams.DirectStream` (same seed -> same bits); with
     ``n_seeds`` the arrays have shape ``(n_seeds, T[+1])``, one independent run per spawned
-    child seed.  ``predicted_growth_rate`` is filled in for a constant scalar gain when
-    ``numerics.cost`` exists.
+    child seed.  ``predicted_growth_rate`` is filled in for a constant scalar gain.
 
     >>> import numerics
     >>> r = simulate_closed_loop(numerics.paper_density("D2"), 2.0, -1.0, 10, seed=0, n_seeds=3)
@@ -297,12 +293,7 @@ def simulate_closed_loop(
     T = check_int_at_least("n_steps", n_steps, 1)
     stream = DirectStream(rho, seed, n_seeds=n_seeds)
     res = closed_loop_from_gains(stream.draw(T), a, K, x0)
-    predicted = None
-    if res.K.ndim == 0:
-        try:
-            predicted = predicted_growth_rate(rho, a, float(res.K))
-        except NotImplementedError:
-            predicted = None
+    predicted = predicted_growth_rate(rho, a, float(res.K)) if res.K.ndim == 0 else None
     return ClosedLoopResult(
         res.a, res.K, res.gains_drawn, res.transitions, res.log_abs_x, res.sign,
         res.growth_rate, res.growth_rate_se, predicted,

@@ -156,10 +156,6 @@ def test_growth_rate_many_seeds():
 
 def test_predicted_growth_rate_uses_numerics_cost():
     rho = numerics.paper_density("D1")
-    if not hasattr(numerics, "cost"):
-        with pytest.raises(NotImplementedError):
-            predicted_growth_rate(rho, 2.0, -1.0)
-        pytest.skip("numerics.cost not available yet")
     expected, _ = _log_growth_moments(rho, 2.0, -1.0)
     assert predicted_growth_rate(rho, 2.0, -1.0) == pytest.approx(expected, abs=1e-9)
 

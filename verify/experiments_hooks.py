@@ -10,9 +10,7 @@ returns a :class:`~verify.registry.Recomputed` with
 * ``settings``: every choice the paper leaves open (fit range, seeds, M, eps grid),
 * ``inconclusive_reason`` when such a choice changes the result.
 
-Until an experiment lands, its hook raises NotImplementedError, so the audit reports the claim
-as verdict "error" (never "confirmed").  The experiments helper replaces these stubs by
-implementations (same names and signatures), e.g. by importing them from ``experiments``.
+Each hook delegates to the experiment module of :mod:`verify.experiments` that computes it.
 """
 
 from __future__ import annotations
@@ -37,10 +35,6 @@ __all__ = [
     "sm5_newton_residual",
     "sm6_kink_unaware_hessian",
 ]
-
-
-def _todo(what: str) -> Recomputed:
-    raise NotImplementedError(f"experiment not yet implemented: {what}")
 
 
 # ---------------------------------------------------------------- fig:variance
