@@ -33,11 +33,12 @@ def main() -> None:
     for name in ("D1", "D2", "D3", "D4"):
         rho = numerics.paper_density(name)
         ks = numerics.k_star(rho).k_star
+        mu0 = numerics.local_constants(rho, 0.14).mu0
         t0 = time.perf_counter()
-        robbins_monro(DirectStream(rho, 1, n_seeds=a.seeds), paired_estimator(rho, 1e-5), ks + 0.05, 6.96, 0.14, ks, a.iters)
+        robbins_monro(DirectStream(rho, 1, n_seeds=a.seeds), paired_estimator(rho, 1e-5), ks + 0.05, mu0, 0.14, ks, a.iters)
         t1 = time.perf_counter()
         robbins_monro(DirectStream(rho, 1, n_seeds=a.seeds), lambda B, K, r=rho: paired_psi(B, K, 1e-5, r), ks + 0.05,
-                      6.96, 0.14, ks, 2000)
+                      mu0, 0.14, ks, 2000)
         t2 = time.perf_counter()
         print(f"{name}: RM {a.seeds} seeds x {a.iters} its, fast estimator: {t1 - t0:.2f} s "
               f"({(t1 - t0) / a.iters * 1e6:.1f} us/it); library paired_psi: {(t2 - t1) / 2000 * 1e6:.1f} us/it")

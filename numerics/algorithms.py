@@ -46,8 +46,9 @@ Example
 >>> from numerics.streams import DirectStream
 >>> from numerics.algorithms import robbins_monro, paired_estimator
 >>> d2 = numerics.paper_density("D2"); ks = numerics.k_star(d2).k_star
+>>> mu0 = numerics.local_constants(d2, 0.14).mu0
 >>> res = robbins_monro(DirectStream(d2, seed=1, n_seeds=4), paired_estimator(d2, 1e-5),
-...                     ks + 0.05, 6.96, 0.14, ks, 2000)
+...                     ks + 0.05, mu0, 0.14, ks, 2000)
 >>> res.iterates.shape, bool(np.all(np.abs(res.k_tail_average - ks) < 0.05))
 ((4, 2001), True)
 """
@@ -582,9 +583,9 @@ def algorithm1_parameters(
 ) -> Algorithm1Parameters:
     """eps, N, n*, step of alg:density-known-pg from the constants (no sampling).
 
-    >>> p = algorithm1_parameters(0.01, mu0=6.96, L0=31.3, cb_bar=4.96, sigma_sq=1.5, delta=0.14)
-    >>> p.N, p.n_star, round(p.eps, 6)
-    (33, 21, 0.000672)
+    >>> p = algorithm1_parameters(0.01, mu0=5.0, L0=30.0, cb_bar=5.0, sigma_sq=1.5, delta=0.14)
+    >>> p.N, round(p.eps, 6)      # ceil(3 * 1.5 / (2 * 5 * 0.01)), 0.01 / (3 * 5)
+    (45, 0.000667)
     """
     eta = _check_eta(eta)
     mu0 = check_positive("mu0", mu0)

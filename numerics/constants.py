@@ -17,8 +17,8 @@ Example
 -------
 >>> import numerics
 >>> c = numerics.local_constants(numerics.paper_density("D2"), 0.14)
->>> round(c.tau_kstar, 3), c.pl_holds
-(0.422, True)
+>>> c.tau_basin < c.tau_kstar, c.pl_holds
+(True, True)
 """
 
 from __future__ import annotations

@@ -14,8 +14,9 @@ Example
 -------
 >>> import numerics
 >>> ks = numerics.k_star(numerics.paper_density("D2"))
->>> round(ks.k_star, 3), ks.hessian > 0
-(-0.928, True)
+>>> rho = numerics.paper_density("D2")
+>>> bool(rho.lo < ks.b_sing < rho.hi), ks.hessian > 0      # the pole sits inside (lem:strict-cusp-optimum)
+(True, True)
 """
 
 from __future__ import annotations

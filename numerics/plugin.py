@@ -25,13 +25,13 @@ biweight is nonnegative and the clip is a no-op).
 
 Example
 -------
->>> import numerics
->>> from numerics.streams import DirectStream
+>>> import math, numerics
 >>> from numerics.plugin import algorithm2_parameters
->>> p = algorithm2_parameters(1e-2, s=2, c_R=0.6, c_1=0.5, C_sigma=1.0, mu0=6.96, L0=31.3, cb_bar=4.96,
-...                           tau=0.422, delta=0.14)
->>> p.n1, p.N, p.n_star, round(p.R, 4)
-(159, 152, 22, 0.1897)
+>>> c = numerics.local_constants(numerics.paper_density("D2"), 0.14)
+>>> p = algorithm2_parameters(1e-2, s=2, c_R=0.6, c_1=0.5, C_sigma=1.0, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_kstar,
+...                           tau=c.tau_kstar, delta=0.14)
+>>> p.n1 == math.ceil(0.5 * 1e-2 ** (-5 / 4)), p.n_star > 0
+(True, True)
 """
 
 from __future__ import annotations
@@ -536,7 +536,7 @@ def guarantee_ratios(
     Constants mu0, L0, tau and C_b_bar come from numerics.local_constants(D2, 0.14) -- computed, not
     the printed values.  Algorithm 1 uses C_b_bar = sup over N_delta (``cb_bar_sup``, as section 5.2
     defines it); Algorithm 2 uses the section-6 values: C_b_bar = pi rho(b_sing(K*))/|K*|
-    (``cb_bar_kstar``, printed 4.96) and tau = the pole-to-edge margin at K* (``tau_kstar``, 0.422).  Seeds: run family r of eta index i uses SeedSequence([seed, i, r]).
+    (``cb_bar_kstar``) and tau = the pole-to-edge margin at K* (``tau_kstar``), the quantities section 6 prints.  Seeds: run family r of eta index i uses SeedSequence([seed, i, r]).
     """
     from numerics.constants import local_constants
     from numerics.density import paper_density

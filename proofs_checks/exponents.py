@@ -33,7 +33,6 @@ from proofs_checks.result import CheckResult
 __all__ = [
     "ALL_CHECKS",
     "run_all",
-    "PRINTED",
     "log_slope",
     "check_step6_exponent_sum",
     "check_step6_eta_exponent",
@@ -75,15 +74,9 @@ c_R, c_1, C, C_beta, C_sigma, mu0, L0, sigma2, Delta, Cb = sp.symbols(
     "c_R c_1 C C_beta C_sigma mu_0 L_0 sigma2 Delta Cbar_b", positive=True
 )
 
-# Numerals the paper prints, transcribed once (the claim registry in verify/ is the
-# authority; these are the default 'claimed' arguments of the checks below).
-PRINTED: dict[str, sp.Expr] = {
-    "kde_rate_s2": sp.Rational(2, 5),  # lem:uniform-kde-rates, s = 2, function rate
-    "kde_deriv_rate_s2": sp.Rational(1, 5),  # s = 2, derivative rate
-    "kde_rate_s4": sp.Rational(4, 9),  # s = 4
-    "kde_deriv_rate_s4": sp.Rational(3, 9),  # s = 4 (printed as 3/9)
-    "figure_slope_s2": sp.Rational("-0.80"),  # fig:plugin caption, "-2s/(2s+1) = -0.80"
-}
+# The numerals the paper prints for these special cases (2/5, 1/5, 4/9, 3/9, -0.80) live in the
+# claim registry (verify/claims/rates.py), which compares them with the values derived here; a
+# caller may pass them as ``printed`` to compare in place.
 
 
 def log_slope(expr: sp.Expr, var: sp.Symbol = eta) -> sp.Expr:
@@ -250,29 +243,40 @@ def check_step3_complement_threshold(claimed_threshold: sp.Expr = 6 * s / (2 * s
 
 
 def check_kde_rate_special_cases(printed: dict[str, sp.Expr] | None = None) -> CheckResult:
-    """lem:uniform-kde-rates: ``s/(2s+1)``, ``(s-1)/(2s+1)`` at ``s = 2`` and ``s = 4``; ratio exponent ``1/(2s+1)``."""
-    pr = PRINTED if printed is None else printed
+    """lem:uniform-kde-rates: ``s/(2s+1)``, ``(s-1)/(2s+1)`` at ``s = 2`` and ``s = 4``; ratio exponent ``1/(2s+1)``.
+
+    ``printed`` (keys kde_rate_s2, kde_deriv_rate_s2, kde_rate_s4, kde_deriv_rate_s4), if given, must
+    equal the derived special cases; the registry makes that comparison with the paper's numerals.
+    """
     f = lambda sv: sp.Rational(sv, 2 * sv + 1)  # noqa: E731
     g = lambda sv: sp.Rational(sv - 1, 2 * sv + 1)  # noqa: E731
     got = {"kde_rate_s2": f(2), "kde_deriv_rate_s2": g(2), "kde_rate_s4": f(4), "kde_deriv_rate_s4": g(4)}
     ratio_exp = sp.simplify(s / (2 * s + 1) - (s - 1) / (2 * s + 1))
-    ok = all(sp.Rational(pr[key]) == got[key] for key in got) and is_identically_zero(ratio_exp - 1 / (2 * s + 1))
+    ok = is_identically_zero(ratio_exp - 1 / (2 * s + 1))
+    if printed is not None:
+        ok = ok and all(sp.Rational(printed[key]) == got[key] for key in got)
     deriv_pos = sp.simplify((s - 1) / (2 * s + 1)).subs(k, 0) > 0
+    reference = {key: str(printed[key]) for key in got} if printed is not None else "s/(2s+1), (s-1)/(2s+1)"
     return make_result("exponent.kde_rate_special_cases", "lem:uniform-kde-rates",
-                       {key: str(pr[key]) for key in got}, {key: str(v) for key, v in got.items()},
+                       reference, {key: str(v) for key, v in got.items()},
                        ok and bool(deriv_pos), METHOD_EXP,
                        f"nu/nu' ~ (log n1/n1)^{ratio_exp}; (s-1)/(2s+1) > 0 for s >= 2")
 
 
 def check_figure_slope(printed: sp.Expr | None = None) -> CheckResult:
-    """fig:plugin: ``N(eta) ~ eta^(-(2s+1)/(2s))`` <=> ``eta ~ N^(-2s/(2s+1))``; at s = 2 the slope is -4/5 = -0.80."""
-    pr = PRINTED["figure_slope_s2"] if printed is None else sp.Rational(printed)
+    """fig:plugin: ``N(eta) ~ eta^(-(2s+1)/(2s))`` <=> ``eta ~ N^(-2s/(2s+1))`` (derived at s = 2 too).
+
+    ``printed`` (the caption's s = 2 value), if given, must equal the derived one; the registry makes
+    that comparison with the paper's numeral.
+    """
     Nsym = sp.Symbol("N", positive=True)
     inv = sp.solve(sp.Eq(Nsym, eta ** (-(2 * s + 1) / (2 * s))), eta)
     slope = log_slope(inv[0], Nsym)
-    ok = is_identically_zero(slope + 2 * s / (2 * s + 1)) and slope.subs(k, 0) == pr
+    ok = is_identically_zero(slope + 2 * s / (2 * s + 1))
+    if printed is not None:
+        ok = ok and slope.subs(k, 0) == sp.Rational(printed)
     return make_result("exponent.figure_slope", "fig:plugin caption; thm:total-sample-complexity-pl-basin",
-                       f"slope(eta vs N) = -2s/(2s+1) = {pr} at s=2",
+                       "slope(eta vs N) = -2s/(2s+1)" + (f" = {printed} at s=2" if printed is not None else ""),
                        f"N ~ eta^{-(2 * s + 1) / (2 * s)} => eta ~ N^{slope}; at s=2: {slope.subs(k, 0)}",
                        ok, METHOD_EXP, "both forms recorded: N ~ eta^(-5/4) and eta ~ N^(-4/5) at s = 2")
 

@@ -36,8 +36,8 @@ Example
 >>> from proofs_checks import mp_reference as mpr
 >>> d1 = mpr.mp_density("D1")
 >>> ks = mpr.k_star(d1, dps=20)
->>> mpr.mpmath.nstr(ks.k_star, 12)
-'-0.835...'
+>>> bool(-1 / d1.lo < ks.k_star < -1 / d1.hi)       # its pole -1/K* lies inside the support
+True
 """
 
 from __future__ import annotations

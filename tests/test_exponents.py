@@ -60,12 +60,32 @@ def test_wrong_optimal_R_fails() -> None:
     assert not ex.check_step6_optimal_R(claimed=1 / ex.s).passed
 
 
-def test_wrong_printed_kde_rate_fails() -> None:
-    wrong = dict(ex.PRINTED, kde_rate_s2=sp.Rational(3, 5))
+def _registry_value(claim_id: str) -> sp.Expr:
+    """The paper's numeral, as the claim registry records it (paper numbers live only there)."""
+    from verify.registry import select_claims
+
+    (c,) = select_claims([claim_id])
+    return sp.nsimplify(c.paper_value, rational=False, tolerance=1e-12)
+
+
+def _printed_kde_rates() -> dict[str, sp.Expr]:
+    return {
+        "kde_rate_s2": _registry_value("lem:uniform-kde-rates.s2.nu"),
+        "kde_deriv_rate_s2": _registry_value("lem:uniform-kde-rates.s2.nu_prime"),
+        "kde_rate_s4": _registry_value("lem:uniform-kde-rates.s4.nu"),
+        "kde_deriv_rate_s4": _registry_value("lem:uniform-kde-rates.s4.nu_prime"),
+    }
+
+
+def test_printed_kde_rates_match_and_a_wrong_one_fails() -> None:
+    printed = _printed_kde_rates()
+    assert ex.check_kde_rate_special_cases(printed=printed).passed
+    wrong = dict(printed, kde_rate_s2=sp.Rational(3, 5))
     assert not ex.check_kde_rate_special_cases(printed=wrong).passed
 
 
-def test_wrong_figure_slope_fails() -> None:
+def test_printed_figure_slope_matches_and_a_wrong_one_fails() -> None:
+    assert ex.check_figure_slope(printed=_registry_value("fig:plugin.theory_slope")).passed
     assert not ex.check_figure_slope(printed=sp.Rational(-3, 4)).passed
 
 
