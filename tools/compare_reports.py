@@ -8,7 +8,7 @@ before and after a restructuring, apart from wall times.  This script prints eve
     python tools/compare_reports.py OLD.json NEW.json --subset     # compare the claims NEW has
     python tools/compare_reports.py OLD.json NEW.json --rename proofs_checks.mp_reference=proofs_checks.references.mpmath
 
-``--rename OLD=NEW`` (repeatable) rewrites OLD to NEW in every string of the old report before the
+``--rename OLD=NEW`` (repeatable; or ``--renames FILE`` of such lines) rewrites OLD (as a whole dotted name) to NEW in every string of the old report before the
 comparison, for method labels that name a module that moved; each rename used is printed, so the
 comparison says exactly which differences it explained away.
 """
@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from typing import Any, Iterator
 
@@ -32,9 +33,10 @@ def _strip(x: Any, renames: list[tuple[str, str]], used: set[str]) -> Any:
         return [_strip(v, renames, used) for v in x]
     if isinstance(x, str):
         for old, new in renames:
-            if old in x:
+            y = re.sub(re.escape(old) + r"(?![A-Za-z0-9_])", new, x)
+            if y != x:
                 used.add(f"{old}={new}")
-                x = x.replace(old, new)
+                x = y
     return x
 
 
@@ -86,11 +88,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("new")
     p.add_argument("--subset", action="store_true", help="compare only the claims of NEW (a --claim run)")
     p.add_argument("--rename", action="append", default=[], metavar="OLD=NEW")
+    p.add_argument("--renames", action="append", default=[], metavar="FILE",
+                   help="a file of OLD=NEW lines (# comments allowed), e.g. tools/renames.txt")
     a = p.parse_args(argv)
     try:
         old = json.load(open(a.old))
         new = json.load(open(a.new))
-        renames = tuple(tuple(r.split("=", 1)) for r in a.rename)
+        pairs = list(a.rename)
+        for f in a.renames:
+            pairs += [ln.strip() for ln in open(f) if ln.strip() and not ln.lstrip().startswith("#")]
+        renames = tuple(tuple(r.split("=", 1)) for r in pairs)
         if any(len(r) != 2 for r in renames):
             raise ValueError(f"--rename takes OLD=NEW, got {a.rename!r}")
     except (OSError, ValueError) as exc:
