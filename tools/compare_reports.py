@@ -28,7 +28,7 @@ _IGNORED = {"seconds"}
 
 def _strip(x: Any, renames: list[tuple[str, str]], used: set[str]) -> Any:
     if isinstance(x, dict):
-        return {k: _strip(v, renames, used) for k, v in x.items() if k not in _IGNORED}
+        return {_strip(k, renames, used): _strip(v, renames, used) for k, v in x.items() if k not in _IGNORED}
     if isinstance(x, list):
         return [_strip(v, renames, used) for v in x]
     if isinstance(x, str):
