@@ -1,8 +1,9 @@
 """Fast, vectorized float64 implementation of every object and algorithm of the paper.
 
-Population level (sections 2-3): :func:`cost`, :func:`grad`, :func:`hessian`, :func:`hessian_parts`,
-:func:`k_star`, :func:`newton_pv`, :func:`local_constants`, over the channel densities of
-:mod:`numerics.density`, all through the parity-shell quadrature of :mod:`numerics.quadrature`.
+Population level (sections 2-3): :func:`cost`, :func:`grad`, :func:`hessian`, :func:`hessian_parts`
+(:mod:`numerics.objective`), :func:`k_star`, :func:`newton_pv` (:mod:`numerics.optimum`),
+:func:`local_constants` (:mod:`numerics.basin`), over the channel densities of
+:mod:`numerics.channel`, all through the parity-shell quadrature of :mod:`numerics.pole_quadrature`.
 Stochastic side (sections 4-6): the closed loop (:mod:`numerics.closed_loop`), sample streams
 (:mod:`numerics.streams`), the estimators (:mod:`numerics.estimators`), order-s KDE
 (:mod:`numerics.kde`), the algorithms (:mod:`numerics.algorithms`, :mod:`numerics.plugin`),
@@ -12,8 +13,8 @@ the zeroth-order baseline (:mod:`numerics.zeroth_order`) and the alternative reg
 
 from numerics.algorithms import algorithm1, naive_pg, preliminary_phase, projected_pg, robbins_monro
 from numerics.closed_loop import ClosedLoopResult, observe_gains, simulate_closed_loop
-from numerics.constants import LocalConstants, bias_coefficient, local_constants, pole_margin, sigma_star_sq_bound
-from numerics.density import (
+from numerics.basin import LocalConstants, bias_coefficient, local_constants, pole_margin, sigma_star_sq_bound
+from numerics.channel import (
     PAPER_DENSITY_NAMES,
     AssumptionReport,
     Density,
@@ -28,8 +29,8 @@ from numerics.estimators import estimator_moments, naive_psi, paired_psi, plugin
 from numerics.kde import KDE, algorithm2_bandwidth, kde, lemma_bandwidth, order_s_kernel
 from numerics.optimum import KStarResult, NewtonResult, k_star, newton_pv, stationary_interval
 from numerics.plugin import algorithm2, guarantee_ratios, mle_plugin, plug_and_solve
-from numerics.population import HessianParts, b_sing, cost, grad, hessian, hessian_parts, pole_position
-from numerics.quadrature import pole_integral
+from numerics.objective import HessianParts, b_sing, cost, grad, hessian, hessian_parts, pole_position
+from numerics.pole_quadrature import pole_integral
 from numerics.streams import ClosedLoopStream, DirectStream
 
 __all__ = [

@@ -62,10 +62,10 @@ from typing import Any, Callable, Optional, Sequence, Union
 import numpy as np
 from numpy._core import umath as _umath  # the clip/minimum ufuncs without np.clip's Python wrapper
 
-from numerics.density import Density
+from numerics.channel import Density
 from numerics.estimators import SUPPORT_SLACK
 from numerics.optimum import NewtonResult, newton_pv
-from numerics.population import cost, hessian
+from numerics.objective import cost, hessian
 from numerics.streams import DirectStream, GainStream
 from numerics.validation import check_eps, check_eta, check_gain, check_int_at_least, check_positive
 
@@ -665,7 +665,7 @@ def algorithm1(
     Raises ValueError when L0 = inf (D4) and when n* N exceeds ``max_samples`` (with the numbers:
     the literal sigma_star^2 makes N astronomically large -- nothing is capped silently).
     """
-    from numerics.constants import local_constants
+    from numerics.basin import local_constants
 
     if not isinstance(rho, Density):
         raise ValueError(f"rho must be a numerics.Density, got {type(rho).__name__}")

@@ -66,7 +66,7 @@ import numpy as np
 from numerics.validation import check_finite_array, check_gain, check_int_at_least
 
 if TYPE_CHECKING:  # pragma: no cover
-    from numerics.density import Density
+    from numerics.channel import Density
 
 __all__ = [
     "Transitions",
@@ -262,7 +262,7 @@ def closed_loop_from_gains(gains: Any, a: Any, K: Any, x0: Any = 1.0) -> ClosedL
 
 def predicted_growth_rate(rho: "Density", a: Any, K: Any) -> float:
     """log|a| + J(K), the almost-sure growth rate of section 1.1, with J from ``numerics.cost``."""
-    from numerics.population import cost
+    from numerics.objective import cost
 
     return math.log(abs(check_growth_factor(a))) + float(cost(rho, float(check_gain(K)), 0.0))
 

@@ -57,7 +57,7 @@ import numpy as np
 from numerics.validation import check_eps, check_finite_array, check_gain, check_int_at_least, check_positive
 
 if TYPE_CHECKING:  # pragma: no cover
-    from numerics.density import Density
+    from numerics.channel import Density
 
 __all__ = [
     "SUPPORT_SLACK",

@@ -27,8 +27,8 @@ from typing import Callable, Optional
 import numpy as np
 import scipy.optimize
 
-from numerics.density import Density
-from numerics.population import _check_density, cost, grad, hessian
+from numerics.channel.density import Density
+from numerics.objective import _check_density, cost, grad, hessian
 from numerics.validation import check_finite_array, check_int_at_least, check_positive
 
 __all__ = ["k_star", "newton_pv", "KStarResult", "NewtonResult", "stationary_interval"]

@@ -59,9 +59,9 @@ from numerics.algorithms import (
     nbhd,
     projected_pg,
 )
-from numerics.density import Density
+from numerics.channel import Density
 from numerics.kde import KDE, algorithm2_bandwidth, kde
-from numerics.quadrature import pole_integral
+from numerics.pole_quadrature import pole_integral
 from numerics.validation import check_finite_array, check_int_at_least, check_positive
 
 __all__ = [
@@ -508,7 +508,7 @@ def _ci(x: np.ndarray, seed: int) -> tuple[float, float]:
 
 def _row(name: str, rho: Density, eta: float, kf: np.ndarray, kt: np.ndarray, ks: float, js: float, H: float, n_seeds: int,
          seed: int, samples: int, sig: Optional[float], src: Optional[str], params: Any, secs: float) -> GuaranteeRow:
-    from numerics.population import cost
+    from numerics.objective import cost
 
     gf = (np.asarray(cost(rho, kf)) - js) / eta
     gt = (np.asarray(cost(rho, kt)) - js) / eta
@@ -538,8 +538,8 @@ def guarantee_ratios(
     defines it); Algorithm 2 uses the section-6 values: C_b_bar = pi rho(b_sing(K*))/|K*|
     (``cb_bar_kstar``) and tau = the pole-to-edge margin at K* (``tau_kstar``), the quantities section 6 prints.  Seeds: run family r of eta index i uses SeedSequence([seed, i, r]).
     """
-    from numerics.constants import local_constants
-    from numerics.density import paper_density
+    from numerics.basin import local_constants
+    from numerics.channel import paper_density
     from numerics.estimators import estimator_moments
     from numerics.optimum import k_star
     from numerics.streams import DirectStream

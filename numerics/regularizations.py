@@ -27,10 +27,10 @@ from typing import Union
 
 import numpy as np
 
-from numerics.density import Density
+from numerics.channel import Density
 from numerics.estimators import paired_psi
-from numerics.population import _check_density, _gains, _shape, cost, grad, hessian
-from numerics.quadrature import pole_integral
+from numerics.objective import _check_density, _gains, _shape, cost, grad, hessian
+from numerics.pole_quadrature import pole_integral
 from numerics.validation import check_eps, check_int_at_least, check_positive
 
 __all__ = [

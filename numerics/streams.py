@@ -35,7 +35,7 @@ from numerics.closed_loop import Transitions, check_growth_factor, observe_gains
 from numerics.validation import check_finite_array, check_gain, check_int_at_least
 
 if TYPE_CHECKING:  # pragma: no cover
-    from numerics.density import Density
+    from numerics.channel import Density
 
 __all__ = ["GainStream", "DirectStream", "ClosedLoopStream", "make_generators"]
 

@@ -86,7 +86,7 @@ import numpy as np
 from numerics.validation import check_eta, check_finite_array, check_gain, check_int_at_least, check_positive
 
 if TYPE_CHECKING:  # pragma: no cover
-    from numerics.density import Density
+    from numerics.channel import Density
     from numerics.streams import ClosedLoopStream
 
 __all__ = [
@@ -327,7 +327,7 @@ def two_point_gradient(oracle: CostOracle, K: Any, radius: float, m: int, chunk:
 
 def smoothed_gradient(rho: "Density", K: Any, radius: float) -> Union[float, np.ndarray]:
     """J_r'(K) = (J(K + r) - J(K - r))/(2r), the mean of :func:`two_point_gradient` (numerics.cost)."""
-    from numerics.population import cost
+    from numerics.objective import cost
 
     r = check_positive("radius (smoothing radius r)", radius)
     k = check_gain(K)
@@ -349,8 +349,8 @@ def cost_variance(rho: "Density", K: Any) -> Union[float, np.ndarray]:
     >>> round(cost_variance(numerics.paper_density("D1"), -1.0), 10)   # 2 int_0^{1/2} log^2 s ds - (log 2 + 1)^2
     1.0
     """
-    from numerics.population import _check_density, cost
-    from numerics.quadrature import one_plus_cK, pole_integral
+    from numerics.objective import _check_density, cost
+    from numerics.pole_quadrature import one_plus_cK, pole_integral
 
     rho = _check_density(rho)
     k = check_gain(K)
@@ -373,7 +373,7 @@ def cost_variance(rho: "Density", K: Any) -> Union[float, np.ndarray]:
 
 def third_derivative(rho: "Density", K: Any, step: float = THIRD_DERIVATIVE_STEP) -> Union[float, np.ndarray]:
     """J'''(K) as the central difference (H(K + h) - H(K - h))/(2h) of ``numerics.hessian`` (eps = 0)."""
-    from numerics.population import hessian
+    from numerics.objective import hessian
 
     h = check_positive("step", step)
     k = check_gain(K)
@@ -422,9 +422,9 @@ def _sup_on(f, lo: float, hi: float, n: int) -> tuple[float, float]:
 def zeroth_order_constants(rho: "Density", delta: float, constants: Any = None) -> ZerothOrderConstants:
     """mu0, L0 (numerics.local_constants), L3, sigma_c^2 on N_delta; see :class:`ZerothOrderConstants`."""
     from numerics.algorithms import _check_L0, nbhd
-    from numerics.constants import local_constants
+    from numerics.basin import local_constants
     from numerics.optimum import k_star
-    from numerics.population import _check_density
+    from numerics.objective import _check_density
 
     rho = _check_density(rho)
     delta = check_positive("delta", delta)

@@ -35,7 +35,7 @@ import scipy.integrate
 import scipy.optimize
 
 import numerics
-from numerics.quadrature import pole_integral
+from numerics.pole_quadrature import pole_integral
 
 __all__ = ["CD_STEP", "BASIN_SWEEP", "SM6Result", "run_sm6", "kink_unaware_hessian", "g_one_sided"]
 

@@ -28,9 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
-from numerics.density import Density
+from numerics.channel.density import Density
 from numerics.optimum import k_star
-from numerics.population import _check_density, hessian
+from numerics.objective import _check_density, hessian
 from numerics.validation import check_eps, check_positive
 
 __all__ = ["local_constants", "LocalConstants", "pole_margin", "bias_coefficient", "sigma_star_sq_bound"]

@@ -1,4 +1,4 @@
-r"""Population-level objects of sections 2--3: J, J_eps, the PV gradient and the finite-part Hessian.
+r"""The objective of sections 2--3: J, J_eps, the PV gradient and the finite-part Hessian.
 
 With ``v(b, K) = 1 + bK``, ``h(b) = b rho(b)`` and ``g(b) = 2 b rho(b) + b^2 rho'(b)``:
 
@@ -10,7 +10,7 @@ With ``v(b, K) = 1 + bK``, ``h(b) = b rho(b)`` and ``g(b) = 2 b rho(b) + b^2 rho
                 derivative otherwise (the same integration by parts, no singularity)
 * ``hessian_parts``  B_eps, I_eps and the raw integral ∫ rho b² (eps² − v²)/(v² + eps²)² db (eq. hess_raw)
 
-All integrals go through :func:`numerics.quadrature.pole_integral` (the parity shell).  K may be
+All integrals go through :func:`numerics.pole_quadrature.pole_integral` (the parity shell).  K may be
 a float or an array; the result has the same shape (a float for a scalar K).
 
 Example
@@ -32,8 +32,8 @@ from typing import Optional, Union
 import numpy as np
 import scipy.special
 
-from numerics.density import Density
-from numerics.quadrature import one_plus_cK, pole_integral
+from numerics.channel.density import Density
+from numerics.pole_quadrature import one_plus_cK, pole_distances, pole_integral
 from numerics.validation import check_eps, check_gain
 
 __all__ = ["cost", "grad", "hessian", "hessian_parts", "HessianParts", "b_sing", "pole_position"]
@@ -68,8 +68,7 @@ def pole_position(rho: Density, K: np.ndarray) -> np.ndarray:
     Uses the error-free distances (1 + cK)/K so that a pole 1e-15 inside is seen as inside.
     """
     K = np.asarray(K, dtype=float)
-    d_lo = -one_plus_cK(rho.lo, K) / K
-    d_hi = one_plus_cK(rho.hi, K) / K
+    d_lo, d_hi = pole_distances(rho.lo, rho.hi, K)
     pos = np.where(d_lo < 0, -1, np.where(d_hi < 0, 1, 0))
     pos = np.where((d_lo == 0) | (d_hi == 0), 2, pos)
     for c in rho.kinks:
@@ -137,7 +136,7 @@ def cost(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
 
     >>> import numerics
     >>> round(numerics.cost(numerics.paper_density("D1"), -1.0), 12)   # ∫_{0.5}^{1.5} log|1-b| db
-    -1.693147180560
+    -1.69314718056
     """
     rho = _check_density(rho)
     eps = check_eps(eps)
