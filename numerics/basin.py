@@ -108,35 +108,17 @@ def sigma_star_sq_bound(rho: Density, K: np.ndarray | float) -> np.ndarray:
     return MS**2 * prob + supA**2
 
 
-def local_constants(rho: Density, delta: float, eps0: float = 0.0) -> LocalConstants:
-    """mu0, L0, tau, C̄_b, sigma_star² on N_delta = [K* - delta, K* + delta] (and eps in [0, eps0]).
+def _safe_hessian(rho: Density, k: float, e: float) -> float:
+    """d²J_eps/dK²(k); a pole exactly on a kink has no finite-part Hessian, so nudge k by one ulp."""
+    try:
+        return float(hessian(rho, k, e))
+    except ValueError:
+        return float(hessian(rho, np.nextafter(k, 0.0), e))
 
-    delta must keep every pole of N_delta strictly inside the support (else ValueError with the
-    valid range).  mu0/L0 are the extreme Hessian values over the grid, refined by Brent.
-    """
-    rho = _check_density(rho)
-    delta = check_positive("delta", delta)
-    eps0 = check_eps(eps0, "eps0")
-    ks = k_star(rho)
-    K0 = ks.k_star
-    dmax = min(K0 - (-1.0 / rho.lo), (-1.0 / rho.hi) - K0)
-    if delta >= dmax:
-        raise ValueError(
-            f"delta must lie in (0, {dmax:.6g}) for {rho.name}: N_delta = [K* - delta, K* + delta] must keep the "
-            f"pole b_sing(K) inside ({rho.lo}, {rho.hi}) (lem:uniform-PL-constant(a)); got delta = {delta!r}"
-        )
-    lo_k, hi_k = K0 - delta, K0 + delta
-    Kg = np.linspace(lo_k, hi_k, GRID)
-    Kg = Kg[~np.isin(-1.0 / Kg, rho.kinks)]
-    eps_list = [0.0] + (list(np.geomspace(eps0 * 1e-6, eps0, EPS_GRID)) if eps0 > 0 else [])
 
-    def safe_hess(k: float, e: float) -> float:
-        # a pole exactly on a kink has no finite-part Hessian; nudge by one ulp
-        try:
-            return float(hessian(rho, k, e))
-        except ValueError:
-            return float(hessian(rho, np.nextafter(k, 0.0), e))
-
+def _hessian_extremes(rho: Density, Kg: np.ndarray, eps_list: list[float]) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """((min, K, eps), (max, K, eps)) of the Hessian over the grid Kg x eps_list, each grid extreme
+    refined by bounded Brent minimization between its grid neighbours."""
     best_min = (np.inf, 0.0, 0.0)
     best_max = (-np.inf, 0.0, 0.0)
     for e in eps_list:
@@ -146,7 +128,7 @@ def local_constants(rho: Density, delta: float, eps0: float = 0.0) -> LocalConst
             a = Kg[max(idx - 1, 0)]
             b = Kg[min(idx + 1, len(Kg) - 1)]
             if b > a:
-                res = scipy.optimize.minimize_scalar(lambda k: sign * safe_hess(k, e), bounds=(a, b), method="bounded", options={"xatol": 1e-12})
+                res = scipy.optimize.minimize_scalar(lambda k: sign * _safe_hessian(rho, k, e), bounds=(a, b), method="bounded", options={"xatol": 1e-12})
                 val = sign * res.fun
                 kk = float(res.x)
             else:
@@ -157,19 +139,50 @@ def local_constants(rho: Density, delta: float, eps0: float = 0.0) -> LocalConst
                 best_min = (cand, kk, e)
             if sign < 0 and cand > best_max[0]:
                 best_max = (cand, kk, e)
+    return best_min, best_max
+
+
+def _bias_coefficient_sup(rho: Density, Kg: np.ndarray) -> float:
+    """sup over the grid of pi rho(b_sing)/|K|, refined by bounded Brent around the grid maximum."""
+    cb = np.asarray(bias_coefficient(rho, Kg))
+    ic = int(np.argmax(cb))
+    a, b = Kg[max(ic - 1, 0)], Kg[min(ic + 1, len(Kg) - 1)]
+    res = scipy.optimize.minimize_scalar(lambda k: -float(bias_coefficient(rho, k)), bounds=(a, b), method="bounded", options={"xatol": 1e-12})
+    return max(float(cb[ic]), -float(res.fun))
+
+
+def _check_delta(rho: Density, K0: float, delta: float) -> None:
+    """delta must keep every pole of N_delta strictly inside the support."""
+    dmax = min(K0 - (-1.0 / rho.lo), (-1.0 / rho.hi) - K0)
+    if delta >= dmax:
+        raise ValueError(
+            f"delta must lie in (0, {dmax:.6g}) for {rho.name}: N_delta = [K* - delta, K* + delta] must keep the "
+            f"pole b_sing(K) inside ({rho.lo}, {rho.hi}) (lem:uniform-PL-constant(a)); got delta = {delta!r}"
+        )
+
+
+def local_constants(rho: Density, delta: float, eps0: float = 0.0) -> LocalConstants:
+    """mu0, L0, tau, C̄_b, sigma_star² on N_delta = [K* - delta, K* + delta] (and eps in [0, eps0]).
+
+    delta must keep every pole of N_delta strictly inside the support (else ValueError with the
+    valid range).  mu0/L0 are the extreme Hessian values over the grid, refined by Brent.
+    """
+    rho = _check_density(rho)
+    delta = check_positive("delta", delta)
+    eps0 = check_eps(eps0, "eps0")
+    K0 = k_star(rho).k_star
+    _check_delta(rho, K0, delta)
+    lo_k, hi_k = K0 - delta, K0 + delta
+    Kg = np.linspace(lo_k, hi_k, GRID)
+    Kg = Kg[~np.isin(-1.0 / Kg, rho.kinks)]
+    eps_list = [0.0] + (list(np.geomspace(eps0 * 1e-6, eps0, EPS_GRID)) if eps0 > 0 else [])
+    best_min, best_max = _hessian_extremes(rho, Kg, eps_list)
     for c in rho.kinks:
         kc = -1.0 / c
         if lo_k <= kc <= hi_k:
             # g = 2b rho + b^2 rho' jumps at the kink: the finite-part Hessian grows like
             # |jump| log(1/|K - kc|) / K^2 as the pole approaches it, so sup = +inf
             best_max = (np.inf, kc, 0.0)
-    tau_k = float(pole_margin(rho, K0))
-    tau_b = float(min(pole_margin(rho, lo_k), pole_margin(rho, hi_k)))
-    cb = np.asarray(bias_coefficient(rho, Kg))
-    ic = int(np.argmax(cb))
-    a, b = Kg[max(ic - 1, 0)], Kg[min(ic + 1, len(Kg) - 1)]
-    res = scipy.optimize.minimize_scalar(lambda k: -float(bias_coefficient(rho, k)), bounds=(a, b), method="bounded", options={"xatol": 1e-12})
-    cb_sup = max(float(cb[ic]), -float(res.fun))
     sig = sigma_star_sq_bound(rho, Kg)
     return LocalConstants(
         rho_name=rho.name,
@@ -180,9 +193,9 @@ def local_constants(rho: Density, delta: float, eps0: float = 0.0) -> LocalConst
         mu0_at=(best_min[1], best_min[2]),
         L0=best_max[0],
         L0_at=(best_max[1], best_max[2]),
-        tau_kstar=tau_k,
-        tau_basin=tau_b,
-        cb_bar_sup=cb_sup,
+        tau_kstar=float(pole_margin(rho, K0)),
+        tau_basin=float(min(pole_margin(rho, lo_k), pole_margin(rho, hi_k))),
+        cb_bar_sup=_bias_coefficient_sup(rho, Kg),
         cb_bar_kstar=float(bias_coefficient(rho, K0)),
         sigma_star_sq=float(np.max(sig)),
         sigma_star_sq_kstar=float(sigma_star_sq_bound(rho, K0)[0]),

@@ -74,6 +74,17 @@ def stationary_interval(rho: Density) -> tuple[float, float]:
     return (-1.0 / rho.lo, -1.0 / rho.hi)
 
 
+def _damped_step(k: float, step: float, lo_k: float, hi_k: float) -> float:
+    """k - step, the step halved (at most 60 times) until the new pole is inside the support."""
+    k_new = k - step
+    for _ in range(60):
+        if lo_k < k_new < hi_k:
+            break
+        step *= 0.5
+        k_new = k - step
+    return k_new
+
+
 def newton_pv(
     rho: Density,
     k0: float,
@@ -120,13 +131,7 @@ def newton_pv(
             # the residual is at its rounding floor (about 1e-15 for the parity shell): stop here
             converged, msg = True, "step at rounding level"
             break
-        k_new = k - step
-        if keep_inside:
-            for _ in range(60):
-                if lo_k < k_new < hi_k:
-                    break
-                step *= 0.5
-                k_new = k - step
+        k_new = _damped_step(k, step, lo_k, hi_k) if keep_inside else k - step
         if k_new == k:
             converged = abs(gk) <= 1e3 * tol
             msg = "step below rounding"
@@ -163,13 +168,9 @@ def _nearest_float_root(rho: Density, k: float) -> float:
     return float(k + shift)
 
 
-def k_star(rho: Density) -> KStarResult:
-    """K*: the PV first-order point with b_sing(K*) inside (b_min, b_max) (lem:strict-cusp-optimum).
-
-    Raises ValueError if the PV gradient has no sign change with the pole inside (which
-    lem:strict-cusp-optimum rules out for positive densities).
-    """
-    rho = _check_density(rho)
+def _pv_roots(rho: Density) -> list[float]:
+    """Every PV root with its pole inside: the gradient on SCAN_POINTS interior poles, each sign
+    change solved by Brent's method (exact zeros of the scan kept as they are)."""
     L = rho.hi - rho.lo
     poles = np.linspace(rho.lo + 1e-7 * L, rho.hi - 1e-7 * L, SCAN_POINTS)
     poles = poles[~np.isin(poles, rho.kinks)]
@@ -183,11 +184,12 @@ def k_star(rho: Density) -> KStarResult:
         a, b = sorted((float(Ks[i]), float(Ks[i + 1])))
         r = scipy.optimize.brentq(lambda x: float(grad(rho, x)), a, b, xtol=1e-300, rtol=8.9e-16, maxiter=200)
         roots.append(float(r))
-    if not roots:
-        raise ValueError(
-            f"the PV gradient of {rho.name} has no sign change for poles inside ({rho.lo}, {rho.hi}): "
-            "no principal-value first-order point K* (lem:strict-cusp-optimum)"
-        )
+    return roots
+
+
+def _polish(rho: Density, roots: list[float]) -> tuple[list[float], list[NewtonResult]]:
+    """Each root after 4 Newton steps (kept only where they lower the residual), then located
+    below the residual's noise by :func:`_nearest_float_root`; with the Newton runs."""
     polished = []
     newtons = []
     for r in roots:
@@ -196,6 +198,23 @@ def k_star(rho: Density) -> KStarResult:
         best = min(zip(nr.residuals, nr.iterates))[1]
         polished.append(_nearest_float_root(rho, best))
         newtons.append(nr)
+    return polished, newtons
+
+
+def k_star(rho: Density) -> KStarResult:
+    """K*: the PV first-order point with b_sing(K*) inside (b_min, b_max) (lem:strict-cusp-optimum).
+
+    Raises ValueError if the PV gradient has no sign change with the pole inside (which
+    lem:strict-cusp-optimum rules out for positive densities).
+    """
+    rho = _check_density(rho)
+    roots = _pv_roots(rho)
+    if not roots:
+        raise ValueError(
+            f"the PV gradient of {rho.name} has no sign change for poles inside ({rho.lo}, {rho.hi}): "
+            "no principal-value first-order point K* (lem:strict-cusp-optimum)"
+        )
+    polished, newtons = _polish(rho, roots)
     H = np.asarray(hessian(rho, np.array(polished)))
     J = np.asarray(cost(rho, np.array(polished)))
     minima = [i for i in range(len(polished)) if H[i] > 0]

@@ -3,6 +3,16 @@
 Every user mistake becomes a ``ValueError`` that names the parameter, the
 offending value and the valid range -- never a silent NaN and never a
 traceback from deep inside numpy.
+
+Example
+-------
+>>> from numerics.validation import check_eps, check_gain
+>>> check_eps(1e-3)
+0.001
+>>> check_gain(0.0)
+Traceback (most recent call last):
+...
+ValueError: K = 0 is not allowed: b_sing(K) = -1/K and the 1/K of Theorem 3.3 need a nonzero gain (valid range: finite reals except 0), got 0.0
 """
 
 from __future__ import annotations
@@ -29,6 +39,14 @@ def _show(value: Any) -> str:
         return repr(arr.item())
     bad = arr.ravel()[:4]
     return f"array of shape {arr.shape} (first values {bad.tolist()})"
+
+
+def _as_real(name: str, value: Any) -> float:
+    """float(value), or a ValueError naming the parameter."""
+    try:
+        return float(value)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a real number, got {value!r}") from exc
 
 
 def check_finite_array(name: str, value: Any) -> np.ndarray:
@@ -59,10 +77,7 @@ def check_gain(value: Any, name: str = "K") -> np.ndarray:
 
 def check_eps(value: Any, name: str = "eps", allow_zero: bool = True) -> float:
     """The regularization parameter: a finite float, ``eps >= 0`` (or ``> 0``)."""
-    try:
-        eps = float(value)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a real number, got {value!r}") from exc
+    eps = _as_real(name, value)
     if not math.isfinite(eps):
         raise ValueError(f"{name} must be finite (valid range: {'[0, inf)' if allow_zero else '(0, inf)'}), got {eps!r}")
     if eps < 0.0 or (eps == 0.0 and not allow_zero):
@@ -73,10 +88,7 @@ def check_eps(value: Any, name: str = "eps", allow_zero: bool = True) -> float:
 
 def check_positive(name: str, value: Any) -> float:
     """A finite, strictly positive float."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a real number, got {value!r}") from exc
+    x = _as_real(name, value)
     if not math.isfinite(x) or x <= 0.0:
         raise ValueError(f"{name} must be a finite positive number (valid range: (0, inf)), got {x!r}")
     return x
@@ -84,10 +96,7 @@ def check_positive(name: str, value: Any) -> float:
 
 def check_open_unit(name: str, value: Any) -> float:
     """A float in the open interval (0, 1)."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a real number, got {value!r}") from exc
+    x = _as_real(name, value)
     if not (math.isfinite(x) and 0.0 < x < 1.0):
         raise ValueError(f"{name} must lie in the open interval (0, 1), got {x!r}")
     return x

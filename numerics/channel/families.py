@@ -18,7 +18,7 @@ Example
 from __future__ import annotations
 
 import math
-from typing import Optional
+from typing import Any, Optional
 
 import numpy as np
 import scipy.special
@@ -30,19 +30,32 @@ from numerics.validation import check_finite_array, check_positive
 __all__ = ["uniform", "beta", "truncated_normal", "triangular", "paper_density", "PAPER_DENSITY_NAMES"]
 
 
+def _from_scipy(dist: Any, *, name: str, lo: float, hi: float, pdf: ArrayFn, dpdf: ArrayFn, **fields: Any) -> Density:
+    """A Density whose sampler and cdf are those of the frozen ``scipy.stats`` distribution ``dist``."""
+    return Density(
+        name=name,
+        lo=lo,
+        hi=hi,
+        _pdf=pdf,
+        _dpdf=dpdf,
+        _sampler=lambda rng, n: dist.rvs(size=n, random_state=rng),
+        _cdf=lambda x: dist.cdf(x),
+        **fields,
+    )
+
+
 def uniform(lo: float, hi: float, name: Optional[str] = None) -> Density:
     """Uniform density on ``[lo, hi]`` (D1 of section 6 is ``uniform(0.5, 1.5)``)."""
     lo, hi = check_support(lo, hi)
     dist = scipy.stats.uniform(loc=lo, scale=hi - lo)
     c = 1.0 / (hi - lo)
-    return Density(
+    return _from_scipy(
+        dist,
         name=name or f"uniform@[{lo:g},{hi:g}]",
         lo=lo,
         hi=hi,
-        _pdf=lambda b: np.full_like(b, c),
-        _dpdf=lambda b: np.zeros_like(b),
-        _sampler=lambda rng, n: dist.rvs(size=n, random_state=rng),
-        _cdf=lambda b: dist.cdf(b),
+        pdf=lambda b: np.full_like(b, c),
+        dpdf=lambda b: np.zeros_like(b),
         family="uniform",
         params=(),
         scale=hi - lo,
@@ -108,14 +121,13 @@ def beta(a: float, b: float, lo: float, hi: float, name: Optional[str] = None) -
         return SMOOTH if float(k).is_integer() else math.floor(k)
 
     sm = min(smooth_at(a), smooth_at(b))
-    return Density(
+    return _from_scipy(
+        dist,
         name=name or f"beta({a:g},{b:g})@[{lo:g},{hi:g}]",
         lo=lo,
         hi=hi,
-        _pdf=pdf,
-        _dpdf=dpdf,
-        _sampler=lambda rng, n: dist.rvs(size=n, random_state=rng),
-        _cdf=lambda x: dist.cdf(x),
+        pdf=pdf,
+        dpdf=dpdf,
         smoothness=sm,
         endpoint_singular=(not float(a - 1.0).is_integer(), not float(b - 1.0).is_integer()),
         family="beta",
@@ -143,14 +155,13 @@ def truncated_normal(mu: float, sigma: float, lo: float, hi: float, name: Option
     def dpdf(x: np.ndarray) -> np.ndarray:
         return -(x - mu) / sigma**2 * pdf(x)
 
-    return Density(
+    return _from_scipy(
+        dist,
         name=name or f"truncnorm({mu:g},{sigma:g})@[{lo:g},{hi:g}]",
         lo=lo,
         hi=hi,
-        _pdf=pdf,
-        _dpdf=dpdf,
-        _sampler=lambda rng, n: dist.rvs(size=n, random_state=rng),
-        _cdf=lambda x: dist.cdf(x),
+        pdf=pdf,
+        dpdf=dpdf,
         family="truncnorm",
         params=(mu, sigma),
         scale=min(hi - lo, 1.5 * sigma),
@@ -187,14 +198,13 @@ def triangular(lo: float, apex: float, hi: float, name: Optional[str] = None) ->
         return np.where(rising(x), up, -down)
 
     interior = lo < apex < hi
-    return Density(
+    return _from_scipy(
+        dist,
         name=name or f"triangular({lo:g},{apex:g},{hi:g})",
         lo=lo,
         hi=hi,
-        _pdf=pdf,
-        _dpdf=dpdf,
-        _sampler=lambda rng, n: dist.rvs(size=n, random_state=rng),
-        _cdf=lambda x: dist.cdf(x),
+        pdf=pdf,
+        dpdf=dpdf,
         kinks=(apex,) if interior else (),
         smoothness=0.0 if interior else SMOOTH,
         family="triangular",
