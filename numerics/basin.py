@@ -92,7 +92,7 @@ def sigma_star_sq_bound(rho: Density, K: np.ndarray | float) -> np.ndarray:
     """The right side of eq. (sigma2_bound) for poles inside: M_S(K)² Pr(S_K) + sup_{A_K} |b/(1+bK)|²."""
     K = np.atleast_1d(np.asarray(K, dtype=float))
     bs = -1.0 / K
-    dK = np.minimum(bs - rho.lo, rho.hi - bs)
+    dK = pole_margin(rho, K)
     if np.any(dK <= 0):
         raise ValueError("sigma_star_sq_bound needs poles strictly inside the support (Case 1 of def:symmetric-pairing-estimator)")
     hsup = _h_prime_sup(rho)
