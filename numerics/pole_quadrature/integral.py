@@ -10,18 +10,21 @@ The dispatch by where the pole b_sing = -1/K sits (the geometry of the parity sh
 * outside, farther: composite Gauss--Legendre in b on each piece between the kinks;
 * on an endpoint: an improper integral from the pole (the caller decides whether it exists).
 
-Error estimate (``error=True``), as QUADPACK and mpmath do it: the same integral is evaluated
-again with :data:`~numerics.pole_quadrature.rules.REFINED_RULE` (24 instead of 14 nodes per
-panel, 20 instead of 12 on far slots, panels half as long in log t, no polynomial shortcut), and
+Error estimate (``error=True``), as mpmath's ``quad`` makes it (the difference of two levels):
+the same integral is evaluated again with :data:`~numerics.pole_quadrature.rules.REFINED_RULE`
+(24 instead of 14 nodes per panel, 20 instead of 12 on far slots, panels half as long in log t,
+no polynomial shortcut), and
 
     err = |I_default - I_refined| + ROUNDING_ULPS * 2^-52 * |I_refined|.
 
 The refined rule converges much faster, so the difference is a (usually generous) estimate of
-the error of the default value; the second term accounts for the rounding of the default
-value itself when both rules agree to the last bits.  It is an estimate, not a bound: for an
-integrand that is not smooth where the rule assumes it is (an undeclared kink, below) both rules
-converge algebraically, and the difference is only of the size of the error, not above it.  The value returned is always the default rule's, bit for bit what
-``error=False`` returns.
+the error of the default value; the second term accounts for the rounding of the default value
+when both rules agree to the last bits.  It is an estimate, not a bound: for an integrand that
+is not smooth where the rule assumes it is (an undeclared kink, below) both rules converge
+algebraically and the difference is only of the size of the error; and a value much smaller
+than its partial integrals (a principal value near a root) carries a rounding error of their
+size, which the relative term does not see.  The value returned is always the default rule's,
+bit for bit what ``error=False`` returns.
 
 Example
 -------
