@@ -1,4 +1,4 @@
-"""``verify channel SPEC`` (verify/channel.py) and the generic Arb enclosures behind it.
+"""``verify channel SPEC`` (verify/channel/, verify/cli/channel.py) and the generic Arb enclosures behind it.
 
 Every SPEC form runs end to end (in process through ``main(argv)``, and twice through a subprocess
 for the exit codes); bad specifications exit 2 with one line on stderr; the JSON report is
@@ -30,7 +30,7 @@ from proofs_checks.arb_enclosures import (
     truncnorm_arb,
     uniform_arb,
 )
-from verify.channel import main
+from verify.cli.channel import main
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import verify
 from verify.reports import load_schema, validate
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
@@ -62,12 +66,39 @@ def test_reports_written_and_parseable(tmp_path):
     assert cases["sm3.frullani"].find("failure") is None
 
 
-def test_check_that_cannot_run_exits_2():
-    from verify import experiments_hooks
-    from verify.registry import AuditContext
+#: a claim module for the test below: its claims() adds a claim whose recompute raises
+FAILING_PLUGIN = """
+import verify.claims
+from verify.model import Claim
 
-    try:
-        experiments_hooks.sm5_pole_sweep_max_error(AuditContext(parallel=False), "cutoff")
-    except NotImplementedError:
-        r = run("--claim", "sm5.sweep.cutoff", "--quiet")
-        assert r.returncode == 2, r.stdout + r.stderr
+def _boom(ctx):
+    raise RuntimeError("simulated failure of the suite")
+
+_collect = verify.claims.collect
+verify.claims.collect = lambda: _collect() + [Claim(id="zz.suite_failure", ref="test", statement="a check that cannot run",
+                                                     kind="identity", section="checks", recompute=_boom)]
+"""
+
+
+def test_check_that_cannot_run_exits_2(tmp_path):
+    """A check whose recompute raises is verdict "error" and the audit exits 2, naming the exception."""
+    (tmp_path / "failing_plugin.py").write_text(FAILING_PLUGIN)
+    code = "import sys, failing_plugin; from verify.cli import main; sys.exit(main(sys.argv[1:]))"
+    r = subprocess.run([sys.executable, "-c", code, "--claim", "zz.suite_failure", "--claim", "sm3.frullani", "--json", str(tmp_path / "r.json")],
+                       capture_output=True, text=True, timeout=120, cwd=tmp_path,
+                       env={**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path), str(ROOT)])})
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "ERROR (1):" in r.stdout and "zz.suite_failure" in r.stdout
+    assert "Check could not run: RuntimeError: simulated failure of the suite" in r.stdout
+    d = json.loads((tmp_path / "r.json").read_text())
+    assert d["exit_code"] == 2 and d["counts"] == {"confirmed": 1, "discrepancy": 0, "inconclusive": 0, "error": 1}
+
+
+def test_subcommands():
+    """``verify list`` is ``verify --list``; ``verify channel`` usage errors are one line, exit 2."""
+    a, b = run("list", "--claim", "sm3.*"), run("--list", "--claim", "sm3.*")
+    assert a.returncode == b.returncode == 0 and a.stdout == b.stdout and a.stdout.startswith("sm3.")
+    r = run("channel", "D2", "--bogus")
+    assert r.returncode == 2 and r.stderr.strip() == "verify channel: error: unrecognized arguments: --bogus (see verify channel --help)"
+    r = run("list", "--claim", "no.such.claim*")
+    assert r.returncode == 2 and "usage: verify list" in r.stderr and "matches no claim id" in r.stderr

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from verify.experiments import plugin_rates, sgd_rate, sm5_quadrature, sm6_auxiliary, stats, variance
-from verify.registry import AuditContext, Recomputed
+from verify.model import AuditContext, Recomputed
 
 #: a least-squares slope from noiseless power-law data is exact up to float64 rounding of log10
 SLOPE_RTOL = 1e-10
@@ -177,16 +177,16 @@ def ctx(var_result, sgd_result, plugin_result, sm5_result, sm6_result):
 
 @pytest.mark.slow
 def test_hooks_return_recomputed(ctx):
-    import verify.experiments_hooks as H
-
-    calls = [("naive_variance_slope", "D1"), ("naive_variance_leading_constant", "D2"), ("paired_variance_plateau", "D3"),
-             ("variance_reduction", "D1"), ("sgd_gap_slope", "D2", "tail"), ("sgd_gap_slope", "D2", "raw"), ("sgd_gap_slope_median",),
-             ("sample_complexity_slope", "D4"), ("sample_complexity_slope_median",), ("tail_vs_raw_gap_factor", "D2"),
-             ("plugin_slope", "alg2"), ("plugin_slope", "oracle"), ("plugin_gap_ratio", "max"), ("plugin_budget_offset_decades",),
-             ("sm5_pole_sweep_max_error", "cutoff"), ("sm5_newton_residual", "naive"), ("sm5_newton_residual", "parity_shell"),
-             ("sm6_kink_unaware_hessian",)]
-    for name, *args in calls:
-        rec = getattr(H, name)(ctx, *args)
+    calls = [(variance.hook_naive_slope, "D1"), (variance.hook_leading_constant, "D2"), (variance.hook_plateau, "D3"),
+             (variance.hook_reduction, "D1"), (sgd_rate.hook_gap_slope, "D2", "tail"), (sgd_rate.hook_gap_slope, "D2", "raw"),
+             (sgd_rate.hook_gap_slope_median,), (sgd_rate.hook_sample_complexity_slope, "D4"), (sgd_rate.hook_sample_complexity_slope_median,),
+             (sgd_rate.hook_tail_vs_raw, "D2"), (plugin_rates.hook_plugin_slope, "alg2"), (plugin_rates.hook_plugin_slope, "oracle"),
+             (plugin_rates.hook_gap_ratio, "max"), (plugin_rates.hook_budget_offset,), (sm5_quadrature.hook_sweep_max_error, "cutoff"),
+             (sm5_quadrature.hook_newton_residual, "naive"), (sm5_quadrature.hook_newton_residual, "parity_shell"),
+             (sm6_auxiliary.hook_kink_unaware_hessian,)]
+    for fn, *args in calls:
+        name = fn.__name__
+        rec = fn(ctx, *args)
         assert isinstance(rec, Recomputed), name
         assert isinstance(rec.value, float) and math.isfinite(rec.value), (name, rec.value)
         assert len(rec.methods) >= 2, name

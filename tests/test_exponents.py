@@ -62,7 +62,7 @@ def test_wrong_optimal_R_fails() -> None:
 
 def _registry_value(claim_id: str) -> sp.Expr:
     """The paper's numeral, as the claim registry records it (paper numbers live only there)."""
-    from verify.registry import select_claims
+    from verify.selection import select_claims
 
     (c,) = select_claims([claim_id])
     return sp.nsimplify(c.paper_value, rational=False, tolerance=1e-12)

@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import re
 from pathlib import Path
 
 import pytest
 
-from verify import experiments_hooks
-from verify.audit import judge, run_audit, run_claim
-from verify.registry import KINDS, TOLERANCES, AuditContext, Claim, Recomputed, all_claims, printed_half_unit, register_figure, figure_hooks, select_claims
+from verify.audit import run_audit, run_claim
+from verify.judges import JUDGES, judge
+from verify.model import KINDS, AuditContext, Claim, Recomputed
+from verify.selection import all_claims, select_claims
+from verify.tolerances import TOLERANCES, printed_half_unit
 from verify.reports import load_schema, to_json_dict, validate
 
 PAPER = Path("/work/shared/paper/000_e1962966d6c7504e.txt")
@@ -158,16 +161,31 @@ def test_exception_becomes_error():
     assert o.verdict == "error" and "RuntimeError" in o.detail
 
 
-def test_experiment_hooks_raise_until_implemented(claims):
-    for name in experiments_hooks.HOOKS:
-        assert callable(getattr(experiments_hooks, name))
-    hooked = [c for c in claims if getattr(c.recompute, "hook_name", None)]
-    assert len(hooked) > 30
-    for c in hooked:
-        assert c.recompute.hook_name in experiments_hooks.HOOKS, c.id
-    o = run_claim(hooked[0], AuditContext(parallel=False))
-    if "not yet implemented" in o.detail:
-        assert o.verdict == "error"
+def _experiment_function(c: Claim):
+    """The verify.experiments function a claim's recompute calls directly (None for other claims)."""
+    fn = c.recompute.func if isinstance(c.recompute, functools.partial) else c.recompute
+    return fn if getattr(fn, "__module__", "").startswith("verify.experiments.") else None
+
+
+def test_experiment_claims_call_the_experiments_directly(claims):
+    measured = [c for c in claims if _experiment_function(c) is not None]
+    assert len(measured) >= 38  # every Monte-Carlo / SM5 / SM6 experiment number of section 6 and the supplement
+    for c in measured:
+        kw = c.recompute.keywords if isinstance(c.recompute, functools.partial) else {}
+        if "paper_value" in kw:  # the experiment is told the paper's number, not left to look it up
+            assert kw["paper_value"] == c.paper_value, c.id
+
+
+def test_figures_are_an_explicit_table():
+    from verify.figures import FIGURES
+
+    names = [n for n, _ in FIGURES]
+    assert len(names) == len(set(names)) and {"experiments", "beyond.zeroth_order", "regularizations"} <= set(names)
+    assert all(callable(fn) for _, fn in FIGURES)
+
+
+def test_every_rule_has_one_judge():
+    assert set(JUDGES) == set(TOLERANCES)
 
 
 def test_json_report_validates_against_schema():
@@ -181,10 +199,3 @@ def test_json_report_validates_against_schema():
     assert validate(d, schema)
     del d["seed"]
     assert any("seed" in e for e in validate(d, schema))
-
-
-def test_register_figure():
-    register_figure("test_fig", lambda ctx, out: [])
-    assert "test_fig" in figure_hooks()
-    with pytest.raises(ValueError, match="name"):
-        register_figure("", lambda ctx, out: [])

@@ -305,7 +305,7 @@ def test_bad_inputs(call, match):
 # ------------------------------------------------------------------ registry wiring
 def test_claims_registered():
     from verify.claims import beyond
-    from verify.registry import all_claims
+    from verify.selection import all_claims
 
     ids = {c.id for c in all_claims()}
     mine = [c.id for c in beyond.claims()]
@@ -316,9 +316,9 @@ def test_claims_registered():
 
 
 def test_bias_variance_exponent_claim():
-    from verify.audit import judge
+    from verify.judges import judge
     from verify.claims import beyond
-    from verify.registry import AuditContext
+    from verify.model import AuditContext
 
     c = next(c for c in beyond.claims() if c.id == "sec5.1.zeroth_order.bias_variance_exponent")
     rec = c.recompute(AuditContext())

@@ -1,5 +1,7 @@
 """Reports of an audit: terminal summary, JSON (validated against report_schema.json), Markdown, JUnit XML.
 
+The JSON is written by the suite's one serializer (:mod:`verify.serialize`), as ``verify channel``'s.
+
 Example
 -------
 >>> from verify.audit import AuditResult
@@ -10,42 +12,17 @@ verify: 0 claims in 0.0 s (mode quick)
 from __future__ import annotations
 
 import json
-import math
-import platform
 import xml.etree.ElementTree as ET
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from verify.audit import AuditResult, Outcome
-from verify.registry import SECTION_ORDER, VERDICTS
+from verify import serialize
+from verify.audit import AuditResult
+from verify.model import SECTION_ORDER, VERDICTS, Outcome
+from verify.serialize import json_scalar, package_versions
 
-__all__ = ["summary_text", "to_json_dict", "write_json", "write_markdown", "write_junit", "package_versions", "load_schema", "validate"]
-
-
-def package_versions() -> dict[str, str]:
-    out = {"python": platform.python_version()}
-    for mod in ("numpy", "scipy", "mpmath", "sympy", "flint", "matplotlib"):
-        try:
-            m = __import__(mod)
-            out[mod] = str(getattr(m, "__version__", "unknown"))
-        except Exception:  # not installed
-            out[mod] = "not installed"
-    return out
-
-
-def _jsonable(x: Any) -> Any:
-    if x is None or isinstance(x, (bool, str)):
-        return x
-    if isinstance(x, int):
-        return x
-    if isinstance(x, float):
-        return x if math.isfinite(x) else str(x)
-    try:
-        f = float(x)
-        return f if math.isfinite(f) else str(f)
-    except (TypeError, ValueError):
-        return str(x)
+__all__ = ["summary_text", "to_json_dict", "write_json", "write_markdown", "write_junit", "load_schema", "validate"]
 
 
 def _outcome_dict(o: Outcome) -> dict[str, Any]:
@@ -59,18 +36,18 @@ def _outcome_dict(o: Outcome) -> dict[str, Any]:
         "rule": c.rule,
         "tolerance": c.tolerance_text(),
         "tolerance_reason": c.tolerance.reason,
-        "paper_value": _jsonable(c.paper_value),
+        "paper_value": json_scalar(c.paper_value),
         "printed": c.printed,
         "relation": c.relation,
         "verdict": o.verdict,
         "detail": o.detail,
-        "difference": _jsonable(o.difference),
+        "difference": json_scalar(o.difference),
         "seconds": round(o.seconds, 4),
         "recomputed": None if r is None else {
-            "value": _jsonable(r.value),
-            "methods": {str(k): _jsonable(v) for k, v in r.methods.items()},
-            "interval": None if r.interval is None else [_jsonable(r.interval[0]), _jsonable(r.interval[1])],
-            "settings": {str(k): _jsonable(v) if not isinstance(v, (list, tuple)) else [_jsonable(u) for u in v] for k, v in r.settings.items()},
+            "value": json_scalar(r.value),
+            "methods": {str(k): json_scalar(v) for k, v in r.methods.items()},
+            "interval": None if r.interval is None else [json_scalar(r.interval[0]), json_scalar(r.interval[1])],
+            "settings": {str(k): json_scalar(v) if not isinstance(v, (list, tuple)) else [json_scalar(u) for u in v] for k, v in r.settings.items()},
             "inconclusive_reason": r.inconclusive_reason,
         },
     }
@@ -82,7 +59,7 @@ def to_json_dict(res: AuditResult) -> dict[str, Any]:
     return {
         "schema_version": 1,
         "verify_version": __version__,
-        "settings": {k: _jsonable(v) for k, v in res.settings.items()},
+        "settings": {k: json_scalar(v) for k, v in res.settings.items()},
         "seed": res.settings.get("seed"),
         "versions": package_versions(),
         "seconds": round(res.seconds, 3),
@@ -142,7 +119,7 @@ def write_json(res: AuditResult, path: str | Path) -> None:
     errs = validate(d, load_schema())
     if errs:
         raise ValueError("report does not validate against verify/report_schema.json: " + "; ".join(errs[:5]))
-    Path(path).write_text(json.dumps(d, sort_keys=True, indent=2) + "\n")
+    serialize.write_json(d, path)
 
 
 def _short(x: Any) -> str:

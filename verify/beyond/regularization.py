@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.optimize
@@ -32,7 +33,7 @@ from numerics.regularizations import (
     risk_sensitive_ratio_estimator,
 )
 
-__all__ = ["RegularizationComparison", "compare_regularizations", "plot_regularizations"]
+__all__ = ["RegularizationComparison", "compare_regularizations", "cached_comparison", "plot_regularizations", "write_figures"]
 
 
 @dataclass(frozen=True)
@@ -135,3 +136,18 @@ def plot_regularizations(data: RegularizationComparison, path: str) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def cached_comparison(ctx: Any, name: str = "D2") -> RegularizationComparison:
+    """One :func:`compare_regularizations` per (density, mode, seed) shared by the claims of an audit."""
+    return ctx.cached(("regularization_comparison", name, ctx.mode, ctx.seed),
+                      lambda: compare_regularizations(name, quick=ctx.quick, seed=ctx.seed))
+
+
+def write_figures(ctx: Any, outdir: str) -> list[str]:
+    """Figure (``verify --figures DIR``): the comparison of the three regularizations, regularizations.png."""
+    import os
+
+    path = os.path.join(outdir, "regularizations.png")
+    plot_regularizations(cached_comparison(ctx), path)
+    return [path]

@@ -480,12 +480,3 @@ def write_figures(ctx: Any, outdir: Path) -> list[Path]:
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     return [plot_comparison(cached_comparison(ctx), out / FIGURE_NAME)]
-
-
-def _register() -> None:
-    from verify.registry import register_figure
-
-    register_figure("beyond.zeroth_order", write_figures)
-
-
-_register()

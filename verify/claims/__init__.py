@@ -6,20 +6,23 @@
 * :mod:`verify.claims.rates` -- tab:complexity_bounds_matched rows and every exponent of sections 4-5 and SM2
 * :mod:`verify.claims.algorithms` -- alg:density-known-pg, alg:density-unknown-pg, label wrappers of proofs_checks
 * :mod:`verify.claims.checks` -- one claim per check of the proofs_checks suites
+* :mod:`verify.claims.beyond` -- section 5.1 comparisons beyond the paper (zeroth-order methods)
 * :mod:`verify.claims.regularization` -- section 1.2 risk-sensitive family, section 5.6 "Why this regularization"
 """
 
 from __future__ import annotations
 
-import importlib
+from types import ModuleType
+
+from verify.claims import algorithms, beyond, checks, rates, regularization, sec6_numerics, supplement_numerics, theory
+from verify.model import Claim
 
 __all__ = ["MODULES", "collect"]
 
-MODULES = ("sec6_numerics", "supplement_numerics", "theory", "rates", "algorithms", "checks", "beyond", "regularization")
+#: the claim modules, in the order their claims are collected (verify.selection then sorts by section)
+MODULES: tuple[ModuleType, ...] = (sec6_numerics, supplement_numerics, theory, rates, algorithms, checks, beyond, regularization)
 
 
-def collect() -> list:
-    out = []
-    for m in MODULES:
-        out.extend(importlib.import_module(f"verify.claims.{m}").claims())
-    return out
+def collect() -> list[Claim]:
+    """Every claim of every module of :data:`MODULES`, in that order."""
+    return [c for m in MODULES for c in m.claims()]

@@ -2,54 +2,21 @@
 
 from __future__ import annotations
 
-import importlib
 from fractions import Fraction
 from typing import Any, Callable, Optional
 
 import numpy as np
 import sympy
 
-from verify.registry import AuditContext, Claim, Recomputed
+from verify.model import AuditContext, Recomputed
 from verify.claims import _sources as src
 
-__all__ = ["hook_claim", "hook", "kstar_value", "hessian_value", "exponent", "numerics_kstar"]
-
-
-def hook(name: str, *args: Any) -> Callable[[AuditContext], Recomputed]:
-    """A recompute that calls ``verify.experiments_hooks.<name>(ctx, *args)`` (resolved at call time)."""
-
-    def recompute(ctx: AuditContext) -> Recomputed:
-        mod = importlib.import_module("verify.experiments_hooks")
-        return getattr(mod, name)(ctx, *args)
-
-    recompute.hook_name = name  # type: ignore[attr-defined]
-    recompute.hook_args = args  # type: ignore[attr-defined]
-    return recompute
-
-
-def hook_claim(id: str, ref: str, statement: str, section: str, kind: str, paper_value: Any,
-               hook_name: str, *args: Any, printed: Optional[str] = None, relation: Optional[str] = None,
-               rule: str = "") -> Claim:
-    return Claim(id=id, ref=ref, statement=statement, kind=kind, section=section, paper_value=paper_value,
-                 printed=printed, relation=relation, rule=rule, recompute=hook(hook_name, *args))
+__all__ = ["kstar_value", "hessian_value", "exponent", "numerics_kstar", "grid"]
 
 
 def numerics_kstar(ctx: AuditContext, name: str) -> tuple[float, str]:
-    """K* from the code under test: numerics.k_star if present, else Brent on numerics.grad
-    (the paper's own recipe: 'Brent's method on the parity-shell quadrature')."""
-    try:
-        return float(src.kstar(ctx, name).k_star), "numerics.k_star (parity-shell PV root)"
-    except NotImplementedError:
-        pass
-
-    def brent() -> float:
-        from scipy.optimize import brentq
-
-        grad = src.need("numerics", "grad")
-        rho = src.density(ctx, name)
-        return float(brentq(lambda k: grad(rho, k), -1.0 / rho.lo + 1e-9, -1.0 / rho.hi - 1e-9, xtol=1e-15, rtol=4e-16))
-
-    return ctx.cached(("brent_kstar", name), brent), "Brent on numerics.grad (parity-shell PV)"
+    """K* from the code under test (numerics.k_star: Brent on the parity-shell PV gradient) and its label."""
+    return float(src.kstar(ctx, name).k_star), "numerics.k_star (parity-shell PV root)"
 
 
 def kstar_value(name: str) -> Callable[[AuditContext], Recomputed]:

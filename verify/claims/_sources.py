@@ -1,7 +1,7 @@
 """Cached access to the code under test (numerics) and the independent references
 (proofs_checks.mp_reference, proofs_checks.arb_enclosures, the proofs_checks run_all suites).
 
-Every accessor caches in the :class:`~verify.registry.AuditContext`, so a quantity shared by
+Every accessor caches in the :class:`~verify.model.AuditContext`, so a quantity shared by
 several claims (K* of D2, the Arb balls, a run_all() list) is computed once per audit.
 A source that does not exist yet raises NotImplementedError naming it (-> verdict "error").
 """
@@ -13,7 +13,7 @@ import importlib
 import inspect
 from typing import Any, Callable, Optional
 
-from verify.registry import AuditContext, Recomputed
+from verify.model import AuditContext, Recomputed
 
 __all__ = [
     "DENSITIES",

@@ -17,7 +17,7 @@ import sympy
 
 from verify.claims import _sources as src
 from verify.claims._build import grid, numerics_kstar
-from verify.registry import AuditContext, Claim, Recomputed
+from verify.model import AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
 

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 import sympy
 
-from verify.registry import AuditContext, Claim, Recomputed
+from verify.model import AuditContext, Claim, Recomputed
 
 __all__ = ["claims", "SLOPE_CLAIMS"]
 

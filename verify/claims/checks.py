@@ -12,7 +12,7 @@ from __future__ import annotations
 import importlib
 
 from verify.claims import _sources as src
-from verify.registry import AuditContext, Claim, Recomputed
+from verify.model import AuditContext, Claim, Recomputed
 
 __all__ = ["claims", "SUITES"]
 

@@ -11,7 +11,7 @@ from fractions import Fraction
 import sympy
 
 from verify.claims._build import exponent
-from verify.registry import AuditContext, Claim, Recomputed
+from verify.model import AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
 

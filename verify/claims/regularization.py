@@ -12,7 +12,8 @@ import math
 import mpmath
 
 from verify.claims import _sources as src
-from verify.registry import AuditContext, Claim, Recomputed, register_figure
+from verify.beyond.regularization import cached_comparison as _comparison
+from verify.model import AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
 
@@ -89,13 +90,6 @@ def _limit_theta0(name: str):
     return recompute
 
 
-def _comparison(ctx: AuditContext, name: str = "D2"):
-    from verify.beyond.regularization import compare_regularizations
-
-    return ctx.cached(("regularization_comparison", name, ctx.mode, ctx.seed),
-                      lambda: compare_regularizations(name, quick=ctx.quick, seed=ctx.seed))
-
-
 def _rs_estimation(ctx: AuditContext) -> Recomputed:
     d = _comparison(ctx)
     inf_thetas = [t for t, v in zip(d.theta, d.rs_numerator_var) if not math.isfinite(v)]
@@ -142,19 +136,6 @@ def _cauchy_variance_uniform(ctx: AuditContext) -> Recomputed:
         detail=f"Cauchy form: Var[psi] grows {growth:.3g}x from eps={d.eps[0]:g} to {d.eps[-1]:g} while Var[psi~] stays within a "
                f"factor {flat:.3g}: the parity structure the paper credits to this regularization gives an O(1) estimator.",
     )
-
-
-def _plot(ctx: AuditContext, outdir: str) -> list[str]:
-    import os
-
-    from verify.beyond.regularization import plot_regularizations
-
-    path = os.path.join(outdir, "regularizations.png")
-    plot_regularizations(_comparison(ctx), path)
-    return [path]
-
-
-register_figure("regularizations", _plot)
 
 
 def claims() -> list[Claim]:

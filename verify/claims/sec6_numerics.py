@@ -2,18 +2,21 @@
 
 Deterministic numbers (K*, H, the D2 local constants, the assumptions the paper says its test
 densities satisfy) are recomputed here from numerics and the independent references;
-Monte-Carlo / SGD figures go through :mod:`verify.experiments_hooks`.
+Monte-Carlo / SGD figures call the experiments of :mod:`verify.experiments` (given the paper's
+number where an unstated setting may decide the verdict).
 """
 
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
 from verify.claims import _sources as src
-from verify.claims._build import grid, hessian_value, hook_claim, kstar_value, numerics_kstar
-from verify.registry import AuditContext, Claim, Recomputed
+from verify.claims._build import grid, hessian_value, kstar_value, numerics_kstar
+from verify.experiments import plugin_rates, sgd_rate, variance
+from verify.model import AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
 
@@ -295,52 +298,77 @@ def _d2_claims() -> list[Claim]:
     ]
 
 
-# ------------------------------------------------------------------ Monte-Carlo / SGD figures (hooks)
+# ------------------------------------------------------------------ Monte-Carlo / SGD figures (verify.experiments)
 def _figure_claims() -> list[Claim]:
     out: list[Claim] = []
     slopes = {"D1": "-1.030", "D2": "-1.037", "D3": "-1.037", "D4": "-1.048"}
     plateau = {"D1": "2.41", "D2": "0.25", "D3": "0.15", "D4": "0.36"}
     sgd = {"D1": "-0.90", "D2": "-0.94", "D3": "-1.11", "D4": "-0.84"}
     for d in ("D1", "D2", "D3", "D4"):
-        out.append(hook_claim(f"fig:variance.naive_slope.{d}", "fig:variance(a); sec. 6 'Variance reduction'; thm:variance-scaling-naive-estimator",
-                              f"The empirical slope of log Var[psi] vs log eps for {d} is {slopes[d]}.", "sec6", "rate", _fp(slopes[d]),
-                              "naive_variance_slope", d, printed=slopes[d]))
-        out.append(hook_claim(f"fig:variance.leading_constant.{d}", "sec. 6 'Variance reduction'; eq:variance_scaling",
-                              f"For {d}, eps*Var[psi] at eps = 1e-5 agrees with pi rho(b_sing(K*))/(2|K*|^3) to within 0.1%.", "sec6",
-                              "inequality", 0.001, "naive_variance_leading_constant", d, relation="<="))
-        out.append(hook_claim(f"fig:variance.paired_plateau.{d}", "fig:variance(b); prop:unbiased-variance-psi-tilde(d,e)",
-                              f"The paired estimator's variance for {d} saturates to {plateau[d]} at eps = 1e-5.", "sec6", "value",
-                              _fp(plateau[d]), "paired_variance_plateau", d, printed=plateau[d], rule="value.monte_carlo"))
-        out.append(hook_claim(f"fig:sgd-rate.gap_slope.{d}", "fig:sgd-rate(a); thm:sample-complexity-density-known",
-                              f"The tail-averaged median gap of density-known SGD on {d} decays with last-decade slope {sgd[d]}.", "sec6",
-                              "rate", _fp(sgd[d]), "sgd_gap_slope", d, "tail", printed=sgd[d]))
-    out.append(hook_claim("fig:variance.reduction.D1", "fig:variance caption", "The variance reduction at eps = 1e-5 is 1.1e5 for D1 (the smallest).",
-                          "sec6", "value", 1.1e5, "variance_reduction", "D1", printed="1.1e5", rule="value.monte_carlo"))
-    out.append(hook_claim("fig:variance.reduction.D3", "fig:variance caption", "The variance reduction at eps = 1e-5 is 1.8e6 for D3 (the largest).",
-                          "sec6", "value", 1.8e6, "variance_reduction", "D3", printed="1.8e6", rule="value.monte_carlo"))
-    out.append(hook_claim("fig:sgd-rate.gap_slope.median", "fig:sgd-rate(a) caption", "The median last-decade gap slope over D1-D4 is -0.92.",
-                          "sec6", "rate", -0.92, "sgd_gap_slope_median", printed="-0.92"))
-    out.append(hook_claim("fig:sgd-rate.sample_complexity.median", "fig:sgd-rate(b)", "N(eta) = Theta(1/eta) with median slope -0.84 over D1-D4.",
-                          "sec6", "rate", -0.84, "sample_complexity_slope_median", printed="-0.84"))
+        out.append(Claim(id=f"fig:variance.naive_slope.{d}", ref="fig:variance(a); sec. 6 'Variance reduction'; thm:variance-scaling-naive-estimator",
+                         statement=f"The empirical slope of log Var[psi] vs log eps for {d} is {slopes[d]}.",
+                         kind="rate", section="sec6", paper_value=_fp(slopes[d]), printed=slopes[d],
+                         recompute=partial(variance.hook_naive_slope, density=d, paper_value=_fp(slopes[d]))))
+        out.append(Claim(id=f"fig:variance.leading_constant.{d}", ref="sec. 6 'Variance reduction'; eq:variance_scaling",
+                         statement=f"For {d}, eps*Var[psi] at eps = 1e-5 agrees with pi rho(b_sing(K*))/(2|K*|^3) to within 0.1%.",
+                         kind="inequality", section="sec6", paper_value=0.001, relation="<=",
+                         recompute=partial(variance.hook_leading_constant, density=d)))
+        out.append(Claim(id=f"fig:variance.paired_plateau.{d}", ref="fig:variance(b); prop:unbiased-variance-psi-tilde(d,e)",
+                         statement=f"The paired estimator's variance for {d} saturates to {plateau[d]} at eps = 1e-5.",
+                         kind="value", section="sec6", paper_value=_fp(plateau[d]), printed=plateau[d], rule="value.monte_carlo",
+                         recompute=partial(variance.hook_plateau, density=d)))
+        out.append(Claim(id=f"fig:sgd-rate.gap_slope.{d}", ref="fig:sgd-rate(a); thm:sample-complexity-density-known",
+                         statement=f"The tail-averaged median gap of density-known SGD on {d} decays with last-decade slope {sgd[d]}.",
+                         kind="rate", section="sec6", paper_value=_fp(sgd[d]), printed=sgd[d],
+                         recompute=partial(sgd_rate.hook_gap_slope, density=d, averaging="tail")))
+    out.append(Claim(id="fig:variance.reduction.D1", ref="fig:variance caption",
+                     statement="The variance reduction at eps = 1e-5 is 1.1e5 for D1 (the smallest).",
+                     kind="value", section="sec6", paper_value=1.1e5, printed="1.1e5", rule="value.monte_carlo",
+                     recompute=partial(variance.hook_reduction, density="D1")))
+    out.append(Claim(id="fig:variance.reduction.D3", ref="fig:variance caption",
+                     statement="The variance reduction at eps = 1e-5 is 1.8e6 for D3 (the largest).",
+                     kind="value", section="sec6", paper_value=1.8e6, printed="1.8e6", rule="value.monte_carlo",
+                     recompute=partial(variance.hook_reduction, density="D3")))
+    out.append(Claim(id="fig:sgd-rate.gap_slope.median", ref="fig:sgd-rate(a) caption",
+                     statement="The median last-decade gap slope over D1-D4 is -0.92.",
+                     kind="rate", section="sec6", paper_value=-0.92, printed="-0.92",
+                     recompute=sgd_rate.hook_gap_slope_median))
+    out.append(Claim(id="fig:sgd-rate.sample_complexity.median", ref="fig:sgd-rate(b)",
+                     statement="N(eta) = Theta(1/eta) with median slope -0.84 over D1-D4.",
+                     kind="rate", section="sec6", paper_value=-0.84, printed="-0.84",
+                     recompute=partial(sgd_rate.hook_sample_complexity_slope_median, paper_value=-0.84)))
     out.append(Claim(id="fig:sgd-rate.regularization_bias", ref="sec. 6 'Density-known sample complexity'; prop:properties-J-epsilon(c)",
                      statement="With eps = 1e-5 the regularization bias C_b*eps is ~5e-5 (largest over D1-D4).", kind="value", section="sec6",
                      paper_value=5e-5, printed="5e-5", rule="value.approx", recompute=_bias_floor))
     # fig:plugin
-    out.append(hook_claim("fig:plugin.naive_no_improvement", "fig:plugin; sec. 6 'Density-unknown rates'",
-                          "The naive-psi trace does not improve with samples (fitted slope of the gap vs budget >= 0).", "sec6",
-                          "inequality", 0.0, "plugin_slope", "naive", relation=">="))
-    out.append(hook_claim("fig:plugin.oracle_slope", "fig:plugin caption", "The oracle paired estimator achieves slope -1.013.", "sec6", "rate",
-                          -1.013, "plugin_slope", "oracle", printed="-1.013"))
-    out.append(hook_claim("fig:plugin.alg2_slope", "fig:plugin caption; alg:density-unknown-pg", "Alg. 2 with the exact scalings achieves last-decade slope -0.72.",
-                          "sec6", "rate", -0.72, "plugin_slope", "alg2", printed="-0.72"))
-    out.append(hook_claim("fig:plugin.pns_slope", "fig:plugin caption; prop:plug-and-solve-rate", "Plug-and-solve achieves slope -0.79.", "sec6",
-                          "rate", -0.79, "plugin_slope", "plug_and_solve", printed="-0.79"))
-    out.append(hook_claim("fig:plugin.gap_ratio.min", "fig:plugin caption", "min over the plotted range of E[J(K^)-J*]/eta is 0.23.", "sec6",
-                          "value", 0.23, "plugin_gap_ratio", "min", printed="0.23", rule="value.monte_carlo"))
-    out.append(hook_claim("fig:plugin.gap_ratio.max", "fig:plugin caption", "max over the plotted range of E[J(K^)-J*]/eta is 0.39 (so E[J-J*] <= eta on eta in [9e-5, 5e-2]).",
-                          "sec6", "value", 0.39, "plugin_gap_ratio", "max", printed="0.39", rule="value.monte_carlo"))
-    out.append(hook_claim("fig:plugin.pns_offset", "sec. 6 'Density-unknown rates'", "Plug-and-solve sits one decade below the PG trace at any fixed budget.",
-                          "sec6", "value", 10.0, "plugin_budget_offset_decades", printed="10", rule="value.approx"))
+    out.append(Claim(id="fig:plugin.naive_no_improvement", ref="fig:plugin; sec. 6 'Density-unknown rates'",
+                     statement="The naive-psi trace does not improve with samples (fitted slope of the gap vs budget >= 0).",
+                     kind="inequality", section="sec6", paper_value=0.0, relation=">=",
+                     recompute=partial(plugin_rates.hook_plugin_slope, scheme="naive")))
+    out.append(Claim(id="fig:plugin.oracle_slope", ref="fig:plugin caption",
+                     statement="The oracle paired estimator achieves slope -1.013.",
+                     kind="rate", section="sec6", paper_value=-1.013, printed="-1.013",
+                     recompute=partial(plugin_rates.hook_plugin_slope, scheme="oracle")))
+    out.append(Claim(id="fig:plugin.alg2_slope", ref="fig:plugin caption; alg:density-unknown-pg",
+                     statement="Alg. 2 with the exact scalings achieves last-decade slope -0.72.",
+                     kind="rate", section="sec6", paper_value=-0.72, printed="-0.72",
+                     recompute=partial(plugin_rates.hook_plugin_slope, scheme="alg2")))
+    out.append(Claim(id="fig:plugin.pns_slope", ref="fig:plugin caption; prop:plug-and-solve-rate",
+                     statement="Plug-and-solve achieves slope -0.79.",
+                     kind="rate", section="sec6", paper_value=-0.79, printed="-0.79",
+                     recompute=partial(plugin_rates.hook_plugin_slope, scheme="plug_and_solve")))
+    out.append(Claim(id="fig:plugin.gap_ratio.min", ref="fig:plugin caption",
+                     statement="min over the plotted range of E[J(K^)-J*]/eta is 0.23.",
+                     kind="value", section="sec6", paper_value=0.23, printed="0.23", rule="value.monte_carlo",
+                     recompute=partial(plugin_rates.hook_gap_ratio, which="min")))
+    out.append(Claim(id="fig:plugin.gap_ratio.max", ref="fig:plugin caption",
+                     statement="max over the plotted range of E[J(K^)-J*]/eta is 0.39 (so E[J-J*] <= eta on eta in [9e-5, 5e-2]).",
+                     kind="value", section="sec6", paper_value=0.39, printed="0.39", rule="value.monte_carlo",
+                     recompute=partial(plugin_rates.hook_gap_ratio, which="max")))
+    out.append(Claim(id="fig:plugin.pns_offset", ref="sec. 6 'Density-unknown rates'",
+                     statement="Plug-and-solve sits one decade below the PG trace at any fixed budget.",
+                     kind="value", section="sec6", paper_value=10.0, printed="10", rule="value.approx",
+                     recompute=plugin_rates.hook_budget_offset))
     return out
 
 

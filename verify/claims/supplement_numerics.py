@@ -1,18 +1,21 @@
 """Supplement SM5 (quadrature-stability ablation) and SM6 (auxiliary validations): every number.
 
 SM6's kink values g(1-), g(1+), H_4, the central-difference agreement and the basin sweep are
-recomputed here; the SM5 ablation, the kink-unaware integrator and the SGD numbers go through
-:mod:`verify.experiments_hooks`.
+recomputed here; the SM5 ablation, the kink-unaware integrator and the SGD numbers call the
+experiments of :mod:`verify.experiments`.
 """
 
 from __future__ import annotations
+
+from functools import partial
 
 import numpy as np
 import sympy
 
 from verify.claims import _sources as src
-from verify.claims._build import grid, hessian_value, hook_claim, kstar_value, numerics_kstar
-from verify.registry import AuditContext, Claim, Recomputed
+from verify.claims._build import grid, hessian_value, kstar_value, numerics_kstar
+from verify.experiments import sgd_rate, sm5_quadrature, sm6_auxiliary, variance
+from verify.model import AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
 
@@ -87,9 +90,7 @@ def _basin(delta: float, what: str):
 
 def _ratio_kink(ctx: AuditContext) -> Recomputed:
     """SM6: the kink-unaware value over-estimates the kink-aware H_4 'by a factor close to two'."""
-    import importlib
-
-    un = importlib.import_module("verify.experiments_hooks").sm6_kink_unaware_hessian(ctx)
+    un = sm6_auxiliary.hook_kink_unaware_hessian(ctx)
     k, _ = numerics_kstar(ctx, "D4")
     h = float(src.need("numerics", "hessian")(src.density(ctx, "D4"), k))
     ha = float(src.arb(ctx, "D4").hessian_mid)
@@ -107,8 +108,10 @@ def claims() -> list[Claim]:
               recompute=_g_at_kink("right")),
         Claim(id="sm6.kink.H4", ref=sm6, statement="With the kink passed as a break-point, H_4 = 12.96.", kind="value", section="SM6",
               paper_value=12.96, printed="12.96", recompute=hessian_value("D4")),
-        hook_claim("sm6.kink.kink_unaware", sm6, "A kink-unaware integrator returns H_4 ~ 25.9.", "SM6", "value", 25.9,
-                   "sm6_kink_unaware_hessian", printed="25.9"),
+        Claim(id="sm6.kink.kink_unaware", ref=sm6,
+              statement="A kink-unaware integrator returns H_4 ~ 25.9.",
+              kind="value", section="SM6", paper_value=25.9, printed="25.9",
+              recompute=sm6_auxiliary.hook_kink_unaware_hessian),
         Claim(id="sm6.kink.factor_two", ref=sm6, statement="25.9 over-estimates 12.96 by a factor close to two.", kind="value",
               section="SM6", paper_value=2.0, printed="2", recompute=_ratio_kink),
         Claim(id="sm6.kink.central_difference", ref=sm6, statement="A central second difference of J at K* (h = 2e-4) agrees with the parity-shell (kink-aware) H_4 to 1e-3 relative.",
@@ -123,29 +126,49 @@ def claims() -> list[Claim]:
               section="SM6", paper_value=7.4, printed="7.4", recompute=_basin(0.20, "ratio")),
         Claim(id="sm6.basin.mu0_positive", ref=f"{basin}; lem:uniform-PL-constant", statement="mu0(delta) stays bounded away from zero for every delta in [0.05, 0.25].",
               kind="inequality", section="SM6", paper_value=0.0, relation=">", recompute=_basin(SWEEP[1], "min")),
-        hook_claim("sm6.d4.variance_slope", "SM6 'Necessity of Assumption 2'", "For D4 the naive variance slope is -1.048.", "SM6", "rate",
-                   -1.048, "naive_variance_slope", "D4", printed="-1.048"),
-        hook_claim("sm6.d4.sample_complexity_slope", "SM6 'Necessity of Assumption 2'", "For D4 the density-known N(eta) slope is -0.88.", "SM6",
-                   "rate", -0.88, "sample_complexity_slope", "D4", printed="-0.88"),
-        hook_claim("sm6.tail.raw_slope.D2", "SM6 'Tail averaging vs. raw iterate'", "On D2 the raw-iterate gap slope is -0.83.", "SM6", "rate",
-                   -0.83, "sgd_gap_slope", "D2", "raw", printed="-0.83"),
-        hook_claim("sm6.tail.tail_slope.D2", "SM6 'Tail averaging vs. raw iterate'", "On D2 the tail-averaged gap slope is -0.94.", "SM6", "rate",
-                   -0.94, "sgd_gap_slope", "D2", "tail", printed="-0.94"),
-        hook_claim("sm6.tail.factor.D2", "SM6 'Tail averaging vs. raw iterate'", "Tail averaging reduces the gap at fixed n by roughly a factor 1.5.",
-                   "SM6", "value", 1.5, "tail_vs_raw_gap_factor", "D2", printed="1.5", rule="value.monte_carlo"),
+        Claim(id="sm6.d4.variance_slope", ref="SM6 'Necessity of Assumption 2'",
+              statement="For D4 the naive variance slope is -1.048.",
+              kind="rate", section="SM6", paper_value=-1.048, printed="-1.048",
+              recompute=partial(variance.hook_naive_slope, density="D4", paper_value=-1.048)),
+        Claim(id="sm6.d4.sample_complexity_slope", ref="SM6 'Necessity of Assumption 2'",
+              statement="For D4 the density-known N(eta) slope is -0.88.",
+              kind="rate", section="SM6", paper_value=-0.88, printed="-0.88",
+              recompute=partial(sgd_rate.hook_sample_complexity_slope, density="D4", paper_value=-0.88)),
+        Claim(id="sm6.tail.raw_slope.D2", ref="SM6 'Tail averaging vs. raw iterate'",
+              statement="On D2 the raw-iterate gap slope is -0.83.",
+              kind="rate", section="SM6", paper_value=-0.83, printed="-0.83",
+              recompute=partial(sgd_rate.hook_gap_slope, density="D2", averaging="raw")),
+        Claim(id="sm6.tail.tail_slope.D2", ref="SM6 'Tail averaging vs. raw iterate'",
+              statement="On D2 the tail-averaged gap slope is -0.94.",
+              kind="rate", section="SM6", paper_value=-0.94, printed="-0.94",
+              recompute=partial(sgd_rate.hook_gap_slope, density="D2", averaging="tail")),
+        Claim(id="sm6.tail.factor.D2", ref="SM6 'Tail averaging vs. raw iterate'",
+              statement="Tail averaging reduces the gap at fixed n by roughly a factor 1.5.",
+              kind="value", section="SM6", paper_value=1.5, printed="1.5", rule="value.monte_carlo",
+              recompute=partial(sgd_rate.hook_tail_vs_raw, density="D2", paper_value=1.5)),
         # SM5
-        hook_claim("sm5.sweep.quadpack", "fig:SM-quadrature(a); SM5 'Pole-sweep error'", "Black-box QUADPACK: max error over the D2 pole sweep 4.3e2.",
-                   "SM5", "value", 4.3e2, "sm5_pole_sweep_max_error", "quadpack", printed="4.3e2"),
-        hook_claim("sm5.sweep.cutoff", "fig:SM-quadrature(a); SM5", "Symmetric cutoff h = 1e-3: max error over the sweep 2.6e-2.", "SM5", "value",
-                   2.6e-2, "sm5_pole_sweep_max_error", "cutoff", printed="2.6e-2"),
-        hook_claim("sm5.sweep.parity_shell", "fig:SM-quadrature(a); SM5", "Parity-shell quadrature: max error over the sweep 1.0e-16 (machine precision).",
-                   "SM5", "value", 1.0e-16, "sm5_pole_sweep_max_error", "parity_shell", printed="1.0e-16", rule="value.approx"),
+        Claim(id="sm5.sweep.quadpack", ref="fig:SM-quadrature(a); SM5 'Pole-sweep error'",
+              statement="Black-box QUADPACK: max error over the D2 pole sweep 4.3e2.",
+              kind="value", section="SM5", paper_value=4.3e2, printed="4.3e2",
+              recompute=partial(sm5_quadrature.hook_sweep_max_error, scheme="quadpack", paper_value=4.3e2)),
+        Claim(id="sm5.sweep.cutoff", ref="fig:SM-quadrature(a); SM5",
+              statement="Symmetric cutoff h = 1e-3: max error over the sweep 2.6e-2.",
+              kind="value", section="SM5", paper_value=2.6e-2, printed="2.6e-2",
+              recompute=partial(sm5_quadrature.hook_sweep_max_error, scheme="cutoff", paper_value=2.6e-2)),
+        Claim(id="sm5.sweep.parity_shell", ref="fig:SM-quadrature(a); SM5",
+              statement="Parity-shell quadrature: max error over the sweep 1.0e-16 (machine precision).",
+              kind="value", section="SM5", paper_value=1.0e-16, printed="1.0e-16", rule="value.approx",
+              recompute=partial(sm5_quadrature.hook_sweep_max_error, scheme="parity_shell", paper_value=1.0e-16)),
         # "reaching residual 2.6e-14 by iteration 6 and machine-precision floor thereafter": a residual
         # reached, i.e. an upper bound at iteration 6 (a lower residual confirms it)
-        hook_claim("sm5.newton.parity_residual", "fig:SM-quadrature(b); SM5 'Newton-on-PV'", "Parity-shell Newton reaches residual 2.6e-14 by iteration 6.",
-                   "SM5", "inequality", 2.6e-14, "sm5_newton_residual", "parity_shell", printed="2.6e-14", relation="<="),
-        hook_claim("sm5.newton.naive_residual", "fig:SM-quadrature(b); SM5", "Naive black-box Newton: residual fluctuates near 1e1 for twelve iterations.",
-                   "SM5", "value", 1e1, "sm5_newton_residual", "naive", printed="1e1", rule="value.approx"),
+        Claim(id="sm5.newton.parity_residual", ref="fig:SM-quadrature(b); SM5 'Newton-on-PV'",
+              statement="Parity-shell Newton reaches residual 2.6e-14 by iteration 6.",
+              kind="inequality", section="SM5", paper_value=2.6e-14, printed="2.6e-14", relation="<=",
+              recompute=partial(sm5_quadrature.hook_newton_residual, scheme="parity_shell")),
+        Claim(id="sm5.newton.naive_residual", ref="fig:SM-quadrature(b); SM5",
+              statement="Naive black-box Newton: residual fluctuates near 1e1 for twelve iterations.",
+              kind="value", section="SM5", paper_value=1e1, printed="1e1", rule="value.approx",
+              recompute=partial(sm5_quadrature.hook_newton_residual, scheme="naive")),
     ]
     return out
 

@@ -4,13 +4,14 @@ Modules: :mod:`~verify.experiments.variance` (fig:variance), :mod:`~verify.exper
 (fig:sgd-rate, SM6 raw iterate), :mod:`~verify.experiments.plugin_rates` (fig:plugin),
 :mod:`~verify.experiments.sm5_quadrature` (fig:SM-quadrature), :mod:`~verify.experiments.sm6_auxiliary`
 (SM6 kink handling, basin sweep), :mod:`~verify.experiments.stats` (slopes, bootstrap, IQR) and
-:mod:`~verify.experiments.figures` (the PNGs; registers the figure hooks).
+:mod:`~verify.experiments.figures` (the PNGs, listed in :data:`verify.figures.FIGURES`).
 
 Each experiment has a ``quick`` mode (the default audit: fewer seeds/samples, documented in its
 settings) and a ``full`` mode at the paper's scale.  :func:`cached_run` shares one run per
-(experiment, mode, seed) between the claims of an audit.  :func:`paper_value` reads, at run time,
-what the registry says the paper prints for a hook call -- so that a hook can tell whether an
-unstated choice changes the verdict, without any paper number written here.
+(experiment, mode, seed) between the claims of an audit.  The ``hook_*`` functions of each module
+are the recomputes of the claims of :mod:`verify.claims`; a claim whose verdict may turn on a
+setting the paper leaves unstated passes its paper value (``paper_value=``), so that the hook can
+tell whether that choice changes the verdict, without any paper number written here.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from __future__ import annotations
 import importlib
 from typing import Any, Optional
 
-__all__ = ["EXPERIMENTS", "PARALLEL_WORKERS", "cached_run", "run_all", "paper_value", "covers"]
+__all__ = ["EXPERIMENTS", "PARALLEL_WORKERS", "cached_run", "run_all", "covers"]
 
 #: worker processes for the full-scale runs (the brief's machine has 2 cores)
 PARALLEL_WORKERS = 2
@@ -84,24 +85,6 @@ def cached_run(ctx: Any, name: str) -> Any:
             if k not in ctx.cache:
                 ctx.cache[k] = ("exc", res) if isinstance(res, Exception) else ("ok", res)
     return ctx.cached(key, lambda: _run_one(name, ctx.mode, ctx.seed))
-
-
-_PAPER: dict[tuple, Any] = {}
-
-
-def paper_value(hook_name: str, *args: Any) -> Optional[float]:
-    """The registry's paper_value of the claim whose recompute calls ``hook_name(ctx, *args)``
-    (None if there is none or it is not a number)."""
-    if not _PAPER:
-        from verify.registry import all_claims
-
-        for c in all_claims():
-            name = getattr(c.recompute, "hook_name", None)
-            if name is not None:
-                _PAPER.setdefault((name, tuple(getattr(c.recompute, "hook_args", ()))), c.paper_value)
-        _PAPER.setdefault(("__loaded__", ()), None)
-    v = _PAPER.get((hook_name, tuple(args)))
-    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
 
 
 def covers(interval: tuple[float, float], value: Optional[float]) -> Optional[bool]:

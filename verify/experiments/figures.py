@@ -1,9 +1,8 @@
 """PNG reproductions of fig:variance, fig:sgd-rate, fig:plugin and fig:SM-quadrature (matplotlib, Agg).
 
 Each ``plot_*`` takes an experiment result and a path; :func:`write_all` runs (or reuses, through
-the AuditContext cache) the experiments and writes every figure.  Importing this module registers
-the figure hook ``"experiments"`` with :func:`verify.registry.register_figure`, which
-``verify --figures DIR`` calls.  Log-log axes, IQR bands over seeds, theory slopes as dashed
+the AuditContext cache) the experiments and writes every figure; it is the ``"experiments"``
+entry of :data:`verify.figures.FIGURES`, which ``verify --figures DIR`` calls.  Log-log axes, IQR bands over seeds, theory slopes as dashed
 reference lines, legends.
 """
 
@@ -182,12 +181,3 @@ def write_all(ctx: Any, outdir: Path) -> list[Path]:
             plot_sgd_rate(cached_run(ctx, "sgd"), out / FIGURE_NAMES[1]),
             plot_plugin(cached_run(ctx, "plugin"), out / FIGURE_NAMES[2]),
             plot_sm_quadrature(cached_run(ctx, "sm5"), out / FIGURE_NAMES[3])]
-
-
-def _register() -> None:
-    from verify.registry import register_figure
-
-    register_figure("experiments", write_all)
-
-
-_register()

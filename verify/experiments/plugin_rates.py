@@ -269,7 +269,7 @@ def _settings(r: PluginResult, **more: Any) -> dict[str, Any]:
 
 def hook_plugin_slope(ctx: Any, scheme: str) -> Any:
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "plugin")
     last = scheme == "alg2"
@@ -291,7 +291,7 @@ def hook_plugin_slope(ctx: Any, scheme: str) -> Any:
 
 def hook_gap_ratio(ctx: Any, which: str) -> Any:
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "plugin")
     est, per = gap_ratio(r, which)
@@ -302,7 +302,7 @@ def hook_gap_ratio(ctx: Any, which: str) -> Any:
 
 def hook_budget_offset(ctx: Any) -> Any:
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "plugin")
     off = budget_offset(r)

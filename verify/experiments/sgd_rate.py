@@ -354,7 +354,7 @@ def _settings(r: SGDResult, **more) -> dict:
 
 def hook_gap_slope(ctx, density: str, averaging: str):
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "sgd")
     est = gap_slope(r, density, averaging)
@@ -369,7 +369,7 @@ def hook_gap_slope(ctx, density: str, averaging: str):
 
 def hook_gap_slope_median(ctx):
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "sgd")
     est = median_over_densities(r, "gap")
@@ -380,14 +380,16 @@ def hook_gap_slope_median(ctx):
                       settings=_settings(r), detail="Per density: " + ", ".join(f"{d} {v:.3f}" for d, v in per.items()) + ".")
 
 
-def hook_sample_complexity_slope(ctx, density: str):
-    from verify.experiments import cached_run, covers, paper_value
-    from verify.registry import Recomputed
+def hook_sample_complexity_slope(ctx, density: str, paper_value: Optional[float] = None):
+    """fig:sgd-rate(b) per density: slope of log N(eta) vs log eta, inconclusive when the (undefined)
+    N(eta) decides whether ``paper_value`` lies in the 95% interval."""
+    from verify.experiments import cached_run, covers
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "sgd")
     est = sample_complexity_slope(r, density)
     sens = sample_complexity_sensitivity(r, density, n_resamples=300 if r.settings.mode == "full" else 100)
-    pv = paper_value("sample_complexity_slope", density)
+    pv = paper_value
     verdicts = {covers(e.ci, pv) for e in sens.values()}
     mean_est = sens["mean/envelope/2.5 decades"]
     reason = None
@@ -403,14 +405,14 @@ def hook_sample_complexity_slope(ctx, density: str):
                       detail=f"N(eta) slope {est.slope:.3f} [{est.ci[0]:.3f}, {est.ci[1]:.3f}].", inconclusive_reason=reason)
 
 
-def hook_sample_complexity_slope_median(ctx):
+def hook_sample_complexity_slope_median(ctx, paper_value: Optional[float] = None):
+    """fig:sgd-rate(b): median over D1-D4 of the N(eta) slopes, inconclusive when ``paper_value`` lies in the
+    range of the median over the definitions of N(eta)."""
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "sgd")
     est = median_over_densities(r, "N")
-    from verify.experiments import paper_value
-
     per = {d: sample_complexity_slope(r, d, n_resamples=10).slope for d in r.densities}
     mean_med = float(np.median([sample_complexity_slope(r, d, aggregate="mean", n_resamples=10).slope for d in r.densities]))
     variants = {}
@@ -422,7 +424,7 @@ def hook_sample_complexity_slope_median(ctx):
             m = np.isfinite(n)
             vals.append(loglog_slope(etas[m], n[m]).slope)
         variants[f"{agg}/{'envelope' if env else 'first-passage'}/{dec:g} decades"] = float(np.median(vals))
-    pv = paper_value("sample_complexity_slope_median")
+    pv = paper_value
     lo_v, hi_v = min(variants.values()), max(variants.values())
     reason = None
     if pv is not None and lo_v <= pv <= hi_v:
@@ -435,14 +437,16 @@ def hook_sample_complexity_slope_median(ctx):
                       inconclusive_reason=reason)
 
 
-def hook_tail_vs_raw(ctx, density: str):
-    from verify.experiments import cached_run, covers, paper_value
-    from verify.registry import Recomputed
+def hook_tail_vs_raw(ctx, density: str, paper_value: Optional[float] = None):
+    """SM6: raw / tail-averaged gap ratio, inconclusive when the (unstated) range of n decides whether
+    ``paper_value`` lies in the 95% interval."""
+    from verify.experiments import cached_run, covers
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "sgd")
     est = tail_vs_raw_factor(r, density)
     wide = tail_vs_raw_factor(r, density, (1e3 if r.settings.mode == "full" else 1e2, float(r.settings.n_iter)))
-    pv = paper_value("tail_vs_raw_gap_factor", density)
+    pv = paper_value
     reason = None
     if covers(est.ci, pv) != covers(wide.ci, pv):
         reason = (f"'on average' over which n is unstated: geometric-mean ratio {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}] on the last decade, "

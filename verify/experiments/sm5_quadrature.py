@@ -36,6 +36,7 @@ import math
 import time
 import warnings
 from dataclasses import dataclass
+from typing import Optional
 
 import mpmath
 import numpy as np
@@ -258,9 +259,11 @@ def _settings(r: SM5Result) -> dict:
             "quadpack": "scipy.integrate.quad defaults (limit 50), no points, no weight"}
 
 
-def hook_sweep_max_error(ctx, scheme: str):
-    from verify.experiments import cached_run, paper_value
-    from verify.registry import Recomputed
+def hook_sweep_max_error(ctx, scheme: str, paper_value: Optional[float] = None):
+    """fig:SM-quadrature(a): max |dJ/dK error| over the D2 pole sweep; for the cutoff, inconclusive when
+    ``paper_value`` lies in the range the (unstated) sweep end allows."""
+    from verify.experiments import cached_run
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "sm5")
     s = r.sweep
@@ -274,7 +277,7 @@ def hook_sweep_max_error(ctx, scheme: str):
         reason = (f"the maximum of the black-box error is an extreme value over the (unstated) sweep points -- it moves by orders of "
                   f"magnitude with the number of poles ({sizes}); the median error over the sweep is {med:.2g}, not 'of order 1e1-1e2 uniformly'")
     elif scheme == "cutoff":
-        pv = paper_value("sm5_pole_sweep_max_error", scheme)
+        pv = paper_value
         first = float(s.errors[scheme][0])
         if pv is not None and first <= pv <= r.cutoff_sup:
             reason = (f"the cutoff error grows monotonically as the pole nears b_max (2h|f'(b_s)/K| -> {r.cutoff_sup:.3g} as b_max - b_s -> h), "
@@ -287,7 +290,7 @@ def hook_sweep_max_error(ctx, scheme: str):
 
 
 def hook_newton_residual(ctx, scheme: str):
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
     from verify.experiments import cached_run
 
     r = cached_run(ctx, "sm5")

@@ -136,7 +136,7 @@ def run_sm6(mode: str = "quick") -> SM6Result:
 # ------------------------------------------------------------------ registry hook
 def hook_kink_unaware_hessian(ctx):
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "sm6")
     u = r.hessian_unaware

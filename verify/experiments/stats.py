@@ -6,6 +6,8 @@
   curves, with a 95% percentile-bootstrap interval over seeds (``scipy.stats.bootstrap``,
   resampling whole seeds, so the within-seed correlation of a trajectory is kept);
 * :func:`bootstrap_statistic` -- the same for any scalar statistic of per-seed data;
+* :func:`mean_interval` -- the mean of independent runs with its 95% BCa bootstrap interval
+  (percentile fallback), the interval of a guarantee ratio E[J(K_hat) - J*]/eta;
 * :func:`iqr_band` -- the median and inter-quartile range over seeds (the paper's bands).
 
 Every resampling is driven by a ``numpy.random.SeedSequence`` -> same seed, same interval.
@@ -39,6 +41,8 @@ __all__ = [
     "loglog_slope",
     "bootstrap_slope",
     "bootstrap_statistic",
+    "MEAN_INTERVAL_RESAMPLES",
+    "mean_interval",
     "iqr_band",
     "seed_sequence",
 ]
@@ -48,6 +52,9 @@ CONFIDENCE = 0.95
 #: bootstrap resamples: the percentile interval's Monte-Carlo error at 2000 resamples is a few
 #: percent of its width, far below the sampling error it describes
 N_BOOTSTRAP = 2000
+#: resamples of :func:`mean_interval`: BCa's acceleration and bias corrections are themselves
+#: estimated from the resamples, so it takes more of them than the percentile interval
+MEAN_INTERVAL_RESAMPLES = 4000
 
 
 @dataclass(frozen=True)
@@ -209,6 +216,36 @@ def bootstrap_statistic(
     value = float(statistic(data))
     ci = _bootstrap_ci(data.shape[0], lambda idx: float(statistic(data[idx])), seed or np.random.SeedSequence(0), n_resamples)
     return ScalarEstimate(value, ci, int(data.shape[0]))
+
+
+def mean_interval(x: np.ndarray, seed: int, *, n_resamples: int = MEAN_INTERVAL_RESAMPLES) -> tuple[float, float, float]:
+    """(mean, lo, hi): the mean of independent runs ``x`` and its 95% BCa bootstrap interval.
+
+    ``scipy.stats.bootstrap(method="BCa")`` driven by ``numpy.random.default_rng(seed)``; when BCa
+    is degenerate (a non-finite end) the percentile interval of the same resampling replaces it.
+    Fewer than two runs: (mean, nan, nan) (no interval); all runs equal: (mean, mean, mean).
+
+    >>> import numpy as np
+    >>> m, lo, hi = mean_interval(np.arange(10.0), seed=0)
+    >>> m, lo < 4.5 < hi
+    (4.5, True)
+    >>> mean_interval(np.array([2.0]), seed=0)
+    (2.0, nan, nan)
+    """
+    x = np.asarray(x)
+    m = float(np.mean(x))
+    if x.size < 2:
+        return m, math.nan, math.nan
+    if not np.ptp(x) > 0:
+        return m, m, m
+    r = scipy.stats.bootstrap((x,), np.mean, confidence_level=CONFIDENCE, n_resamples=n_resamples, method="BCa",
+                              random_state=np.random.default_rng(seed))
+    lo, hi = float(r.confidence_interval.low), float(r.confidence_interval.high)
+    if not (math.isfinite(lo) and math.isfinite(hi)):  # BCa degenerate: fall back to the percentile interval
+        r = scipy.stats.bootstrap((x,), np.mean, confidence_level=CONFIDENCE, n_resamples=n_resamples, method="percentile",
+                                  random_state=np.random.default_rng(seed))
+        lo, hi = float(r.confidence_interval.low), float(r.confidence_interval.high)
+    return m, lo, hi
 
 
 def iqr_band(Y: np.ndarray, axis: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

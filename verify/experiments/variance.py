@@ -34,7 +34,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Optional
 
 import numpy as np
 
@@ -263,16 +263,18 @@ def _settings(r: VarianceResult, **more: Any) -> dict[str, Any]:
     return out
 
 
-def hook_naive_slope(ctx: Any, density: str) -> Any:
-    from verify.experiments import cached_run, covers, paper_value
-    from verify.registry import Recomputed
+def hook_naive_slope(ctx: Any, density: str, paper_value: Optional[float] = None) -> Any:
+    """fig:variance(a): fitted slope of log Var[psi] vs log eps, inconclusive when the (unstated) fit range
+    decides whether ``paper_value`` lies in the 95% interval."""
+    from verify.experiments import cached_run, covers
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "variance")
     est = naive_slope(r, density)
     q = quadrature_slope(r, density)
     alt = {}
     verdicts = set()
-    pv = paper_value("naive_variance_slope", density)
+    pv = paper_value
     for fr in ALT_FIT_RANGES:
         e = naive_slope(r, density, fr)
         qs = quadrature_slope(r, density, fr)
@@ -294,7 +296,7 @@ def hook_naive_slope(ctx: Any, density: str) -> Any:
 
 def hook_leading_constant(ctx: Any, density: str) -> Any:
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "variance")
     est, q = leading_constant_deviation(r, density)
@@ -311,7 +313,7 @@ def hook_leading_constant(ctx: Any, density: str) -> Any:
 
 def hook_plateau(ctx: Any, density: str) -> Any:
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "variance")
     est, q = paired_plateau(r, density)
@@ -324,7 +326,7 @@ def hook_plateau(ctx: Any, density: str) -> Any:
 
 def hook_reduction(ctx: Any, density: str) -> Any:
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "variance")
     est, q = reduction_factor(r, density)

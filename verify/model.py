@@ -1,16 +1,17 @@
-"""The claim registry: what the paper says, and how the suite recomputes it.
+"""The claim model: what the paper says, how the suite recomputes it, and the verdict.
 
-A :class:`Claim` is one atomic statement of the paper (a closed form, an
-inequality, a printed number, an assumption it says its test densities
-satisfy, a step of an algorithm).  ``paper_value`` holds what the PAPER says
-(paper numbers appear only there); ``recompute`` returns a
-:class:`Recomputed` from an :class:`AuditContext`.  The verdict is decided by
-:func:`verify.audit.judge` from the tolerance rule of the claim's kind
-(:data:`TOLERANCES`, stated once, each with its reason).
+A :class:`Claim` is one atomic statement of the paper (a closed form, an inequality, a printed
+number, an assumption it says its test densities satisfy, a step of an algorithm).
+``paper_value`` holds what the PAPER says (paper numbers appear only in the claim modules of
+:mod:`verify.claims`); ``recompute`` returns a :class:`Recomputed` from an :class:`AuditContext`.
+The verdict (:class:`Outcome`) is decided by :func:`verify.judges.judge` from the tolerance rule
+of the claim (:data:`verify.tolerances.TOLERANCES`, stated once, each with its reason).
+
+This module depends only on :mod:`verify.tolerances`: the claims (:mod:`verify.claims`) and
+their selection (:mod:`verify.selection`) sit above it.
 
 Example
 -------
->>> from verify.registry import Claim, Recomputed
 >>> c = Claim(id="demo.pi", ref="SM3", statement="I_inf = pi", kind="identity",
 ...           paper_value=3.141592653589793, section="SM3",
 ...           recompute=lambda ctx: Recomputed(value=3.141592653589793, methods={"a": 3.141592653589793, "b": 3.141592653589793}))
@@ -20,30 +21,21 @@ Example
 
 from __future__ import annotations
 
-import fnmatch
-import math
-import re
 from dataclasses import dataclass, field
 from typing import Any, Callable, Literal, Mapping, Optional, Union
+
+from verify.tolerances import TOLERANCES, Tolerance, printed_half_unit
 
 __all__ = [
     "KINDS",
     "VERDICTS",
     "Kind",
     "Verdict",
-    "Tolerance",
-    "TOLERANCES",
-    "METHOD_SPREAD_FRACTION",
-    "IDENTITY_RTOL",
-    "ORDER_OF_MAGNITUDE_DECADES",
     "Recomputed",
     "AuditContext",
     "Claim",
-    "printed_half_unit",
-    "register_figure",
-    "figure_hooks",
-    "all_claims",
-    "select_claims",
+    "Outcome",
+    "RecomputeFn",
     "SECTION_ORDER",
 ]
 
@@ -52,114 +44,14 @@ Verdict = Literal["confirmed", "discrepancy", "inconclusive", "error"]
 KINDS: tuple[str, ...] = ("identity", "value", "inequality", "rate", "assumption", "algorithm")
 VERDICTS: tuple[str, ...] = ("confirmed", "discrepancy", "inconclusive", "error")
 
+#: the paper's order of section groups (a claim's ``section``); claims are reported in this order
+SECTION_ORDER: tuple[str, ...] = (
+    "sec1", "tab", "sec2", "sec3", "sec4", "sec5", "sec6", "appA", "appB",
+    "SM1", "SM2", "SM3", "SM4", "SM5", "SM6", "checks",
+)
+
 PaperValue = Union[float, str, None]
 MethodValue = Union[float, str]
-
-#: Independent methods must agree to within this fraction of the printed half-unit
-#: (e.g. 0.0005 for a number printed to 3 decimals): rounding, not method noise, must decide.
-METHOD_SPREAD_FRACTION = 0.1
-#: Relative agreement demanded of an exact identity evaluated in float64 / mpmath: a smooth
-#: quadrature reaches 1e-12; 1e-9 leaves room for conditioning and is far below any printed digit.
-IDENTITY_RTOL = 1e-9
-#: "~", "of order", "roughly": only the decade is asserted; half a decade either way.
-ORDER_OF_MAGNITUDE_DECADES = 0.5
-
-
-@dataclass(frozen=True)
-class Tolerance:
-    """The tolerance rule of one kind of claim, stated once, with its reason."""
-
-    rule: str
-    kind: str
-    criterion: str
-    reason: str
-
-
-#: The tolerance table: one rule per kind (plus the two value variants the paper's wording
-#: forces: "~"-numbers and Monte-Carlo figures).  A claim names its rule; the default is its kind.
-TOLERANCES: Mapping[str, Tolerance] = {
-    "value": Tolerance(
-        "value",
-        "value",
-        "the recomputed value rounds to the printed number at its printed digits "
-        "(|x - p| <= half a unit of the last printed digit) AND the independent methods "
-        f"agree with each other to within {METHOD_SPREAD_FRACTION} of that half-unit",
-        "a printed number states its own precision; the methods must agree far better than it "
-        "so that the comparison is decided by the paper's rounding, not by numerical noise",
-    ),
-    "value.approx": Tolerance(
-        "value.approx",
-        "value",
-        f"|log10(x / p)| <= {ORDER_OF_MAGNITUDE_DECADES} (the same decade), methods agreeing to "
-        "the same rule",
-        "the paper writes '~', '≈ order', 'roughly' or prints a round-off-level number: only the "
-        "order of magnitude is asserted",
-    ),
-    "value.monte_carlo": Tolerance(
-        "value.monte_carlo",
-        "value",
-        "the paper's number lies inside the recomputed 95% interval (over seeds), or, for a number "
-        "printed to few digits, the interval meets the set of values that round to it",
-        "a Monte-Carlo figure is a random variable; a printed realization is confirmed when it is "
-        "a plausible draw of the same experiment",
-    ),
-    "identity": Tolerance(
-        "identity",
-        "identity",
-        f"the underlying check passed and, when the paper gives a number, |x - p| <= {IDENTITY_RTOL:g}*max(1,|p|)",
-        "an identity is exact; float64/mpmath evaluation error of a well-conditioned quadrature is "
-        "orders of magnitude below this",
-    ),
-    "inequality": Tolerance(
-        "inequality",
-        "inequality",
-        "the stated relation holds for the recomputed value against the paper's bound (for a "
-        "Monte-Carlo interval: the whole interval on the claimed side; straddling = inconclusive)",
-        "an inequality is a yes/no statement: no slack is granted; the margin is reported",
-    ),
-    "rate": Tolerance(
-        "rate",
-        "rate",
-        "a theoretical exponent equals the paper's exactly (rational arithmetic); an empirical "
-        "slope is confirmed when the paper's slope lies in the recomputed 95% interval",
-        "exponents are exact rationals; fitted slopes carry sampling error, so slopes are compared "
-        "through intervals",
-    ),
-    "assumption": Tolerance(
-        "assumption",
-        "assumption",
-        "the property the paper asserts (holds / fails) is the one the density reports",
-        "an assumption is a yes/no property of the density",
-    ),
-    "algorithm": Tolerance(
-        "algorithm",
-        "algorithm",
-        "the implemented parameter rule / step agrees with the paper's formula exactly "
-        "(integers) or to IDENTITY_RTOL (reals), and the underlying check passed",
-        "an algorithm is a specification: any deviation is a different algorithm",
-    ),
-}
-
-
-def printed_half_unit(printed: str) -> float:
-    """Half a unit of the last printed digit of ``printed`` (e.g. "-0.928" -> 5e-4, "1.1e5" -> 5e3).
-
-    >>> printed_half_unit("-0.928")
-    0.0005
-    >>> printed_half_unit("31.30")
-    0.005
-    >>> printed_half_unit("1.1e5")
-    5000.0
-    >>> printed_half_unit("4")
-    0.5
-    """
-    s = printed.strip().lower().replace("\u2212", "-")
-    m = re.fullmatch(r"[-+]?(\d*)(?:\.(\d*))?(?:e([-+]?\d+))?%?", s)
-    if not m or (m.group(1) == "" and not m.group(2)):
-        raise ValueError(f"printed must be a decimal literal like '-0.928' or '1.1e5'; got {printed!r}")
-    decimals = len(m.group(2) or "")
-    exp = int(m.group(3) or 0)
-    return 0.5 * 10.0 ** (exp - decimals)
 
 
 @dataclass(frozen=True)
@@ -325,66 +217,17 @@ class Claim:
         return t.criterion
 
 
-# ------------------------------------------------------------------ figure hooks
-_FIGURE_HOOKS: dict[str, Callable[..., Any]] = {}
 
+@dataclass(frozen=True)
+class Outcome:
+    """The verdict on one claim: ``verdict`` in :data:`VERDICTS`, a referee-ready ``detail``, the
+    :class:`Recomputed` it was judged from (None when the check could not run), the ``difference``
+    recomputed - paper, the wall time and, for a check that raised, its traceback."""
 
-def register_figure(name: str, fn: Callable[..., Any]) -> None:
-    """Register a figure hook ``fn(ctx: AuditContext, outdir: pathlib.Path) -> list[Path]``.
-
-    Experiment modules call this at import; ``verify --figures DIR`` calls every hook.
-    """
-    if not isinstance(name, str) or not name:
-        raise ValueError(f"name must be a non-empty string; got {name!r}")
-    if not callable(fn):
-        raise ValueError(f"fn must be callable; got {type(fn).__name__}")
-    _FIGURE_HOOKS[name] = fn
-
-
-def figure_hooks() -> dict[str, Callable[..., Any]]:
-    """The registered figure hooks (name -> function), in registration order."""
-    return dict(_FIGURE_HOOKS)
-
-
-# ------------------------------------------------------------------ the registry
-SECTION_ORDER: tuple[str, ...] = (
-    "sec1", "tab", "sec2", "sec3", "sec4", "sec5", "sec6", "appA", "appB",
-    "SM1", "SM2", "SM3", "SM4", "SM5", "SM6", "checks",
-)
-
-
-def all_claims() -> list[Claim]:
-    """Every claim of the registry, ordered by paper section; ids are unique."""
-    from verify.claims import collect
-
-    claims = collect()
-    seen: dict[str, Claim] = {}
-    for c in claims:
-        if c.id in seen:
-            raise ValueError(f"duplicate claim id {c.id!r}")
-        seen[c.id] = c
-    order = {s: i for i, s in enumerate(SECTION_ORDER)}
-    return sorted(claims, key=lambda c: order.get(c.section, len(order)))
-
-
-def select_claims(patterns: Optional[list[str]] = None, claims: Optional[list[Claim]] = None) -> list[Claim]:
-    """Claims whose id matches any of the fnmatch ``patterns`` (all when None/empty).
-
-    Raises ValueError naming a pattern that matches nothing.
-    """
-    pool = all_claims() if claims is None else claims
-    if not patterns:
-        return list(pool)
-    chosen: list[Claim] = []
-    for p in patterns:
-        hit = [c for c in pool if fnmatch.fnmatchcase(c.id, p)]
-        if not hit:
-            raise ValueError(f"--claim {p!r} matches no claim id (see --list)")
-        for c in hit:
-            if c not in chosen:
-                chosen.append(c)
-    return [c for c in pool if c in chosen]
-
-
-def _isfinite(x: Any) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+    claim: Claim
+    verdict: str
+    detail: str
+    recomputed: Optional[Recomputed] = None
+    difference: Optional[float] = None
+    seconds: float = 0.0
+    traceback: str = ""

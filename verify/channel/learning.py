@@ -1,0 +1,119 @@
+"""Learning runs on a channel: Algorithm 1, Algorithm 2 and plug-and-solve (prop:plug-and-solve-rate,
+section 5.5) on samples from it, and the guarantee ratio E[J(K_hat) - J*]/eta with its 95% interval
+(BCa bootstrap over the independent runs, :func:`verify.experiments.stats.mean_interval`).
+
+Example
+-------
+>>> from verify.channel.analysis import analyze
+>>> from verify.channel.source import build_channel
+>>> L = learn(analyze(build_channel("D2"), 5e-2), seeds=3, max_samples=50_000)
+>>> sorted(L["algorithm1"]), L["plug_and_solve"]["verdict"].startswith("not judged")
+(['final', 'samples_per_run', 'seconds', 'tail', 'verdict'], True)
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any, Optional
+
+import numpy as np
+
+from verify.channel.analysis import ChannelReport
+from verify.channel.source import KDE_S
+from verify.channel.spec import SpecError
+from verify.experiments.stats import mean_interval
+
+__all__ = ["DEFAULT_MAX_SAMPLES", "learn"]
+
+#: default per-run sample cap for --learn (each of Algorithm 1 and 2)
+DEFAULT_MAX_SAMPLES = 10**7
+
+
+def _gap_row(rho: Any, eta: float, K: np.ndarray, j_star: float, seed: int) -> dict:
+    import numerics
+
+    gap = (np.asarray(numerics.cost(rho, np.asarray(K, dtype=float))) - j_star) / eta
+    m, lo, hi = mean_interval(gap, seed)
+    ci = None if math.isnan(lo) else [lo, hi]
+    return {"ratio": m, "ratio_ci95": ci, "k_mean": float(np.mean(K)), "k_sd": float(np.std(K)), "ratio_max": float(np.max(gap))}
+
+
+def _verdict(row: dict, judged: bool) -> str:
+    """'holds' if the 95% interval of E[J(K_hat) - J*]/eta lies at or below 1, 'fails' if above, else
+    'inconclusive'; plug-and-solve's rate has no explicit constant, so it is reported, not judged."""
+    if not judged:
+        return "not judged: prop:plug-and-solve-rate gives a rate without explicit constants"
+    ci = row["ratio_ci95"]
+    if ci is None:
+        return "inconclusive (one run: no interval)"
+    if ci[1] <= 1.0:
+        return "guarantee E[J(K_hat)-J*] <= eta holds (95% CI <= 1)"
+    if ci[0] > 1.0:
+        return "GUARANTEE FAILS (95% CI > 1)"
+    return "inconclusive (95% CI contains 1)"
+
+
+def learn(rep: ChannelReport, *, seed: int = 0, seeds: int = 20, k0: Optional[float] = None,
+          max_samples: int = DEFAULT_MAX_SAMPLES) -> dict:
+    """Run Algorithm 1, Algorithm 2 and plug-and-solve on the channel; E[J(K_hat) - J*]/eta with 95% CI.
+
+    Runs are independent: family j in {1, 2, 3} (Alg 1, Alg 2, plug-and-solve) uses
+    SeedSequence([seed, j]) spawned into ``seeds`` runs (numerics.streams.DirectStream).  A KDE
+    channel's sampler resamples the observed gains (bootstrap).  Warm start K0 = K* + delta/2 unless
+    ``k0`` is given.  Gaps J(K) - J* by numerics.cost under the channel's density; "final" is the
+    algorithm's output K^(n*), "tail" the mean of the last half of the iterates (what section 6 reports).
+    """
+    from numerics.algorithms import algorithm1, nbhd
+    from numerics.plugin import algorithm2, plug_and_solve
+    from numerics.streams import DirectStream
+
+    rho, ks, c, d, eta = rep.channel.density, rep.k_star, rep.constants, rep.delta.delta, rep.eta
+    K0 = float(ks.k_star) + 0.5 * d if k0 is None else float(k0)
+    interval = nbhd(ks.k_star, d)
+    if not interval[0] <= K0 <= interval[1]:
+        raise SpecError(f"expected --k0 inside N_delta = [{interval[0]:.6g}, {interval[1]:.6g}], got {K0!r}")
+    out: dict = {"seed": seed, "seeds": seeds, "k0": K0, "samples": "bootstrap resampling of the observed gains"
+                 if rep.channel.gains is not None else "i.i.d. draws from the channel density (DirectStream)"}
+    js = float(ks.j_star)
+    if rep.alg1.get("available"):
+        t = time.perf_counter()
+        try:
+            st = DirectStream(rho, np.random.SeedSequence([seed, 1]), n_seeds=seeds)
+            r1 = algorithm1(rho, eta, st, delta=d, k0=K0, constants=c, sigma_sq=rep.alg1["sigma_sq"],
+                         sigma_sq_source=rep.alg1["sigma_sq_source"], max_samples=max_samples, record=False)
+            out["algorithm1"] = {"final": _gap_row(rho, eta, r1.k_hat, js, seed + 11), "tail": _gap_row(rho, eta, r1.k_tail_average, js, seed + 12),
+                                 "samples_per_run": int(r1.samples_used), "seconds": time.perf_counter() - t}
+            out["algorithm1"]["verdict"] = _verdict(out["algorithm1"]["final"], True)
+        except ValueError as exc:
+            out["algorithm1"] = {"skipped": " ".join(str(exc).split())}
+    else:
+        out["algorithm1"] = {"skipped": rep.alg1.get("reason", "parameters unavailable")}
+    if rep.alg2.get("available"):
+        a2 = rep.alg2
+        t = time.perf_counter()
+        try:
+            st = DirectStream(rho, np.random.SeedSequence([seed, 2]), n_seeds=seeds)
+            r2 = algorithm2(eta, st, s=KDE_S, support=rho.support, delta=d, k_center=ks.k_star, k0=K0, c_R=a2["c_R"], c_1=a2["c_1"],
+                         c_h=a2["c_h"], C_sigma=a2["C_sigma"], mu0=c.mu0, L0=c.L0, cb_bar=a2["cb_bar"], tau=a2["tau"],
+                         max_samples=max_samples, record=False)
+            out["algorithm2"] = {"final": _gap_row(rho, eta, r2.k_hat, js, seed + 21), "tail": _gap_row(rho, eta, r2.k_tail_average, js, seed + 22),
+                                 "samples_per_run": int(r2.samples_used), "h_mean": float(np.mean(r2.h)), "seconds": time.perf_counter() - t}
+            out["algorithm2"]["verdict"] = _verdict(out["algorithm2"]["final"], True)
+        except ValueError as exc:
+            out["algorithm2"] = {"skipped": " ".join(str(exc).split())}
+        t = time.perf_counter()
+        try:
+            st = DirectStream(rho, np.random.SeedSequence([seed, 3]), n_seeds=seeds)
+            x = st.draw(int(a2["n1"]))
+            r3 = plug_and_solve(x, KDE_S, rho.support, K0, search_interval=interval, c_h=a2["c_h"])
+            out["plug_and_solve"] = {"final": _gap_row(rho, eta, r3.k_hat, js, seed + 31), "n1": int(r3.n1),
+                                     "roots_found": int(np.sum(r3.found)), "seconds": time.perf_counter() - t}
+            out["plug_and_solve"]["verdict"] = _verdict(out["plug_and_solve"]["final"], False)
+        except ValueError as exc:
+            out["plug_and_solve"] = {"skipped": " ".join(str(exc).split())}
+    else:
+        why = rep.alg2.get("reason", "parameters unavailable")
+        out["algorithm2"] = {"skipped": why}
+        out["plug_and_solve"] = {"skipped": why}
+    return out
