@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from verify.experiments import plugin_rates, sgd_rate, sm5_quadrature, sm6_auxiliary, stats, variance
+from verify.experiments import plugin_rates, sgd_rate, sgd_rate_claims, sm5_quadrature, sm6_auxiliary, stats, variance
 from verify.model import AuditContext, Recomputed
 
 #: a least-squares slope from noiseless power-law data is exact up to float64 rounding of log10
@@ -178,9 +178,9 @@ def ctx(var_result, sgd_result, plugin_result, sm5_result, sm6_result):
 @pytest.mark.slow
 def test_hooks_return_recomputed(ctx):
     calls = [(variance.hook_naive_slope, "D1"), (variance.hook_leading_constant, "D2"), (variance.hook_plateau, "D3"),
-             (variance.hook_reduction, "D1"), (sgd_rate.hook_gap_slope, "D2", "tail"), (sgd_rate.hook_gap_slope, "D2", "raw"),
-             (sgd_rate.hook_gap_slope_median,), (sgd_rate.hook_sample_complexity_slope, "D4"), (sgd_rate.hook_sample_complexity_slope_median,),
-             (sgd_rate.hook_tail_vs_raw, "D2"), (plugin_rates.hook_plugin_slope, "alg2"), (plugin_rates.hook_plugin_slope, "oracle"),
+             (variance.hook_reduction, "D1"), (sgd_rate_claims.hook_gap_slope, "D2", "tail"), (sgd_rate_claims.hook_gap_slope, "D2", "raw"),
+             (sgd_rate_claims.hook_gap_slope_median,), (sgd_rate_claims.hook_sample_complexity_slope, "D4"), (sgd_rate_claims.hook_sample_complexity_slope_median,),
+             (sgd_rate_claims.hook_tail_vs_raw, "D2"), (plugin_rates.hook_plugin_slope, "alg2"), (plugin_rates.hook_plugin_slope, "oracle"),
              (plugin_rates.hook_gap_ratio, "max"), (plugin_rates.hook_budget_offset,), (sm5_quadrature.hook_sweep_max_error, "cutoff"),
              (sm5_quadrature.hook_newton_residual, "naive"), (sm5_quadrature.hook_newton_residual, "parity_shell"),
              (sm6_auxiliary.hook_kink_unaware_hessian,)]

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Any, Callable
 
-from verify.beyond import regularization, zeroth_order
+from verify.beyond import regularization, zeroth_order_accuracy
 from verify.experiments import figures as experiment_figures
 
 __all__ = ["FIGURES"]
@@ -21,6 +21,6 @@ __all__ = ["FIGURES"]
 #: (name, fn(ctx, outdir)): section 6 / SM5 figures, the zeroth-order comparison, the regularizations
 FIGURES: tuple[tuple[str, Callable[..., Any]], ...] = (
     ("experiments", experiment_figures.write_all),
-    ("beyond.zeroth_order", zeroth_order.write_figures),
+    ("beyond.zeroth_order", zeroth_order_accuracy.write_figures),
     ("regularizations", regularization.write_figures),
 )

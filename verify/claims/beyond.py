@@ -65,7 +65,8 @@ def _fmt_ci(ci: tuple[float, float]) -> str:
 
 def _slope(method: str, density: str):
     def recompute(ctx: AuditContext) -> Recomputed:
-        from verify.beyond.zeroth_order import METHOD_LABELS, guarantee, raw_slope, tilde_slope
+        from verify.beyond.zeroth_order import METHOD_LABELS
+        from verify.beyond.zeroth_order_accuracy import guarantee, raw_slope, tilde_slope
 
         r = _comparison(ctx)
         run = r.run(density, method)
@@ -133,7 +134,7 @@ def _slope(method: str, density: str):
 
 def _guarantee(method: str, density: str):
     def recompute(ctx: AuditContext) -> Recomputed:
-        from verify.beyond.zeroth_order import guarantee
+        from verify.beyond.zeroth_order_accuracy import guarantee
 
         r = _comparison(ctx)
         run = r.run(density, method)

@@ -15,7 +15,7 @@ import numpy as np
 
 from verify.claims import _sources as src
 from verify.claims._build import grid, hessian_value, kstar_value, numerics_kstar
-from verify.experiments import plugin_rates, sgd_rate, variance
+from verify.experiments import plugin_rates, sgd_rate_claims, variance
 from verify.model import AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
@@ -320,7 +320,7 @@ def _figure_claims() -> list[Claim]:
         out.append(Claim(id=f"fig:sgd-rate.gap_slope.{d}", ref="fig:sgd-rate(a); thm:sample-complexity-density-known",
                          statement=f"The tail-averaged median gap of density-known SGD on {d} decays with last-decade slope {sgd[d]}.",
                          kind="rate", section="sec6", paper_value=_fp(sgd[d]), printed=sgd[d],
-                         recompute=partial(sgd_rate.hook_gap_slope, density=d, averaging="tail")))
+                         recompute=partial(sgd_rate_claims.hook_gap_slope, density=d, averaging="tail")))
     out.append(Claim(id="fig:variance.reduction.D1", ref="fig:variance caption",
                      statement="The variance reduction at eps = 1e-5 is 1.1e5 for D1 (the smallest).",
                      kind="value", section="sec6", paper_value=1.1e5, printed="1.1e5", rule="value.monte_carlo",
@@ -332,11 +332,11 @@ def _figure_claims() -> list[Claim]:
     out.append(Claim(id="fig:sgd-rate.gap_slope.median", ref="fig:sgd-rate(a) caption",
                      statement="The median last-decade gap slope over D1-D4 is -0.92.",
                      kind="rate", section="sec6", paper_value=-0.92, printed="-0.92",
-                     recompute=sgd_rate.hook_gap_slope_median))
+                     recompute=sgd_rate_claims.hook_gap_slope_median))
     out.append(Claim(id="fig:sgd-rate.sample_complexity.median", ref="fig:sgd-rate(b)",
                      statement="N(eta) = Theta(1/eta) with median slope -0.84 over D1-D4.",
                      kind="rate", section="sec6", paper_value=-0.84, printed="-0.84",
-                     recompute=partial(sgd_rate.hook_sample_complexity_slope_median, paper_value=-0.84)))
+                     recompute=partial(sgd_rate_claims.hook_sample_complexity_slope_median, paper_value=-0.84)))
     out.append(Claim(id="fig:sgd-rate.regularization_bias", ref="sec. 6 'Density-known sample complexity'; prop:properties-J-epsilon(c)",
                      statement="With eps = 1e-5 the regularization bias C_b*eps is ~5e-5 (largest over D1-D4).", kind="value", section="sec6",
                      paper_value=5e-5, printed="5e-5", rule="value.approx", recompute=_bias_floor))

@@ -14,7 +14,7 @@ import sympy
 
 from verify.claims import _sources as src
 from verify.claims._build import grid, hessian_value, kstar_value, numerics_kstar
-from verify.experiments import sgd_rate, sm5_quadrature, sm6_auxiliary, variance
+from verify.experiments import sgd_rate_claims, sm5_quadrature, sm6_auxiliary, variance
 from verify.model import AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
@@ -133,19 +133,19 @@ def claims() -> list[Claim]:
         Claim(id="sm6.d4.sample_complexity_slope", ref="SM6 'Necessity of Assumption 2'",
               statement="For D4 the density-known N(eta) slope is -0.88.",
               kind="rate", section="SM6", paper_value=-0.88, printed="-0.88",
-              recompute=partial(sgd_rate.hook_sample_complexity_slope, density="D4", paper_value=-0.88)),
+              recompute=partial(sgd_rate_claims.hook_sample_complexity_slope, density="D4", paper_value=-0.88)),
         Claim(id="sm6.tail.raw_slope.D2", ref="SM6 'Tail averaging vs. raw iterate'",
               statement="On D2 the raw-iterate gap slope is -0.83.",
               kind="rate", section="SM6", paper_value=-0.83, printed="-0.83",
-              recompute=partial(sgd_rate.hook_gap_slope, density="D2", averaging="raw")),
+              recompute=partial(sgd_rate_claims.hook_gap_slope, density="D2", averaging="raw")),
         Claim(id="sm6.tail.tail_slope.D2", ref="SM6 'Tail averaging vs. raw iterate'",
               statement="On D2 the tail-averaged gap slope is -0.94.",
               kind="rate", section="SM6", paper_value=-0.94, printed="-0.94",
-              recompute=partial(sgd_rate.hook_gap_slope, density="D2", averaging="tail")),
+              recompute=partial(sgd_rate_claims.hook_gap_slope, density="D2", averaging="tail")),
         Claim(id="sm6.tail.factor.D2", ref="SM6 'Tail averaging vs. raw iterate'",
               statement="Tail averaging reduces the gap at fixed n by roughly a factor 1.5.",
               kind="value", section="SM6", paper_value=1.5, printed="1.5", rule="value.monte_carlo",
-              recompute=partial(sgd_rate.hook_tail_vs_raw, density="D2", paper_value=1.5)),
+              recompute=partial(sgd_rate_claims.hook_tail_vs_raw, density="D2", paper_value=1.5)),
         # SM5
         Claim(id="sm5.sweep.quadpack", ref="fig:SM-quadrature(a); SM5 'Pole-sweep error'",
               statement="Black-box QUADPACK: max error over the D2 pole sweep 4.3e2.",

@@ -18,6 +18,9 @@ Choices the paper leaves open (recorded in :class:`SGDSettings`):
   n_iter/2 upward (so every N(eta) is resolved inside the run).  :func:`sample_complexity_slope`
   shows the sensitivity to the aggregate (median/mean), the envelope (vs first passage) and the span.
 
+The recomputes of the claims of fig:sgd-rate and SM6 from a run are in
+:mod:`verify.experiments.sgd_rate_claims`.
+
 Example
 -------
 >>> r = run_sgd("quick", seed=0, densities=("D2",))        # doctest: +SKIP
@@ -56,6 +59,9 @@ __all__ = [
     "sample_complexity_sensitivity",
     "tail_vs_raw_factor",
     "gap_definition_agreement",
+    "SENSITIVITY_VARIANTS",
+    "median_over_densities",
+    "median_slope_by_definition",
 ]
 
 DENSITIES = ("D1", "D2", "D3", "D4")
@@ -340,81 +346,9 @@ def median_over_densities(r: SGDResult, which: str, n_resamples: int = 1000) -> 
     return ScalarEstimate(value, (float(res.confidence_interval.low), float(res.confidence_interval.high)), r.n_seeds)
 
 
-# ------------------------------------------------------------------ registry hooks
-def _settings(r: SGDResult, **more) -> dict:
-    st = r.settings
-    out = {"mode": st.mode, "n_seeds": st.n_seeds, "n_iter": st.n_iter, "eps": st.eps, "K0": f"K* + {st.warm_start}",
-           "step": f"2/(mu0 (n + {STEP_OFFSET}))", "N_delta": f"[K* - {st.delta}, K* + {st.delta}]",
-           "mu0 (numerics.local_constants(rho, 0.14).mu0)": {d: float(r.mu0[i]) for i, d in enumerate(r.densities)},
-           "fit range (n)": list(st.fit_range), "gap": "(H/2)(K - K*)^2 (paper); exact J(K) - J* as second method",
-           "aggregate": "median over seeds", "interval": "95% percentile bootstrap over seeds", "note": st.note}
-    out.update(more)
-    return out
-
-
-def hook_gap_slope(ctx, density: str, averaging: str):
-    from verify.experiments import cached_run
-    from verify.model import Recomputed
-
-    r = cached_run(ctx, "sgd")
-    est = gap_slope(r, density, averaging)
-    ex = gap_slope(r, density, averaging, gap="exact")
-    agree = gap_definition_agreement(r, density)
-    return Recomputed(value=est.slope, interval=est.ci, methods={"quadratic gap (H/2)(K-K*)^2": est.slope, "exact gap J(K)-J* (numerics.cost)": ex.slope},
-                      settings=_settings(r, averaging=averaging),
-                      detail=f"{averaging} slope on n in [{est.x_range[0]:g}, {est.x_range[1]:g}]: {est.slope:.3f} [{est.ci[0]:.3f}, {est.ci[1]:.3f}] "
-                             f"(exact-gap slope {ex.slope:.3f}); median quadratic vs exact gap differ by <= {agree[averaging]:.2%} for n >= 100 "
-                             f"({agree[averaging + '_n1']:.1%} at n = 1, |K - K*| = 0.05).")
-
-
-def hook_gap_slope_median(ctx):
-    from verify.experiments import cached_run
-    from verify.model import Recomputed
-
-    r = cached_run(ctx, "sgd")
-    est = median_over_densities(r, "gap")
-    per = {d: gap_slope(r, d).slope for d in r.densities}
-    per_ex = {d: gap_slope(r, d, gap="exact").slope for d in r.densities}
-    return Recomputed(value=est.value, interval=est.ci,
-                      methods={"median of quadratic-gap slopes": est.value, "median of exact-gap slopes": float(np.median(list(per_ex.values())))},
-                      settings=_settings(r), detail="Per density: " + ", ".join(f"{d} {v:.3f}" for d, v in per.items()) + ".")
-
-
-def hook_sample_complexity_slope(ctx, density: str, paper_value: Optional[float] = None):
-    """fig:sgd-rate(b) per density: slope of log N(eta) vs log eta, inconclusive when the (undefined)
-    N(eta) decides whether ``paper_value`` lies in the 95% interval."""
-    from verify.experiments import cached_run, covers
-    from verify.model import Recomputed
-
-    r = cached_run(ctx, "sgd")
-    est = sample_complexity_slope(r, density)
-    sens = sample_complexity_sensitivity(r, density, n_resamples=300 if r.settings.mode == "full" else 100)
-    pv = paper_value
-    verdicts = {covers(e.ci, pv) for e in sens.values()}
-    mean_est = sens["mean/envelope/2.5 decades"]
-    reason = None
-    if len(verdicts) > 1:
-        reason = ("N(eta) is not defined in the paper ('running-envelope estimator'), and the verdict changes with the definition: "
-                  "slopes " + ", ".join(f"{k}: {e.slope:.3f} [{e.ci[0]:.3f}, {e.ci[1]:.3f}]" for k, e in sens.items()))
-    e_lo, e_hi = est.x_range
-    return Recomputed(value=est.slope, interval=est.ci,
-                      methods={"median gap, running envelope": est.slope, "mean gap, running envelope": mean_est.slope},
-                      settings=_settings(r, **{"N(eta)": "min{n: median tail-averaged gap G(m) <= eta for all m >= n} on 2000 log-spaced n",
-                                               "eta grid": f"{N_ETA} points, geometric over [{e_lo:.3g}, {e_hi:.3g}] ({ETA_DECADES} decades from G's envelope at n_iter/2)",
-                                               "sensitivity": {k: f"{e.slope:.3f} [{e.ci[0]:.3f}, {e.ci[1]:.3f}]" for k, e in sens.items()}}),
-                      detail=f"N(eta) slope {est.slope:.3f} [{est.ci[0]:.3f}, {est.ci[1]:.3f}].", inconclusive_reason=reason)
-
-
-def hook_sample_complexity_slope_median(ctx, paper_value: Optional[float] = None):
-    """fig:sgd-rate(b): median over D1-D4 of the N(eta) slopes, inconclusive when ``paper_value`` lies in the
-    range of the median over the definitions of N(eta)."""
-    from verify.experiments import cached_run
-    from verify.model import Recomputed
-
-    r = cached_run(ctx, "sgd")
-    est = median_over_densities(r, "N")
-    per = {d: sample_complexity_slope(r, d, n_resamples=10).slope for d in r.densities}
-    mean_med = float(np.median([sample_complexity_slope(r, d, aggregate="mean", n_resamples=10).slope for d in r.densities]))
+def median_slope_by_definition(r: SGDResult) -> dict[str, float]:
+    """Median over the densities of the N(eta) slope, for each definition of N(eta) in
+    :data:`SENSITIVITY_VARIANTS` (aggregate / envelope or first passage / decades of eta)."""
     variants = {}
     for agg, env, dec in SENSITIVITY_VARIANTS:
         vals = []
@@ -424,33 +358,4 @@ def hook_sample_complexity_slope_median(ctx, paper_value: Optional[float] = None
             m = np.isfinite(n)
             vals.append(loglog_slope(etas[m], n[m]).slope)
         variants[f"{agg}/{'envelope' if env else 'first-passage'}/{dec:g} decades"] = float(np.median(vals))
-    pv = paper_value
-    lo_v, hi_v = min(variants.values()), max(variants.values())
-    reason = None
-    if pv is not None and lo_v <= pv <= hi_v:
-        reason = ("N(eta) is not defined in the paper, and the median slope moves across the paper's value with the definition: "
-                  + ", ".join(f"{k}: {v:.3f}" for k, v in variants.items()))
-    return Recomputed(value=est.value, interval=est.ci, methods={"median gap envelope": est.value, "mean gap envelope": mean_med},
-                      settings=_settings(r, **{"median slope by N(eta) definition": variants}),
-                      detail="Per density: " + ", ".join(f"{d} {v:.3f}" for d, v in per.items())
-                             + f". Across N(eta) definitions the median slope ranges over [{lo_v:.3f}, {hi_v:.3f}].",
-                      inconclusive_reason=reason)
-
-
-def hook_tail_vs_raw(ctx, density: str, paper_value: Optional[float] = None):
-    """SM6: raw / tail-averaged gap ratio, inconclusive when the (unstated) range of n decides whether
-    ``paper_value`` lies in the 95% interval."""
-    from verify.experiments import cached_run, covers
-    from verify.model import Recomputed
-
-    r = cached_run(ctx, "sgd")
-    est = tail_vs_raw_factor(r, density)
-    wide = tail_vs_raw_factor(r, density, (1e3 if r.settings.mode == "full" else 1e2, float(r.settings.n_iter)))
-    pv = paper_value
-    reason = None
-    if covers(est.ci, pv) != covers(wide.ci, pv):
-        reason = (f"'on average' over which n is unstated: geometric-mean ratio {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}] on the last decade, "
-                  f"{wide.value:.3g} [{wide.ci[0]:.3g}, {wide.ci[1]:.3g}] on n >= {1e3 if r.settings.mode == 'full' else 1e2:g}")
-    return Recomputed(value=est.value, interval=est.ci, methods={"last decade": est.value, "n >= 1e3 (1e2 quick)": wide.value},
-                      settings=_settings(r, ratio="geometric mean over checkpoints of median raw gap / median tail-averaged gap"),
-                      detail=f"raw/tail gap ratio {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}] (last decade).", inconclusive_reason=reason)
+    return variants
