@@ -30,7 +30,7 @@ from proofs_checks.arb_enclosures import (
     truncnorm_arb,
     uniform_arb,
 )
-from verify.cli.channel import main
+from verify.cli import main as verify_main
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -42,7 +42,7 @@ SHIFT = 1e-12
 
 def run_main(tmp_path: Path, *args: str, name: str = "r") -> tuple[int, dict]:
     out = tmp_path / f"{name}.json"
-    code = main([*args, "--json", str(out)])
+    code = verify_main(["channel", *args, "--json", str(out)])
     return code, (json.loads(out.read_text()) if out.exists() else {})
 
 

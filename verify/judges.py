@@ -17,7 +17,7 @@ Example
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, Mapping, NamedTuple, Optional
+from typing import Any, Callable, Mapping, NamedTuple, Optional, Union
 
 from verify.model import Claim, Outcome, Recomputed
 from verify.tolerances import IDENTITY_RTOL, METHOD_SPREAD_FRACTION, ORDER_OF_MAGNITUDE_DECADES, TOLERANCES, printed_half_unit
@@ -64,25 +64,26 @@ def _relation_holds(x: float, rel: str, bound: float) -> bool:
     return {"<": x < bound, "<=": x <= bound, ">": x > bound, ">=": x >= bound}[rel]
 
 
-def _printed_number_unusable(claim: Claim, rec: Recomputed) -> Optional[Judgement]:
-    """What the "value" rules demand first: a finite value, two numeric methods, a numeric paper value."""
+def _printed_number(claim: Claim, rec: Recomputed) -> Union[Judgement, tuple[float, float, dict[str, float]]]:
+    """(paper value, recomputed value, numeric methods), or the error when the "value" rules cannot
+    apply: they need a finite value, two numeric methods and a numeric paper value."""
     x, methods = _num(rec.value), _numeric_methods(rec)
     if x is None or not math.isfinite(x):
         return Judgement("error", f"recomputed value {rec.value!r} is not a finite number.")
     if len(methods) < 2:
         return Judgement("error", f"only {len(methods)} independent method(s) ({', '.join(methods) or 'none'}); two are required for a printed number.")
-    if _num(claim.paper_value) is None:
+    pv = _num(claim.paper_value)
+    if pv is None:
         return Judgement("error", "claim has no numeric paper_value.")
-    return None
+    return pv, x, methods
 
 
 def judge_printed_value(claim: Claim, rec: Recomputed) -> Judgement:
     """Rule "value": rounds to the printed number, the methods agreeing to a tenth of its half-unit."""
-    bad = _printed_number_unusable(claim, rec)
-    if bad is not None:
-        return bad
-    pv, x, methods = _num(claim.paper_value), _num(rec.value), _numeric_methods(rec)
-    assert pv is not None and x is not None  # _printed_number_unusable
+    got = _printed_number(claim, rec)
+    if isinstance(got, Judgement):
+        return got
+    pv, x, methods = got
     half = printed_half_unit(claim.printed or repr(pv))
     spread = max(methods.values()) - min(methods.values())
     if spread > METHOD_SPREAD_FRACTION * half:
@@ -95,11 +96,10 @@ def judge_printed_value(claim: Claim, rec: Recomputed) -> Judgement:
 
 def judge_order_of_magnitude(claim: Claim, rec: Recomputed) -> Judgement:
     """Rule "value.approx": the same decade (half a decade either way), the methods too."""
-    bad = _printed_number_unusable(claim, rec)
-    if bad is not None:
-        return bad
-    pv, x, methods = _num(claim.paper_value), _num(rec.value), _numeric_methods(rec)
-    assert pv is not None and x is not None  # _printed_number_unusable
+    got = _printed_number(claim, rec)
+    if isinstance(got, Judgement):
+        return got
+    pv, x, methods = got
     vals = list(methods.values())
     if pv == 0 or any(v == 0 for v in vals) or x == 0:
         ok = all(v == pv for v in vals)

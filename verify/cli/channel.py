@@ -7,7 +7,8 @@ stderr, no traceback) or an internal failure (its traceback with ``VERIFY_DEBUG=
 
 Example
 -------
->>> main(["--eta", "2"])
+>>> from verify.cli import main
+>>> main(["channel", "D2", "--eta", "2"])
 2
 """
 
@@ -22,7 +23,7 @@ from typing import Any, Optional
 from verify.channel.analysis import DEFAULT_ETA
 from verify.channel.learning import DEFAULT_MAX_SAMPLES
 
-__all__ = ["add_parser", "run", "main"]
+__all__ = ["add_parser", "run"]
 
 
 def add_parser(subparsers: Any) -> None:
@@ -84,10 +85,3 @@ def run(args: argparse.Namespace, parser: Optional[argparse.ArgumentParser] = No
         if os.environ.get("VERIFY_DEBUG"):
             traceback.print_exc()
         return _fail(f"internal error: {type(exc).__name__}: {exc}")
-
-
-def main(argv: Optional[list[str]] = None) -> int:
-    """``verify channel ARGV...`` in process (the same parser and exit status as the command line)."""
-    from verify.cli import main as verify_main
-
-    return verify_main(["channel", *(sys.argv[1:] if argv is None else argv)])
