@@ -157,6 +157,56 @@ def _params_dict(p: Any) -> dict:
     return {k: getattr(p, k) for k in p.__dataclass_fields__}
 
 
+def _algorithm1(rho: Any, ks: Any, c: Any, d: float, eta: float, sigma_sq: str) -> dict:
+    """Algorithm 1's parameters (numerics.algorithms.algorithm1_parameters) with both sigma^2, the ``sigma_sq`` one used."""
+    from numerics.algorithms import algorithm1_parameters
+
+    try:
+        p_bound = algorithm1_parameters(eta, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_sup, sigma_sq=c.sigma_star_sq, delta=d,
+                                        sigma_sq_source="sigma_star^2(N_delta): sup of eq. sigma2_bound")
+        var, src = _sigma_sq_variance(rho, ks.k_star, d, p_bound.eps)
+        p_var = algorithm1_parameters(eta, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_sup, sigma_sq=var, delta=d, sigma_sq_source=src)
+        used = p_var if sigma_sq == "variance" else p_bound
+        return {"available": True, "used": sigma_sq, "with_bound": _params_dict(p_bound), "with_variance": _params_dict(p_var),
+                "eps": used.eps, "N": used.N, "n_star": used.n_star, "step": used.step, "total_samples": used.total_samples,
+                "sigma_sq": used.sigma_sq, "sigma_sq_source": used.sigma_sq_source,
+                "rules": "eps = eta/(3 C_b), N = ceil(3 sigma^2/(2 mu0 eta)), n* = ceil((L0/mu0) log(3 L0 delta^2/(2 eta))), step 1/L0"}
+    except ValueError as exc:
+        return {"available": False, "reason": " ".join(str(exc).split())}
+
+
+def _algorithm2(rho: Any, ks: Any, c: Any, d: float, eta: float, c_sigma: str, alg2_constants: Optional[Sequence[float]]) -> dict:
+    """Algorithm 2's parameters (numerics.plugin.algorithm2_parameters) with the ``c_sigma`` choice of C_sigma."""
+    from numerics.plugin import SECTION6_ALG2_CONSTANTS, algorithm2_parameters
+
+    sec6 = tuple(float(v) for v in SECTION6_ALG2_CONSTANTS)
+    cR, c1, ch_ = (tuple(alg2_constants) if alg2_constants is not None else sec6[:3])
+    try:
+        tau = c.tau_basin
+        R = min(cR * eta ** (1.0 / (2 * KDE_S)), tau / 2.0)
+        eps2 = eta / (4.0 * c.cb_bar_sup)
+        K_min = abs(ks.k_star) - d
+        b = np.linspace(rho.lo, rho.hi, 4001)
+        formula = 2.0 * rho.hi**2 * float(np.max(rho.pdf(b))) / K_min**2
+        measured, msrc = _c_sigma_variance(rho, ks.k_star, d, eps2, R, tau)
+        options = {"variance": (measured, msrc), "formula": (formula, "2 b_max^2 ||rho||_inf / K_min^2 (leading term of prop:uniform-variance-bound)"),
+                   "section6": (sec6[3], "C_sigma of section 6 (calibrated on D2)")}
+        Cs, csrc = options[c_sigma]
+        p2 = algorithm2_parameters(eta, s=KDE_S, c_R=cR, c_1=c1, C_sigma=Cs, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_sup, tau=tau,
+                                   delta=d, k_center=ks.k_star)
+        sd = float(rho.std())
+        h_pred = ch_ * sd * (math.log(p2.n1) / p2.n1) ** (1.0 / (2 * KDE_S + 1))
+        return {"available": True, **_params_dict(p2), "c_h": ch_, "C_sigma_source": csrc,
+                "C_sigma_options": {k: v[0] for k, v in options.items()},
+                "constants_source": "c_R, c_1, c_h " + ("given" if alg2_constants is not None else "of section 6 (calibrated on D2)"),
+                "tau_source": "tau over N_delta (lem:uniform-PL-constant(a))", "cb_bar_source": "sup over N_delta (section 5.2)",
+                "h_rule": f"h = c_h * stdev(B_1..B_n1) * (log n1/n1)^(1/{2 * KDE_S + 1})", "h_at_population_stdev": h_pred,
+                "rules": "R = min(c_R eta^(1/2s), tau/2), eps = eta/(4 C_b), n1 = ceil(c_1 eta^(-(2s+1)/2s)), "
+                         "N = ceil(2 C_sigma/(mu0 R eta)), n* = ceil((L0/mu0) log(4 Delta_bar/eta)), Delta_bar = L0 delta^2/2"}
+    except ValueError as exc:
+        return {"available": False, "reason": " ".join(str(exc).split())}
+
+
 def analyze(ch: Channel, eta: float = DEFAULT_ETA, *, delta: Optional[float] = None, sigma_sq: str = "variance",
             c_sigma: str = "variance", alg2_constants: Optional[Sequence[float]] = None) -> ChannelReport:
     """K*, its enclosure, the recommended delta, the local constants and both algorithms' parameters.
@@ -169,8 +219,6 @@ def analyze(ch: Channel, eta: float = DEFAULT_ETA, *, delta: Optional[float] = N
     ``alg2_constants``: (c_R, c_1, c_h); default: section 6's.
     """
     import numerics
-    from numerics.algorithms import algorithm1_parameters
-    from numerics.plugin import SECTION6_ALG2_CONSTANTS, algorithm2_parameters
     from numerics.validation import check_eta as _check_eta
 
     t0 = time.perf_counter()
@@ -191,45 +239,7 @@ def analyze(ch: Channel, eta: float = DEFAULT_ETA, *, delta: Optional[float] = N
             raise SpecError(f"--delta: {exc}") from None
         dchoice = DeltaChoice(float(delta), d_max, True, "given by --delta", ())
     d = dchoice.delta
-    alg1: dict = {"available": False}
-    alg2: dict = {"available": False}
-    sec6 = tuple(float(v) for v in SECTION6_ALG2_CONSTANTS)
-    cR, c1, ch_ = (tuple(alg2_constants) if alg2_constants is not None else sec6[:3])
-    try:
-        p_bound = algorithm1_parameters(eta, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_sup, sigma_sq=c.sigma_star_sq, delta=d,
-                                        sigma_sq_source="sigma_star^2(N_delta): sup of eq. sigma2_bound")
-        var, src = _sigma_sq_variance(rho, ks.k_star, d, p_bound.eps)
-        p_var = algorithm1_parameters(eta, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_sup, sigma_sq=var, delta=d, sigma_sq_source=src)
-        used = p_var if sigma_sq == "variance" else p_bound
-        alg1 = {"available": True, "used": sigma_sq, "with_bound": _params_dict(p_bound), "with_variance": _params_dict(p_var),
-                "eps": used.eps, "N": used.N, "n_star": used.n_star, "step": used.step, "total_samples": used.total_samples,
-                "sigma_sq": used.sigma_sq, "sigma_sq_source": used.sigma_sq_source,
-                "rules": "eps = eta/(3 C_b), N = ceil(3 sigma^2/(2 mu0 eta)), n* = ceil((L0/mu0) log(3 L0 delta^2/(2 eta))), step 1/L0"}
-    except ValueError as exc:
-        alg1 = {"available": False, "reason": " ".join(str(exc).split())}
-    try:
-        tau = c.tau_basin
-        R = min(cR * eta ** (1.0 / (2 * KDE_S)), tau / 2.0)
-        eps2 = eta / (4.0 * c.cb_bar_sup)
-        K_min = abs(ks.k_star) - d
-        b = np.linspace(rho.lo, rho.hi, 4001)
-        formula = 2.0 * rho.hi**2 * float(np.max(rho.pdf(b))) / K_min**2
-        measured, msrc = _c_sigma_variance(rho, ks.k_star, d, eps2, R, tau)
-        options = {"variance": (measured, msrc), "formula": (formula, "2 b_max^2 ||rho||_inf / K_min^2 (leading term of prop:uniform-variance-bound)"),
-                   "section6": (sec6[3], "C_sigma of section 6 (calibrated on D2)")}
-        Cs, csrc = options[c_sigma]
-        p2 = algorithm2_parameters(eta, s=KDE_S, c_R=cR, c_1=c1, C_sigma=Cs, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_sup, tau=tau, delta=d,
-                 k_center=ks.k_star)
-        sd = float(rho.std())
-        h_pred = ch_ * sd * (math.log(p2.n1) / p2.n1) ** (1.0 / (2 * KDE_S + 1))
-        alg2 = {"available": True, **_params_dict(p2), "c_h": ch_, "C_sigma_source": csrc,
-                "C_sigma_options": {k: v[0] for k, v in options.items()},
-                "constants_source": "c_R, c_1, c_h " + ("given" if alg2_constants is not None else "of section 6 (calibrated on D2)"),
-                "tau_source": "tau over N_delta (lem:uniform-PL-constant(a))", "cb_bar_source": "sup over N_delta (section 5.2)",
-                "h_rule": f"h = c_h * stdev(B_1..B_n1) * (log n1/n1)^(1/{2 * KDE_S + 1})", "h_at_population_stdev": h_pred,
-                "rules": "R = min(c_R eta^(1/2s), tau/2), eps = eta/(4 C_b), n1 = ceil(c_1 eta^(-(2s+1)/2s)), "
-                         "N = ceil(2 C_sigma/(mu0 R eta)), n* = ceil((L0/mu0) log(4 Delta_bar/eta)), Delta_bar = L0 delta^2/2"}
-    except ValueError as exc:
-        alg2 = {"available": False, "reason": " ".join(str(exc).split())}
+    alg1 = _algorithm1(rho, ks, c, d, eta, sigma_sq)
+    alg2 = _algorithm2(rho, ks, c, d, eta, c_sigma, alg2_constants)
     settings = {"eta": eta, "sigma_sq": sigma_sq, "c_sigma": c_sigma, "s": KDE_S}
     return ChannelReport(ch, eta, ks, enc, dchoice, c, alg1, alg2, None, time.perf_counter() - t0, settings)
