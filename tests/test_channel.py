@@ -1,6 +1,6 @@
 """``verify channel SPEC`` (verify/channel/, verify/cli/channel.py) and the generic Arb enclosures behind it.
 
-Every SPEC form runs end to end (in process through ``main(argv)``, and twice through a subprocess
+Every SPEC form runs end to end (in process through ``verify.cli.main(["channel", ...])``, and twice through a subprocess
 for the exit codes); bad specifications exit 2 with one line on stderr; the JSON report is
 parseable with sorted keys; the certified Arb ball of a Beta(2, 5) channel on [0.3, 1.8] agrees with
 numerics' float64 K*.
@@ -216,7 +216,7 @@ def test_learn_reports_guarantee_ratio(tmp_path: Path) -> None:
 )
 def test_bad_specs_exit_2_with_one_line(args, fragment, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture) -> None:
     monkeypatch.chdir(ROOT)
-    assert main(list(args)) == 2
+    assert verify_main(["channel", *args]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("verify channel: error: ") and fragment in err[0], err
 
@@ -230,6 +230,6 @@ def test_bad_gains_files(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     for args, fragment in (((str(csvf),), "pass --column"), ((str(csvf), "--column", "nope"), "is not a header"),
                            ((str(few),), "at least"), ((str(neg),), "positive finite gain")):
         extra = ["--column", args[2]] if len(args) == 3 else []
-        assert main(["--gains-file", args[0], *extra]) == 2
+        assert verify_main(["channel", "--gains-file", args[0], *extra]) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and fragment in err[0], err
