@@ -1,4 +1,4 @@
-"""The asymptotic-constant checks of proofs_checks/asymptotics.py for D1-D3 and a drawn channel.
+"""The asymptotic-constant checks (the asymptotics suite) for D1-D3 and a drawn channel.
 
 Every check must pass, except where the paper is wrong; there the test asserts the
 specific finding (with the numbers in the failure message of the check):
@@ -16,14 +16,30 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 import numerics
-from proofs_checks import asymptotics as A
+from proofs_checks.eps_limits import COEFF_RTOL, LIMIT_RTOL, channel, kstar
+from proofs_checks.hessian_decomposition import (
+    check_hessian_eps_rate, check_hessian_identity, check_hessian_parts_numerics,
+)
+from proofs_checks.naive_variance.limits import (
+    _measured_remainder, check_variance_endpoint_growth, check_variance_leading, check_variance_named_term,
+    remainder_closed_form,
+)
+from proofs_checks.persistence import (
+    check_persistence_ck_bound, check_persistence_gap, check_persistence_gradient, check_persistence_k_shift,
+    check_persistence_numerics,
+)
+from proofs_checks.pv_gradient import check_nonlebesgue_log_slope, check_pv_directional_derivative
+from proofs_checks.regularized_objective import check_bias_at_kstar, check_bias_at_optimum
+from proofs_checks.suites import SUITES
+
+ALL_CHECKS = SUITES["asymptotics"]
 
 DENSITIES = ("D1", "D2", "D3")
 #: checks whose claim holds: they must pass.
-HOLDING = [c for c in A.ALL_CHECKS if c not in (A.check_variance_named_term, A.check_variance_endpoint_growth)]
+HOLDING = [c for c in ALL_CHECKS if c not in (check_variance_named_term, check_variance_endpoint_growth)]
 #: the expensive ones (K_eps* root finding, Richardson of Var, the 40-digit identity).
-SLOW = {A.check_bias_at_optimum, A.check_variance_leading, A.check_hessian_identity, A.check_hessian_eps_rate,
-        A.check_hessian_parts_numerics, A.check_persistence_k_shift, A.check_persistence_ck_bound, A.check_persistence_gap}
+SLOW = {check_bias_at_optimum, check_variance_leading, check_hessian_identity, check_hessian_eps_rate,
+        check_hessian_parts_numerics, check_persistence_k_shift, check_persistence_ck_bound, check_persistence_gap}
 #: a power law 1/d has exponent 1; measured between d = 1e-3 and 1e-4 (log corrections: > 0.9).
 POWER_LAW_MIN_EXPONENT = 0.9
 
@@ -47,11 +63,11 @@ def test_check_passes(name, check):
 @pytest.mark.parametrize("name", DENSITIES)
 def test_paper_named_remainder_term_has_wrong_sign_for_negative_gain(name):
     # Finding: eq. (R-form)/SM4 carry sgn(K); the b-integral of the linear term has none.
-    r = A.check_variance_named_term(name)
+    r = check_variance_named_term(name)
     assert not r.passed
     with mpmath.workdps(30):
         measured, paper = mpmath.mpf(r.value), mpmath.mpf(r.reference)
-        assert abs(measured + paper) <= A.LIMIT_RTOL * abs(paper), r.detail
+        assert abs(measured + paper) <= LIMIT_RTOL * abs(paper), r.detail
 
 
 @pytest.mark.highprec
@@ -59,35 +75,35 @@ def test_paper_named_remainder_term_has_wrong_sign_for_negative_gain(name):
 def test_remainder_equals_minus_hessian_minus_grad_squared(name):
     # Var = E[psi^2] - E[psi]^2 and E[psi^2] + d2J_eps/dK2 = int rho b^2 eps^2/(v^2+eps^2)^2
     # = pi rho(b_s)/(2|K|^3 eps) + O(eps), so R(K) = -H_0(K) - G(K)^2 (= -H* at K*).
-    md, _, _ = A.channel(name)
-    R, _ = A._measured_remainder(md)
-    cf = A.remainder_closed_form(md, A._kstar(md).k_star)
+    md, _, _ = channel(name)
+    R, _ = _measured_remainder(md)
+    cf = remainder_closed_form(md, kstar(md).k_star)
     with mpmath.workdps(30):
-        assert abs(R - cf["minus_H_minus_G2"]) <= A.COEFF_RTOL * abs(R)
+        assert abs(R - cf["minus_H_minus_G2"]) <= COEFF_RTOL * abs(R)
 
 
 @pytest.mark.highprec
 @pytest.mark.parametrize("name", ["D1", "D3"])
 def test_remainder_grows_like_inverse_distance_not_logarithmically(name):
     # Finding: Theorem 4.1 says |R| -> inf logarithmically; with rho(b_max) > 0 it is ~ -F(b_max)/(K^2 d).
-    r = A.check_variance_endpoint_growth(name)
+    r = check_variance_endpoint_growth(name)
     assert not r.passed and float(r.value) > POWER_LAW_MIN_EXPONENT, r.detail
 
 
 def test_endpoint_growth_is_slow_when_rho_vanishes_at_the_end():
     # D2 = Beta(2,2): rho(b_max) = 0 removes the 1/d term; the paper's claim survives there.
-    assert A.check_variance_endpoint_growth("D2").passed
+    assert check_variance_endpoint_growth("D2").passed
 
 
-def test_run_all_covers_every_check():
-    # run_all wiring on a cheap subset (the checks themselves are tested above)
-    assert len(A.ALL_CHECKS) == 18 and callable(A.run_all)
+def test_suite_covers_every_check():
+    # the suite's wiring (the checks themselves are tested above)
+    assert len(ALL_CHECKS) == 18 and all(callable(c) for c in ALL_CHECKS)
     with pytest.raises(ValueError, match="density must be"):
-        A.channel(3.0)
+        channel(3.0)
 
 
-DRAWN_CHECKS = (A.check_bias_at_kstar, A.check_persistence_gradient, A.check_nonlebesgue_log_slope,
-                A.check_pv_directional_derivative, A.check_persistence_numerics)
+DRAWN_CHECKS = (check_bias_at_kstar, check_persistence_gradient, check_nonlebesgue_log_slope,
+                check_pv_directional_derivative, check_persistence_numerics)
 
 
 @pytest.mark.slow

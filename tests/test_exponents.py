@@ -1,7 +1,8 @@
-"""Tests of proofs_checks.exponents: every rate exponent / budget holds, or is a recorded finding."""
+"""Tests of the exponents suite: every rate exponent / budget holds, or is a recorded finding."""
 
 from __future__ import annotations
 
+import sys
 from fractions import Fraction
 
 import pytest
@@ -9,8 +10,16 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from proofs_checks import exponents as ex
+from proofs_checks.budgets.rates import (
+    check_figure_slope, check_kde_rate_special_cases, check_parametric_n1_constant, check_sm2_preliminary_cost,
+    check_step3_complement_threshold, check_step6_exponent_sum, check_step6_optimal_R,
+)
+from proofs_checks.exponent_algebra import c_R, eta, log_slope, mu0, s
+from proofs_checks.naive_variance.exact import check_sm4_quadratic_order
 from proofs_checks.result import CheckResult
+from proofs_checks.suites import SUITES
+
+ALL_CHECKS = SUITES["exponents"]
 
 # name -> phrase the finding's detail must contain
 FINDINGS: dict[str, str] = {
@@ -33,7 +42,7 @@ FINDINGS: dict[str, str] = {
 }
 
 
-@pytest.mark.parametrize("check", ex.ALL_CHECKS, ids=[f.__name__ for f in ex.ALL_CHECKS])
+@pytest.mark.parametrize("check", ALL_CHECKS, ids=[f.__name__ for f in ALL_CHECKS])
 def test_exponent(check) -> None:
     r = check()
     assert isinstance(r, CheckResult)
@@ -46,18 +55,18 @@ def test_exponent(check) -> None:
 
 
 def test_registry_is_consistent() -> None:
-    names = [fn.__name__ for fn in ex.ALL_CHECKS]
-    assert len(names) == len(set(names)) and set(names) <= set(ex.__all__)
+    names = [fn.__name__ for fn in ALL_CHECKS]
+    assert len(names) == len(set(names)) and all(fn.__name__ in sys.modules[fn.__module__].__all__ for fn in ALL_CHECKS)
     assert set(FINDINGS) <= {"exponent." + n.removeprefix("check_") for n in names}
 
 
 # --- wrong values fail, corrected statements pass ----------------------------------------
 def test_wrong_exponent_sum_fails() -> None:
-    assert not ex.check_step6_exponent_sum(claimed=(2 * ex.s + 1) / (ex.s - 1)).passed
+    assert not check_step6_exponent_sum(claimed=(2 * s + 1) / (s - 1)).passed
 
 
 def test_wrong_optimal_R_fails() -> None:
-    assert not ex.check_step6_optimal_R(claimed=1 / ex.s).passed
+    assert not check_step6_optimal_R(claimed=1 / s).passed
 
 
 def _registry_value(claim_id: str) -> sp.Expr:
@@ -79,27 +88,27 @@ def _printed_kde_rates() -> dict[str, sp.Expr]:
 
 def test_printed_kde_rates_match_and_a_wrong_one_fails() -> None:
     printed = _printed_kde_rates()
-    assert ex.check_kde_rate_special_cases(printed=printed).passed
+    assert check_kde_rate_special_cases(printed=printed).passed
     wrong = dict(printed, kde_rate_s2=sp.Rational(3, 5))
-    assert not ex.check_kde_rate_special_cases(printed=wrong).passed
+    assert not check_kde_rate_special_cases(printed=wrong).passed
 
 
 def test_printed_figure_slope_matches_and_a_wrong_one_fails() -> None:
-    assert ex.check_figure_slope(printed=_registry_value("fig:plugin.theory_slope")).passed
-    assert not ex.check_figure_slope(printed=sp.Rational(-3, 4)).passed
+    assert check_figure_slope(printed=_registry_value("fig:plugin.theory_slope")).passed
+    assert not check_figure_slope(printed=sp.Rational(-3, 4)).passed
 
 
 def test_corrected_statements_pass() -> None:
-    assert ex.check_step3_complement_threshold(printed_relation=">").passed
+    assert check_step3_complement_threshold(printed_relation=">").passed
     R = sp.Symbol("R", positive=True)
-    assert ex.check_parametric_n1_constant(claimed=2 * R**2 / (ex.mu0 * ex.eta)).passed
-    assert ex.check_sm2_preliminary_cost(claimed_d0_exponent=sp.Integer(-8)).passed
-    assert ex.check_sm4_quadratic_order(claimed=sp.Integer(0)).passed
+    assert check_parametric_n1_constant(claimed=2 * R**2 / (mu0 * eta)).passed
+    assert check_sm2_preliminary_cost(claimed_d0_exponent=sp.Integer(-8)).passed
+    assert check_sm4_quadratic_order(claimed=sp.Integer(0)).passed
 
 
 def test_log_slope_reads_exponents() -> None:
-    assert ex.log_slope(3 * ex.eta ** sp.Rational(-5, 4)) == sp.Rational(-5, 4)
-    assert ex.log_slope(ex.c_R * ex.eta ** (1 / (2 * ex.s))) == sp.simplify(1 / (2 * ex.s))
+    assert log_slope(3 * eta ** sp.Rational(-5, 4)) == sp.Rational(-5, 4)
+    assert log_slope(c_R * eta ** (1 / (2 * s))) == sp.simplify(1 / (2 * s))
 
 
 # --- independent arithmetic (fractions) of the Step-6 chain, concrete s -------------------

@@ -1,4 +1,4 @@
-"""Tests of proofs_checks.identities: every exact identity holds, or is a recorded finding.
+"""Tests of the identities suite (sympy): every exact identity holds, or is a recorded finding.
 
 A finding (the paper's identity does not hold as printed) is asserted as such:
 ``not r.passed`` plus a key phrase of the correction in ``r.detail``.  A few
@@ -7,14 +7,22 @@ deliberately wrong claims show that the machinery fails on a wrong value.
 
 from __future__ import annotations
 
+import sys
+
 import mpmath
 import pytest
 import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from proofs_checks import identities as ids
+from proofs_checks import symbolic
+from proofs_checks.naive_variance.exact import check_cauchy_square_tail, check_variance_linear_term_sign
+from proofs_checks.regularized_objective import check_frullani_integral
+from proofs_checks.symbolic import Kneg, T, exact_check, is_identically_zero, t, verified_antiderivative
 from proofs_checks.result import CheckResult
+from proofs_checks.suites import SUITES
+
+ALL_CHECKS = SUITES["identities"]
 
 # name -> phrase the finding's detail must contain (the corrected expression / the reason)
 FINDINGS: dict[str, str] = {
@@ -40,7 +48,7 @@ QUAD_RTOL = 1e-12
 
 
 def _params():
-    for fn in ids.ALL_CHECKS:
+    for fn in ALL_CHECKS:
         marks = [pytest.mark.slow] if fn.__name__ in SLOW else []
         yield pytest.param(fn, id=fn.__name__, marks=marks)
 
@@ -58,42 +66,42 @@ def test_identity(check) -> None:
 
 
 def test_registry_is_consistent() -> None:
-    names = [fn.__name__ for fn in ids.ALL_CHECKS]
+    names = [fn.__name__ for fn in ALL_CHECKS]
     assert len(names) == len(set(names))
-    assert set(names) <= set(ids.__all__)
+    assert all(fn.__name__ in sys.modules[fn.__module__].__all__ for fn in ALL_CHECKS)
     assert set(FINDINGS) <= {"identity." + n.removeprefix("check_") for n in names}
 
 
 # --- the machinery fails on wrong values -------------------------------------------------
 def test_wrong_frullani_value_fails() -> None:
-    assert not ids.check_frullani_integral(claimed=2 * sp.pi).passed
+    assert not check_frullani_integral(claimed=2 * sp.pi).passed
 
 
 def test_wrong_tail_constant_fails() -> None:
     # one-sided 1/T claimed for the two-sided tail
-    assert not ids.check_cauchy_square_tail(claimed_two_sided=1 / ids.T).passed
+    assert not check_cauchy_square_tail(claimed_two_sided=1 / T).passed
 
 
 def test_corrected_R_form_coefficient_passes() -> None:
     # the corrected coefficient 1/K^2 (no sgn(K)) is accepted by the same check
-    assert ids.check_variance_linear_term_sign(claimed_factor=1 / ids.Kneg**2).passed
+    assert check_variance_linear_term_sign(claimed_factor=1 / Kneg**2).passed
 
 
 def test_exact_check_rejects_wrong_identity() -> None:
-    r = ids.exact_check("x", "y", sp.sin(ids.t) ** 2, 1 - sp.cos(ids.t) ** 2 + ids.t**3)
+    r = exact_check("x", "y", sp.sin(t) ** 2, 1 - sp.cos(t) ** 2 + t**3)
     assert not r.passed and "!= 0" in r.detail
-    assert ids.exact_check("x", "y", sp.sin(ids.t) ** 2, 1 - sp.cos(ids.t) ** 2).passed
+    assert exact_check("x", "y", sp.sin(t) ** 2, 1 - sp.cos(t) ** 2).passed
 
 
 def test_verified_antiderivative_rejects_wrong_antiderivative(monkeypatch) -> None:
     # simulate sympy returning an antiderivative without its log part (the sympy 1.14 failure mode)
-    monkeypatch.setattr(ids, "_integrate_factor", lambda factor, x: sp.Integer(0))
+    monkeypatch.setattr(symbolic, "_integrate_factor", lambda factor, x: sp.Integer(0))
     with pytest.raises(ArithmeticError, match="does not differentiate back"):
-        ids.verified_antiderivative(ids.t / (1 + ids.t**2), ids.t)
+        verified_antiderivative(t / (1 + t**2), t)
 
 
 def test_is_identically_zero_requires_a_proof() -> None:
-    assert not ids.is_identically_zero(sp.pi - sp.Rational(355, 113))  # numerically 3e-7, not zero
+    assert not is_identically_zero(sp.pi - sp.Rational(355, 113))  # numerically 3e-7, not zero
 
 
 # --- independent numeric cross-checks (mpmath) of two closed forms ------------------------

@@ -1,4 +1,4 @@
-"""Tests of proofs_checks.proof_steps: every displayed proof step, on D1-D3.
+"""Tests of the proof_steps suite: every displayed proof step, on D1-D3.
 
 A step that does not hold is a finding about the paper: those are pinned as ``assert not r.passed`` with the
 finding named (FINDINGS below); everything else must pass.  Two checks are shown to fail with a wrong constant.
@@ -7,11 +7,17 @@ finding named (FINDINGS below); everything else must pass.  Two checks are shown
 from __future__ import annotations
 
 import math
+import sys
 
 import pytest
 
-from proofs_checks import proof_steps as ps
+from proofs_checks.basin import setup
+from proofs_checks.pl_constant import _C_B, _C_lin, check_pl_boundary_bound, check_pl_linear_term
+from proofs_checks.pointwise_delta import check_delta_conclusion, check_kde_event, delta_constant
 from proofs_checks.result import CheckResult
+from proofs_checks.suites import SUITES, run_suite
+
+ALL_CHECKS = SUITES["proof_steps"]
 
 DENSITIES = ("D1", "D2", "D3")
 
@@ -46,7 +52,7 @@ def _run(check, density: str) -> CheckResult:
 
 def _params():
     out = []
-    for chk in ps.ALL_CHECKS:
+    for chk in ALL_CHECKS:
         for d in DENSITIES:
             marks = [pytest.mark.slow] if (chk.__name__ in KDE_HEAVY and d != "D2") else []
             out.append(pytest.param(chk, d, id=f"{chk.__name__}[{d}]", marks=marks))
@@ -69,40 +75,40 @@ def test_step(check, density):
 
 
 def test_all_checks_listed_in_all():
-    assert all(c.__name__ in ps.__all__ for c in ps.ALL_CHECKS)
-    assert len({c.__name__ for c in ps.ALL_CHECKS}) == len(ps.ALL_CHECKS)
+    assert all(fn.__name__ in sys.modules[fn.__module__].__all__ for fn in ALL_CHECKS)
+    assert len({c.__name__ for c in ALL_CHECKS}) == len(ALL_CHECKS)
 
 
 def test_halved_boundary_constant_fails():
     """Halving C_B (Appendix A, Step 1) makes the boundary-term bound fail on D1 (rho(b_min) = rho(b_max) = 1)."""
-    st = ps.setup("D1")
-    assert ps.check_pl_boundary_bound("D1").passed
-    assert not ps.check_pl_boundary_bound("D1", C_B=ps._C_B(st) / 2).passed
+    st = setup("D1")
+    assert check_pl_boundary_bound("D1").passed
+    assert not check_pl_boundary_bound("D1", C_B=_C_B(st) / 2).passed
 
 
 @pytest.mark.parametrize("density", DENSITIES)
 def test_halved_linear_bound_fails(density):
     """Halving 2 sup|g'| R/(|K*|-delta)^2 makes the linear-term bound fail (Appendix A, Step 1)."""
-    st = ps.setup(density)
-    assert not ps.check_pl_linear_term(density, bound=ps._C_lin(st) / 2).passed
+    st = setup(density)
+    assert not check_pl_linear_term(density, bound=_C_lin(st) / 2).passed
 
 
 def test_shrunk_c_delta_fails():
     """A C_Delta 100 times too small breaks lem:pointwise-bound-delta's conclusion on D2."""
-    st = ps.setup("D2")
-    assert not ps.check_delta_conclusion("D2", C_Delta=ps._C_Delta(st) / 100).passed
+    st = setup("D2")
+    assert not check_delta_conclusion("D2", C_Delta=delta_constant(st) / 100).passed
 
 
 def test_d2_literal_rho_min_is_zero():
     """The paper's rho_min(K) (over |s| <= delta_K) vanishes on D2's basin; the constants built on it are infinite."""
-    st = ps.setup("D2")
+    st = setup("D2")
     assert st.rho_min_literal == 0.0
-    assert math.isinf(ps._C_Delta(st, st.rho_min_literal))
-    r = ps.check_kde_event("D2")
+    assert math.isinf(delta_constant(st, st.rho_min_literal))
+    r = check_kde_event("D2")
     assert "event nu <= 0 is empty" in r.detail
 
 
-def test_run_all_shape():
-    res = ps.run_all(("D2",))
-    assert len(res) == len(ps.ALL_CHECKS)
-    assert {r.name for r in res} == {f"proof_steps.{c.__name__[len('check_'):]}[D2]" for c in ps.ALL_CHECKS}
+def test_run_suite_shape():
+    res = [r for entry in run_suite("proof_steps") for r in entry]  # the quick audit: D2 only
+    assert len(res) == len(ALL_CHECKS)
+    assert {r.name for r in res} == {f"proof_steps.{c.__name__[len('check_'):]}[D2]" for c in ALL_CHECKS}

@@ -1,18 +1,17 @@
 """Cached access to the code under test (numerics) and the independent references
-(proofs_checks.mp_reference, proofs_checks.arb_enclosures, the proofs_checks run_all suites).
+(proofs_checks.mp_reference, proofs_checks.arb_enclosures, the suites of proofs_checks.suites).
 
 Every accessor caches in the :class:`~verify.registry.AuditContext`, so a quantity shared by
-several claims (K* of D2, the Arb balls, a run_all() list) is computed once per audit.
-A source that does not exist yet raises NotImplementedError naming it (-> verdict "error").
+several claims (K* of D2, the Arb balls, a suite's results) is computed once per audit.
 """
 
 from __future__ import annotations
 
 import fnmatch
 import importlib
-import inspect
 from typing import Any, Callable, Optional
 
+from proofs_checks.suites import run_suite
 from verify.registry import AuditContext, Recomputed
 
 __all__ = [
@@ -24,6 +23,8 @@ __all__ = [
     "mp_kstar",
     "arb",
     "local_constants",
+    "prefetch",
+    "suite_results",
     "check_results",
     "wrap_checks",
     "fnum",
@@ -33,18 +34,9 @@ DENSITIES = ("D1", "D2", "D3", "D4")
 
 
 def need(module: str, attr: Optional[str] = None) -> Any:
-    """Import ``module`` (and return ``attr`` of it); NotImplementedError if not available yet."""
-    try:
-        mod = importlib.import_module(module)
-    except ModuleNotFoundError as exc:
-        if exc.name and module.startswith(exc.name):
-            raise NotImplementedError(f"{module} is not available yet") from exc
-        raise
-    if attr is None:
-        return mod
-    if not hasattr(mod, attr):
-        raise NotImplementedError(f"{module}.{attr} is not available yet")
-    return getattr(mod, attr)
+    """Import ``module`` and return it, or its attribute ``attr``."""
+    mod = importlib.import_module(module)
+    return mod if attr is None else getattr(mod, attr)
 
 
 def fnum(x: Any) -> float:
@@ -80,65 +72,15 @@ def local_constants(ctx: AuditContext, name: str, delta: float, eps0: float = 0.
     return ctx.cached(("local_constants", name, delta, eps0), lambda: fn(density(ctx, name), delta, eps0=eps0))
 
 
-def _call_run_all(fn: Callable[..., Any], ctx: AuditContext) -> Any:
-    params = inspect.signature(fn).parameters
-    kw: dict[str, Any] = {}
-    if "quick" in params:
-        kw["quick"] = ctx.quick
-    if "mode" in params:
-        kw["mode"] = ctx.mode
-    if "dps" in params:
-        kw["dps"] = ctx.mp_dps
-    if "seed" in params:
-        kw["seed"] = ctx.seed
-    return fn(**kw)
-
-
-def run_suite(module: str, mode: str = "quick", dps: int = 20, seed: int = 0) -> list[Any]:
-    """Run proofs_checks.<module>: one entry per ALL_CHECKS callable (a CheckResult, a list of them,
-    or the string "EXCEPTION: ..." when the check itself raised); [run_all()] without ALL_CHECKS."""
-    m = need(f"proofs_checks.{module}")
-    fns = getattr(m, "ALL_CHECKS", None)
-    if not fns:
-        return [list(_call_run_all(need(f"proofs_checks.{module}", "run_all"), AuditContext(mode, seed, max(dps, 10), parallel=False)))]
-    out: list[Any] = []
-    for fn in fns:
-        try:
-            if _takes_density(fn):
-                # per-density checks (proofs_checks.asymptotics): D2 in the quick audit, D1-D3 in full
-                out.append([fn(name) for name in SUITE_DENSITIES[mode]])
-            else:
-                out.append(fn())
-        except Exception as exc:  # the check could not run
-            out.append(f"EXCEPTION: {type(exc).__name__}: {exc}")
-    return out
-
-
-#: densities on which per-density proofs_checks run: the quick audit (60 s budget) takes D2 only
-SUITE_DENSITIES = {"quick": ("D2",), "full": ("D1", "D2", "D3")}
-
-
-def _takes_density(fn: Callable[..., Any]) -> bool:
-    try:
-        params = inspect.signature(fn).parameters.values()
-    except (TypeError, ValueError):
-        return False
-    return any(p.default is inspect.Parameter.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) for p in params)
-
-
-def prefetch(ctx: AuditContext, modules: list[str]) -> None:
-    """Start the proofs_checks suites in the background worker (slowest first)."""
-    for mod in modules:
-        try:
-            need(f"proofs_checks.{mod}")
-        except NotImplementedError:
-            continue
-        ctx.background(("suite", mod), run_suite, mod, ctx.mode, ctx.mp_dps, ctx.seed)
+def prefetch(ctx: AuditContext, suites: list[str]) -> None:
+    """Start the proofs_checks suites in the background worker (in the order given: slowest first)."""
+    for suite in suites:
+        ctx.background(("suite", suite), run_suite, suite, ctx.mode)
 
 
 def suite_results(ctx: AuditContext, module: str) -> list[Any]:
-    res = ctx.cached(("suite", module), lambda: run_suite(module, ctx.mode, ctx.mp_dps, ctx.seed))
-    return res
+    """The entries of :func:`proofs_checks.suites.run_suite` for ``module`` (cached per audit)."""
+    return ctx.cached(("suite", module), lambda: run_suite(module, ctx.mode))
 
 
 def check_results(ctx: AuditContext, module: str) -> list[Any]:

@@ -1,22 +1,18 @@
-"""One claim per check of the proofs_checks suites (identities, exponents, asymptotics, Arb).
+"""One claim per check of the proofs_checks suites (identities, exponents, asymptotics, Arb, proof steps).
 
-A module exposing ``ALL_CHECKS`` (zero-argument callables returning a CheckResult or a list of
-them) yields one claim per callable, id ``checks.<module>.<callable name without 'check_'>``; the
-whole suite runs once per audit (in a background process when possible, see
-:func:`verify.claims._sources.prefetch`).  A module that does not exist yet yields a single
-placeholder claim that reports verdict "error".
+Each suite of :data:`proofs_checks.suites.SUITES` (callables returning a CheckResult or a list of
+them) yields one claim per callable, id ``checks.<suite>.<callable name without 'check_'>``, ref
+``<module>.<callable name>: <first docstring line>``; the whole suite runs once per audit (in a
+background process when possible, see :func:`verify.claims._sources.prefetch`).
 """
 
 from __future__ import annotations
 
-import importlib
-
+from proofs_checks.suites import SUITES
 from verify.claims import _sources as src
 from verify.registry import AuditContext, Claim, Recomputed
 
 __all__ = ["claims", "SUITES"]
-
-SUITES = ("identities", "exponents", "asymptotics", "arb_enclosures", "proof_steps")
 
 
 def _one(module: str, index: int):
@@ -41,20 +37,11 @@ def _one(module: str, index: int):
 
 def claims() -> list[Claim]:
     out: list[Claim] = []
-    for mod in SUITES:
-        try:
-            m = importlib.import_module(f"proofs_checks.{mod}")
-        except ModuleNotFoundError:
-            m = None
-        fns = getattr(m, "ALL_CHECKS", None) if m is not None else None
-        if not fns:
-            out.append(Claim(id=f"checks.{mod}", ref=f"proofs_checks.{mod}", statement=f"Every check of proofs_checks.{mod} passes.",
-                             kind="identity", section="checks", recompute=src.wrap_checks(mod, ("*",)), prefetch=(mod,)))
-            continue
+    for mod, fns in SUITES.items():
         for i, fn in enumerate(fns):
-            name = getattr(fn, "__name__", f"check{i}").removeprefix("check_")
-            doc = (getattr(fn, "__doc__", "") or "").strip().splitlines()
-            ref = f"proofs_checks.{mod}.{getattr(fn, '__name__', name)}" + (f": {doc[0].strip()}" if doc else "")
+            name = fn.__name__.removeprefix("check_")
+            doc = (fn.__doc__ or "").strip().splitlines()
+            ref = f"{fn.__module__}.{fn.__name__}" + (f": {doc[0].strip()}" if doc else "")
             out.append(Claim(id=f"checks.{mod}.{name}", ref=ref, statement=(doc[0].strip() if doc else f"proofs_checks.{mod} check {name} passes."),
                              kind="identity", section="checks", recompute=_one(mod, i), prefetch=(mod,)))
     return out

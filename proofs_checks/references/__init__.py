@@ -1,0 +1,1 @@
+"""Independent reference methods of the checks (quadrature rules, high-precision evaluations)."""
