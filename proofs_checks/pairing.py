@@ -26,7 +26,7 @@ from numerics.estimators import estimator_moments, paired_psi
 from proofs_checks.basin import BOUND_RTOL, EPS_GRID, INTEGRAL_RTOL, POINT_RTOL, Setup, psi, psi_s, rho_min_K, setup, zone
 from proofs_checks.references.graded_gl import one_sided, quad_pieces, sym_integral
 from proofs_checks.result import CheckResult
-from proofs_checks.sweep import bound_result, check_name, equality_result, worse_error, worse_ratio
+from proofs_checks.sweep import bound_result, check_name, equality_result, sweep_error, sweep_ratio, worse_ratio
 from proofs_checks.symbolic import (METHOD_SIMPLIFY, Kreal, eps, exact_check, is_identically_zero, make_result, psi_expr, rho,
                                     s, symmetrize)
 
@@ -100,136 +100,139 @@ def _N_of(st: Setup, K: float, eps: float) -> Callable[[np.ndarray], np.ndarray]
     return N
 
 
+def _m_s(st: Setup, K: float) -> tuple[float, float]:
+    """(rho_min(K), M_S(K) = ||h'||_inf/(|K| rho_min(K))), M_S = inf where rho_min(K) = 0 (prop (c))."""
+    rmin = rho_min_K(st.rho, K)
+    return rmin, (math.inf if rmin == 0 else st.h_prime_sup / (abs(K) * rmin))
+
+
 def check_unbiased_split(density: str) -> CheckResult:
     """(a) E[psi~] = int_S N rho db + int_A psi rho db, against numerics.estimator_moments("paired").mean."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K, eps):
         bs, dk, sm, sp = zone(st, float(K))
-        for eps in EPS_GRID:
-            N = _N_of(st, float(K), eps)
-            sc = eps / abs(K)
-            iS = sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, sc)
-            iA = one_sided(lambda s: psi_s(s, float(K), eps) * st.rho.pdf(bs + s), dk, sp, sc, 1.0) if sp > dk else 0.0
-            iA += one_sided(lambda s: psi_s(s, float(K), eps) * st.rho.pdf(bs + s), dk, sm, sc, -1.0) if sm > dk else 0.0
-            m = estimator_moments("paired", st.rho, float(K), eps).mean
-            worst = worse_error(worst, float(m), iS + iA, max(1.0, abs(iS + iA)), f"K={K:.6g}, eps={eps:g}")
-    return equality_result("unbiased_split", density, f"{_P} (a) proof: E[psi~] = int_S N rho db + int_A psi rho db", worst,
-                  INTEGRAL_RTOL, "graded Gauss-Legendre of the literal split vs numerics.estimator_moments mean",
-                  "two quadratures of bounded integrands, ~1e-13 each", detail="error relative to max(1, |E|)")
+        N = _N_of(st, float(K), eps)
+        sc = eps / abs(K)
+        iS = sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, sc)
+        iA = one_sided(lambda s: psi_s(s, float(K), eps) * st.rho.pdf(bs + s), dk, sp, sc, 1.0) if sp > dk else 0.0
+        iA += one_sided(lambda s: psi_s(s, float(K), eps) * st.rho.pdf(bs + s), dk, sm, sc, -1.0) if sm > dk else 0.0
+        m = estimator_moments("paired", st.rho, float(K), eps).mean
+        return float(m), iS + iA, max(1.0, abs(iS + iA)), f"K={K:.6g}, eps={eps:g}"
+    return equality_result("unbiased_split", density, f"{_P} (a) proof: E[psi~] = int_S N rho db + int_A psi rho db",
+                           sweep_error(at, st.gains, EPS_GRID), INTEGRAL_RTOL,
+                           "graded Gauss-Legendre of the literal split vs numerics.estimator_moments mean",
+                           "two quadratures of bounded integrands, ~1e-13 each", detail="error relative to max(1, |E|)")
 
 
 def check_unbiased_involution(density: str) -> CheckResult:
     """(a) int_S N(b) rho(b) db = int_S N(b) rho(2 b_s - b) db (N symmetric, b -> 2b_s - b has Jacobian 1)."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K, eps):
         bs, dk, _, _ = zone(st, float(K))
-        for eps in EPS_GRID:
-            N = _N_of(st, float(K), eps)
-            sc = eps / abs(K)
-            a = sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, sc)
-            b = sym_integral(lambda s: N(s) * st.rho.pdf(bs - s), 0.0, dk, sc)
-            worst = worse_error(worst, a, b, max(1.0, abs(b)), f"K={K:.6g}, eps={eps:g}")
-    return equality_result("unbiased_involution", density, f"{_P} (a) proof: int_S N rho db = int_S N rho(2b_sing - b) db", worst,
-                  INTEGRAL_RTOL, "graded Gauss-Legendre, both sides", "bounded integrands (N is O(1))")
+        N = _N_of(st, float(K), eps)
+        sc = eps / abs(K)
+        a = sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, sc)
+        b = sym_integral(lambda s: N(s) * st.rho.pdf(bs - s), 0.0, dk, sc)
+        return a, b, max(1.0, abs(b)), f"K={K:.6g}, eps={eps:g}"
+    return equality_result("unbiased_involution", density, f"{_P} (a) proof: int_S N rho db = int_S N rho(2b_sing - b) db",
+                           sweep_error(at, st.gains, EPS_GRID), INTEGRAL_RTOL, "graded Gauss-Legendre, both sides",
+                           "bounded integrands (N is O(1))")
 
 
 def check_unbiased_half_sum(density: str) -> CheckResult:
     """(a) int_S N rho = 1/2 int_S [rho psi + rho_bar psi_bar] db."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K, eps):
         bs, dk, _, _ = zone(st, float(K))
-        for eps in EPS_GRID:
-            N = _N_of(st, float(K), eps)
-            sc = eps / abs(K)
-            a = sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, sc)
-            # the half sum, integrated on each half-line separately (each piece is O(log(1/eps)))
-            f = lambda s: 0.5 * (st.rho.pdf(bs + s) * psi_s(s, float(K), eps) + st.rho.pdf(bs - s) * psi_s(-s, float(K), eps))  # noqa: E731
-            b = sym_integral(f, 0.0, dk, sc)
-            worst = worse_error(worst, a, b, max(1.0, abs(b)), f"K={K:.6g}, eps={eps:g}")
+        N = _N_of(st, float(K), eps)
+        sc = eps / abs(K)
+        a = sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, sc)
+        # the half sum, integrated on each half-line separately (each piece is O(log(1/eps)))
+        f = lambda s: 0.5 * (st.rho.pdf(bs + s) * psi_s(s, float(K), eps) + st.rho.pdf(bs - s) * psi_s(-s, float(K), eps))  # noqa: E731
+        b = sym_integral(f, 0.0, dk, sc)
+        return a, b, max(1.0, abs(b)), f"K={K:.6g}, eps={eps:g}"
     return equality_result("unbiased_half_sum", density, f"{_P} (a) proof: int_S N rho db = 1/2 int_S [rho psi + rho_bar psi_bar] db",
-                  worst, INTEGRAL_RTOL, "graded Gauss-Legendre, both sides", "the right side cancels O(1/eps) peaks to O(1)")
+                           sweep_error(at, st.gains, EPS_GRID), INTEGRAL_RTOL, "graded Gauss-Legendre, both sides",
+                           "the right side cancels O(1/eps) peaks to O(1)")
 
 
 def check_unbiased_reflection(density: str) -> CheckResult:
     """(a) 1/2 int_S rho psi + 1/2 int_S rho(b') psi(b') db' = int_S rho psi db, and the conclusion E[psi~] = dJ_eps/dK."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K, eps):
         bs, dk, _, _ = zone(st, float(K))
-        for eps in EPS_GRID:
-            sc = eps / abs(K)
-            f = lambda s: st.rho.pdf(bs + s) * psi_s(s, float(K), eps)  # noqa: E731
-            lhs = sym_integral(lambda s: 0.5 * (f(s) + f(-s)), 0.0, dk, sc)
-            rhs = quad_pieces(lambda b: float(st.rho.pdf(np.array(b)) * psi(np.array(b), float(K), eps)), bs, bs - dk, bs + dk, sc)
-            worst = worse_error(worst, lhs, rhs, max(1.0, abs(rhs)), f"K={K:.6g}, eps={eps:g}")
+        sc = eps / abs(K)
+        f = lambda s: st.rho.pdf(bs + s) * psi_s(s, float(K), eps)  # noqa: E731
+        lhs = sym_integral(lambda s: 0.5 * (f(s) + f(-s)), 0.0, dk, sc)
+        rhs = quad_pieces(lambda b: float(st.rho.pdf(np.array(b)) * psi(np.array(b), float(K), eps)), bs, bs - dk, bs + dk, sc)
+        return lhs, rhs, max(1.0, abs(rhs)), f"K={K:.6g}, eps={eps:g}"
+    worst = sweep_error(at, st.gains, EPS_GRID)
     K = st.k_star
     concl = max(abs(float(estimator_moments("paired", st.rho, K, e).mean) - float(numerics.grad(st.rho, K, e))) for e in EPS_GRID)
     return equality_result("unbiased_reflection", density, f"{_P} (a) proof: 1/2 int_S rho psi + 1/2 int_S rho(b') psi(b') db' = int_S rho psi db",
-                  worst, 1e-9, "graded Gauss-Legendre (reflected) vs scipy.integrate.quad (direct, split at b_s +- (eps/|K|) 4^k)",
-                  "quad of an O(1/eps) peak split into pieces: ~1e-11 absolute per piece",
-                  detail=f"conclusion (a) at K*: max_eps |E[psi~] - dJ_eps/dK| = {concl:.3g} (estimator_moments vs numerics.grad)")
+                           worst, 1e-9, "graded Gauss-Legendre (reflected) vs scipy.integrate.quad (direct, split at b_s +- (eps/|K|) 4^k)",
+                           "quad of an O(1/eps) peak split into pieces: ~1e-11 absolute per piece",
+                           detail=f"conclusion (a) at K*: max_eps |E[psi~] - dJ_eps/dK| = {concl:.3g} (estimator_moments vs numerics.grad)")
 
 
 def check_closed_form_sum(density: str) -> CheckResult:
     """(b) rho(b_s+s) psi(b_s+s) + rho(b_s-s) psi(b_s-s) = K s [h(b_s+s) - h(b_s-s)]/(K^2 s^2 + eps^2)."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+    h = lambda b: b * st.rho.pdf(b)  # noqa: E731
+
+    def at(K, eps):
         K = float(K)
         bs, dk, _, _ = zone(st, K)
         s = np.linspace(-dk, dk, 401)
-        for eps in EPS_GRID:
-            lhs = st.rho.pdf(bs + s) * psi_s(s, K, eps) + st.rho.pdf(bs - s) * psi_s(-s, K, eps)
-            h = lambda b: b * st.rho.pdf(b)  # noqa: E731
-            rhs = K * s * (h(bs + s) - h(bs - s)) / (K * K * s * s + eps * eps)
-            # the left side adds two O(|b|/(|K||s|)) terms: its rounding is ~1e-16 times their size
-            size = np.abs(st.rho.pdf(bs + s) * psi_s(s, K, eps)) + np.abs(st.rho.pdf(bs - s) * psi_s(-s, K, eps)) + 1.0
-            err = np.abs(lhs - rhs) / size
-            i = int(np.argmax(err))
-            worst = worse_error(worst, float(lhs[i]), float(rhs[i]), float(size[i]), f"K={K:.6g}, eps={eps:g}, s={s[i]:.4g}")
+        lhs = st.rho.pdf(bs + s) * psi_s(s, K, eps) + st.rho.pdf(bs - s) * psi_s(-s, K, eps)
+        rhs = K * s * (h(bs + s) - h(bs - s)) / (K * K * s * s + eps * eps)
+        # the left side adds two O(|b|/(|K||s|)) terms: its rounding is ~1e-16 times their size
+        size = np.abs(st.rho.pdf(bs + s) * psi_s(s, K, eps)) + np.abs(st.rho.pdf(bs - s) * psi_s(-s, K, eps)) + 1.0
+        i = int(np.argmax(np.abs(lhs - rhs) / size))
+        return float(lhs[i]), float(rhs[i]), float(size[i]), f"K={K:.6g}, eps={eps:g}, s={s[i]:.4g}"
     return equality_result("closed_form_sum", density, f"{_P} (b) proof: rho psi + rho_bar psi_bar = K s [h(b_s+s) - h(b_s-s)]/(K^2 s^2 + eps^2)",
-                  worst, POINT_RTOL, "psi with 1 + (b_s +- s)K = +-Ks (as in the proof) vs the closed form", "float64 sums of O(1/eps) terms",
-                  detail="error relative to |rho psi| + |rho_bar psi_bar| + 1")
+                           sweep_error(at, st.gains, EPS_GRID), POINT_RTOL,
+                           "psi with 1 + (b_s +- s)K = +-Ks (as in the proof) vs the closed form", "float64 sums of O(1/eps) terms",
+                           detail="error relative to |rho psi| + |rho_bar psi_bar| + 1")
 
 
 def check_closed_form_tildepsi(density: str) -> CheckResult:
     """(b) eq. (tildepsi_s): numerics.paired_psi against the closed form (evaluated here)."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+    h = lambda b: b * st.rho.pdf(b)  # noqa: E731
+
+    def at(K, eps):
         K = float(K)
         bs, dk, _, _ = zone(st, K)
         s = np.linspace(-dk, dk, 401)[1:-1]
-        for eps in EPS_GRID:
-            h = lambda b: b * st.rho.pdf(b)  # noqa: E731
-            ref = K * s * (h(bs + s) - h(bs - s)) / ((K * K * s * s + eps * eps) * (st.rho.pdf(bs + s) + st.rho.pdf(bs - s)))
-            val = paired_psi(bs + s, K, eps, st.rho)
-            err = np.abs(val - ref) / np.maximum(1.0, np.abs(ref))
-            i = int(np.argmax(err))
-            worst = worse_error(worst, float(val[i]), float(ref[i]), max(1.0, abs(float(ref[i]))), f"K={K:.6g}, eps={eps:g}, s={s[i]:.4g}")
-    return equality_result("closed_form_tildepsi", density, f"{_P} (b): eq. (tildepsi_s) closed form of psi~ on S_K", worst, 1e-9,
-                  "numerics.paired_psi vs eq. (tildepsi_s) written out here",
-                  "paired_psi uses 1 + BK = K(B - b_s) with b_s = -1/K rounded: a relative 1e-16 in b_s moves s by ~1e-16 and "
-                  "psi~ by ~1e-16/eps^2 * s^2 ~ 1e-10 near |s| ~ eps")
+        ref = K * s * (h(bs + s) - h(bs - s)) / ((K * K * s * s + eps * eps) * (st.rho.pdf(bs + s) + st.rho.pdf(bs - s)))
+        val = paired_psi(bs + s, K, eps, st.rho)
+        i = int(np.argmax(np.abs(val - ref) / np.maximum(1.0, np.abs(ref))))
+        return float(val[i]), float(ref[i]), max(1.0, abs(float(ref[i]))), f"K={K:.6g}, eps={eps:g}, s={s[i]:.4g}"
+    return equality_result("closed_form_tildepsi", density, f"{_P} (b): eq. (tildepsi_s) closed form of psi~ on S_K",
+                           sweep_error(at, st.gains, EPS_GRID), 1e-9, "numerics.paired_psi vs eq. (tildepsi_s) written out here",
+                           "paired_psi uses 1 + BK = K(B - b_s) with b_s = -1/K rounded: a relative 1e-16 in b_s moves s by ~1e-16 and "
+                           "psi~ by ~1e-16/eps^2 * s^2 ~ 1e-10 near |s| ~ eps")
 
 
 def check_pointwise_mvt(density: str) -> CheckResult:
     """(c) |h(b_s+s) - h(b_s-s)| <= 2|s| ||h'||_inf (mean value theorem)."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K):
         bs, dk, _, _ = zone(st, float(K))
         s = np.linspace(dk / 400, dk, 400)
         lhs = np.abs((bs + s) * st.rho.pdf(bs + s) - (bs - s) * st.rho.pdf(bs - s))
         rhs = 2 * s * st.h_prime_sup
         i = int(np.argmax(lhs / rhs))
-        worst = worse_ratio(worst, lhs[i], rhs[i], f"K={K:.6g}, s={s[i]:.4g}")
-    return bound_result("pointwise_mvt", density, f"{_P} (c) proof: |h(b_s+s) - h(b_s-s)| <= 2|s| ||h'||_inf", worst,
-                  "grid of s in (0, delta_K]; ||h'||_inf over the support (20001 points)",
-                  detail=f"||h'||_inf = {st.h_prime_sup:.6g}")
+        return lhs[i], rhs[i], f"K={K:.6g}, s={s[i]:.4g}"
+    return bound_result("pointwise_mvt", density, f"{_P} (c) proof: |h(b_s+s) - h(b_s-s)| <= 2|s| ||h'||_inf", sweep_ratio(at, st.gains),
+                        "grid of s in (0, delta_K]; ||h'||_inf over the support (20001 points)",
+                        detail=f"||h'||_inf = {st.h_prime_sup:.6g}")
 
 
 def check_pointwise_ms_bound(density: str) -> CheckResult:
@@ -239,8 +242,7 @@ def check_pointwise_ms_bound(density: str) -> CheckResult:
     for K in st.gains:
         K = float(K)
         bs, dk, _, _ = zone(st, K)
-        rmin = rho_min_K(st.rho, K)
-        ms = math.inf if rmin == 0 else st.h_prime_sup / (abs(K) * rmin)
+        rmin, ms = _m_s(st, K)
         if ms == math.inf:
             infs.append(f"K={K:.6g} (b_s={bs:.6g}): rho_min(K) = 0, M_S = inf")
         s = np.linspace(-dk, dk, 801)[1:-1]
@@ -255,9 +257,9 @@ def check_pointwise_ms_bound(density: str) -> CheckResult:
             worst = worse_ratio(worst, float(mid[j]), ms, f"K={K:.6g}, eps={eps:g}")
             worst = worse_ratio(worst, float(np.max(val)), ms, f"K={K:.6g}, eps={eps:g} (|psi~| vs M_S)")
     r = bound_result("pointwise_ms_bound", density, f"{_P} (c) proof: |psi~| <= |K| s^2/(K^2 s^2+eps^2) ||h'||/rho_min(K) <= ||h'||/(|K| rho_min(K)) = M_S(K)",
-               worst, "numerics.paired_psi on 799 points of S_K per (K, eps); M_S from its definition",
-               detail=f"first inequality: worst ratio {worst_mid[0] / worst_mid[1] if worst_mid[1] else 0:.6g} at {worst_mid[2]}; "
-               + ("; ".join(infs) if infs else "M_S finite on the grid"))
+                     worst, "numerics.paired_psi on 799 points of S_K per (K, eps); M_S from its definition",
+                     detail=f"first inequality: worst ratio {worst_mid[0] / worst_mid[1] if worst_mid[1] else 0:.6g} at {worst_mid[2]}; "
+                     + ("; ".join(infs) if infs else "M_S finite on the grid"))
     ok = r.passed and worst_mid[0] <= worst_mid[1] * (1 + BOUND_RTOL)
     return CheckResult(**{**r.as_dict(), "passed": bool(ok)})
 
@@ -277,61 +279,58 @@ def _second_moment_parts(st: Setup, K: float, eps: float) -> tuple[float, float,
 def check_variance_paired_zone(density: str) -> CheckResult:
     """(d) int_S psi~^2 rho db <= M_S(K)^2 Pr(B in S_K)."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K, eps):
         K = float(K)
-        rmin = rho_min_K(st.rho, K)
-        ms = math.inf if rmin == 0 else st.h_prime_sup / (abs(K) * rmin)
-        for eps in EPS_GRID:
-            iS, _, pS = _second_moment_parts(st, K, eps)
-            worst = worse_ratio(worst, iS, ms * ms * pS, f"K={K:.6g}, eps={eps:g}")
-    return bound_result("variance_paired_zone", density, f"{_P} (d) proof: int_S psi~^2 rho db <= M_S(K)^2 Pr(B in S_K)", worst,
-                  "graded Gauss-Legendre of psi~^2 rho on S_K (numerics.paired_psi) vs the paper's constant")
+        _, ms = _m_s(st, K)
+        iS, _, pS = _second_moment_parts(st, K, eps)
+        return iS, ms * ms * pS, f"K={K:.6g}, eps={eps:g}"
+    return bound_result("variance_paired_zone", density, f"{_P} (d) proof: int_S psi~^2 rho db <= M_S(K)^2 Pr(B in S_K)",
+                        sweep_ratio(at, st.gains, EPS_GRID),
+                        "graded Gauss-Legendre of psi~^2 rho on S_K (numerics.paired_psi) vs the paper's constant")
 
 
 def check_variance_unpaired_zone(density: str) -> CheckResult:
     """(d) on A_K: inf |1+bK| >= |K| delta_K, |psi| <= |b|/|1+bK| <= sup_A |b/(1+bK)|; int_A psi^2 rho <= sup_A^2."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K):
         K = float(K)
         bs, dk, sm, sp = zone(st, K)
         far = sp if sp > dk else -sm
         if abs(abs(far) - dk) < 1e-14:
-            continue  # A_K empty (pole at the midpoint)
+            return None  # A_K empty (pole at the midpoint)
         s = np.linspace(dk, abs(far), 400) * np.sign(far)
         b = bs + s
         v = np.abs(1 + b * K)
-        worst = worse_ratio(worst, abs(K) * dk, float(np.min(v)) * (1 + 1e-15), f"K={K:.6g} (|K| delta_K vs inf_A |1+bK|)")
+        rows = [(abs(K) * dk, float(np.min(v)) * (1 + 1e-15), f"K={K:.6g} (|K| delta_K vs inf_A |1+bK|)")]
         supA = float(np.max(np.abs(b) / v))
         for eps in EPS_GRID:
             ps = np.abs(psi(b, K, eps))
             i = int(np.argmax(ps / (np.abs(b) / v)))
-            worst = worse_ratio(worst, ps[i], float(np.abs(b[i]) / v[i]), f"K={K:.6g}, eps={eps:g}, b={b[i]:.4g}")
+            rows.append((ps[i], float(np.abs(b[i]) / v[i]), f"K={K:.6g}, eps={eps:g}, b={b[i]:.4g}"))
             _, iA, _ = _second_moment_parts(st, K, eps)
-            worst = worse_ratio(worst, iA, supA ** 2, f"K={K:.6g}, eps={eps:g} (int_A psi^2 rho vs sup_A^2)")
+            rows.append((iA, supA ** 2, f"K={K:.6g}, eps={eps:g} (int_A psi^2 rho vs sup_A^2)"))
+        return rows
     return bound_result("variance_unpaired_zone", density, f"{_P} (d) proof: |psi| <= |b|/|1+bK| <= sup_A |b/(1+bK)| on A_K (inf_A |1+bK| >= |K| delta_K)",
-                  worst, "grid of A_K; int_A psi^2 rho by graded Gauss-Legendre")
+                        sweep_ratio(at, st.gains), "grid of A_K; int_A psi^2 rho by graded Gauss-Legendre")
 
 
 def check_variance_sigma2_bound(density: str) -> CheckResult:
     """(d) Var[psi~] <= E[psi~^2] <= M_S^2 Pr(S_K) + sup_A |b/(1+bK)|^2 = eq. (sigma2_bound)."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K, eps):
         K = float(K)
         bs, dk, sm, sp = zone(st, K)
-        rmin = rho_min_K(st.rho, K)
-        ms = math.inf if rmin == 0 else st.h_prime_sup / (abs(K) * rmin)
+        _, ms = _m_s(st, K)
         far = sp if sp > dk else -sm
         supA = 0.0 if abs(abs(far) - dk) < 1e-14 else abs((bs + far - np.sign(far) * (abs(far) - dk)) / (K * dk))
-        for eps in EPS_GRID:
-            m = estimator_moments("paired", st.rho, K, eps)
-            worst = worse_ratio(worst, float(m.variance), float(m.second_moment) * (1 + 1e-15), f"K={K:.6g}, eps={eps:g} (Var vs E[psi~^2])")
-            worst = worse_ratio(worst, float(m.second_moment), ms * ms * float(st.rho.cdf(bs + dk) - st.rho.cdf(bs - dk)) + supA ** 2,
-                           f"K={K:.6g}, eps={eps:g}")
+        m = estimator_moments("paired", st.rho, K, eps)
+        return [(float(m.variance), float(m.second_moment) * (1 + 1e-15), f"K={K:.6g}, eps={eps:g} (Var vs E[psi~^2])"),
+                (float(m.second_moment), ms * ms * float(st.rho.cdf(bs + dk) - st.rho.cdf(bs - dk)) + supA ** 2, f"K={K:.6g}, eps={eps:g}")]
     return bound_result("variance_sigma2_bound", density, f"{_P} (d): Var[psi~] <= M_S(K)^2 Pr(B in S_K) + sup_A |b/(1+bK)|^2 (eq. sigma2_bound)",
-                  worst, "numerics.estimator_moments('paired') vs the bound from its definition")
+                        sweep_ratio(at, st.gains, EPS_GRID), "numerics.estimator_moments('paired') vs the bound from its definition")
 
 
 def check_sigma_star_sup(density: str) -> CheckResult:
@@ -341,8 +340,7 @@ def check_sigma_star_sup(density: str) -> CheckResult:
     for K in st.gains:
         K = float(K)
         bs, dk, sm, sp = zone(st, K)
-        rmin = rho_min_K(st.rho, K)
-        ms = math.inf if rmin == 0 else st.h_prime_sup / (abs(K) * rmin)
+        _, ms = _m_s(st, K)
         far = sp if sp > dk else -sm
         supA = 0.0 if abs(abs(far) - dk) < 1e-14 else abs((bs + np.sign(far) * dk) / (K * dk))
         vals.append(ms * ms * float(st.rho.cdf(bs + dk) - st.rho.cdf(bs - dk)) + supA ** 2)

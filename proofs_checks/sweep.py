@@ -89,27 +89,30 @@ def _rows(out: Any) -> list:
     return [] if out is None else (out if isinstance(out, list) else [out])
 
 
-def sweep_ratio(measure: Callable[..., Any], *axes: Iterable[Any], start: Optional[Ratio] = None) -> Optional[Ratio]:
+def sweep_ratio(measure: Callable[..., Any], *axes: Iterable[Any], start: Optional[Ratio] = None,
+                empty: Optional[Ratio] = None) -> Optional[Ratio]:
     """The worst (lhs, rhs, where) of a bound over the grid ``itertools.product(*axes)``, in grid order.
 
     ``measure(*point)`` returns one (lhs, rhs, where), a list of them, or None (the point is skipped);
-    each is folded in with :func:`worse_ratio`, starting from ``start``.
+    each is folded in with :func:`worse_ratio`, starting from ``start``; ``empty`` when nothing was measured.
     """
     worst = start
     for point in itertools.product(*axes):
         for lhs, rhs, where in _rows(measure(*point)):
             worst = worse_ratio(worst, lhs, rhs, where)
-    return worst
+    return empty if worst is None else worst
 
 
-def sweep_error(measure: Callable[..., Any], *axes: Iterable[Any], start: Optional[Error] = None, kind: str = "rel") -> Optional[Error]:
+def sweep_error(measure: Callable[..., Any], *axes: Iterable[Any], empty: Optional[Error] = None,
+                kind: str = "rel") -> Optional[Error]:
     """The worst (value, reference, error, where) of an identity over ``itertools.product(*axes)``.
 
     ``measure(*point)`` returns one (value, reference, scale, where), a list of them, or None; each is
-    folded in with :func:`worse_error` (error ``|value - reference|/|scale|``, or absolute for kind "abs").
+    folded in with :func:`worse_error` (error ``|value - reference|/|scale|``, or absolute for kind "abs");
+    ``empty`` when nothing was measured.
     """
-    worst = start
+    worst = None
     for point in itertools.product(*axes):
         for val, refv, scale, where in _rows(measure(*point)):
             worst = worse_error(worst, val, refv, scale, where, kind)
-    return worst
+    return empty if worst is None else worst
