@@ -28,7 +28,8 @@ from proofs_checks.basin import (BOUND_RTOL, DELTA, EPS0, EPS_GRID, INTEGRAL_RTO
                                  hess_g1, setup, zone)
 from proofs_checks.references.graded_gl import graded_nodes, one_sided, sym_integral
 from proofs_checks.result import CheckResult
-from proofs_checks.sweep import bound_result, check_name, equality_result, worse_error, worse_ratio
+from proofs_checks.sweep import (bound_result, check_name, equality_result, sweep_error, sweep_ratio, worse_error,
+                                 worse_ratio)
 
 __all__ = [
     "CONTINUITY_FACTOR",
@@ -91,71 +92,72 @@ def _near_parts(st: Setup, K: float, eps: float) -> tuple[float, float, float, f
 def check_pl_edge_distance(density: str) -> CheckResult:
     """Step 1: |v(b_min,K)|, |v(b_max,K)| >= tau |K| >= tau (|K*| - delta) on N_delta."""
     st = setup(density)
-    worst = None
-    for K in np.linspace(st.k_star - DELTA, st.k_star + DELTA, 201):
-        for e in (st.rho.lo, st.rho.hi):
-            worst = worse_ratio(worst, st.tau * st.k_min, abs(1 + e * K) * (1 + 1e-15), f"K={K:.6g}, b={e}")
+
+    def at(K, e):
+        return st.tau * st.k_min, abs(1 + e * K) * (1 + 1e-15), f"K={K:.6g}, b={e}"
+    worst = sweep_ratio(at, np.linspace(st.k_star - DELTA, st.k_star + DELTA, 201), (st.rho.lo, st.rho.hi))
     return bound_result("pl_edge_distance", density, f"{_L} (Appendix A, Step 1): |v(b_min,K)|, |v(b_max,K)| >= tau |K| >= tau(|K*| - delta)",
-                  worst, "201 gains of N_delta", detail=f"tau = {st.tau:.6g}")
+                        worst, "201 gains of N_delta", detail=f"tau = {st.tau:.6g}")
 
 
 def check_pl_boundary_bound(density: str, C_B: Optional[float] = None) -> CheckResult:
     """Step 1: |B_eps(K)| <= C_B = rho_max (b_max^2 + b_min^2)/(tau (|K*| - delta)^2), eps in [0, 1]."""
     st = setup(density)
     cb = _C_B(st) if C_B is None else C_B
-    worst = None
-    for eps in (0.0, *EPS_GRID, 1.0):
+
+    def at(eps):
         B = np.asarray(numerics.hessian_parts(st.rho, st.gains, eps).boundary)
         own = np.zeros_like(st.gains)
         for e, sg in ((st.rho.hi, 1.0), (st.rho.lo, -1.0)):
             v = 1 + e * st.gains
             own += sg * float(st.rho.pdf(np.array(e))) * e * e * v / (v * v + eps * eps)
         own /= st.gains
+        rows = []
         if np.max(np.abs(B - own)) > 1e-12 * max(1.0, np.max(np.abs(own))):
-            worst = worse_ratio(worst, math.inf, 1.0, f"eps={eps:g}: numerics boundary term != eq. (hess_B)")
+            rows.append((math.inf, 1.0, f"eps={eps:g}: numerics boundary term != eq. (hess_B)"))
         i = int(np.argmax(np.abs(own)))
-        worst = worse_ratio(worst, abs(own[i]), cb, f"K={st.gains[i]:.6g}, eps={eps:g}")
+        return rows + [(abs(own[i]), cb, f"K={st.gains[i]:.6g}, eps={eps:g}")]
     return bound_result("pl_boundary_bound", density, f"{_L} (Appendix A, Step 1): |B_eps(K)| <= C_B = rho_max(b_max^2+b_min^2)/(tau(|K*|-delta)^2)",
-                  worst, "eq. (hess_B) written out here (and numerics.hessian_parts.boundary, to 1e-12) vs C_B",
-                  detail=f"C_B = {cb:.6g}")
+                        sweep_ratio(at, (0.0, *EPS_GRID, 1.0)),
+                        "eq. (hess_B) written out here (and numerics.hessian_parts.boundary, to 1e-12) vs C_B", detail=f"C_B = {cb:.6g}")
 
 
 def check_pl_far_bound(density: str) -> CheckResult:
     """Step 1: |I_eps^far(K)| <= C_I^far = (b_max - b_min) sup|g| / ((|K*|-delta)^2 tau/2); |v| >= |K| R on the far region."""
     st = setup(density)
     cf = _C_far(st)
-    worst = None
-    for K in st.gains:
+
+    def at(K, eps):
         K = float(K)
         bs, _, sm, sp = zone(st, K)
-        for eps in (0.0, *EPS_GRID):
-            def f(b: float) -> float:
-                v = 1 + b * K
-                return float(hess_g(st.rho, np.array(b)) * v / (v * v + eps * eps))
-            val = 0.0
-            if bs - st.R > st.rho.lo:
-                val += scipy.integrate.quad(f, st.rho.lo, bs - st.R, epsabs=1e-13, epsrel=1e-12)[0]
-            if bs + st.R < st.rho.hi:
-                val += scipy.integrate.quad(f, bs + st.R, st.rho.hi, epsabs=1e-13, epsrel=1e-12)[0]
-            worst = worse_ratio(worst, abs(val / K), cf, f"K={K:.6g}, eps={eps:g}")
+
+        def f(b: float) -> float:
+            v = 1 + b * K
+            return float(hess_g(st.rho, np.array(b)) * v / (v * v + eps * eps))
+        val = 0.0
+        if bs - st.R > st.rho.lo:
+            val += scipy.integrate.quad(f, st.rho.lo, bs - st.R, epsabs=1e-13, epsrel=1e-12)[0]
+        if bs + st.R < st.rho.hi:
+            val += scipy.integrate.quad(f, bs + st.R, st.rho.hi, epsabs=1e-13, epsrel=1e-12)[0]
+        return abs(val / K), cf, f"K={K:.6g}, eps={eps:g}"
     return bound_result("pl_far_bound", density, f"{_L} (Appendix A, Step 1): |I_eps^far(K)| <= C_I^far = (b_max-b_min) sup|g| / ((|K*|-delta) (|K*|-delta) tau/2)",
-                  worst, "scipy.integrate.quad of the far region (R = tau/2)", detail=f"C_I^far = {cf:.6g}")
+                        sweep_ratio(at, st.gains, (0.0, *EPS_GRID)), "scipy.integrate.quad of the far region (R = tau/2)",
+                        detail=f"C_I^far = {cf:.6g}")
 
 
 def check_pl_constant_term(density: str) -> CheckResult:
     """Step 1: -g(b_s)/K int_{-R}^{R} K s/(K^2 s^2 + eps^2) ds = 0 (odd parity), every eps."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K, eps):
         K = float(K)
-        for eps in EPS_GRID:
-            x, w = graded_nodes(0.0, st.R, eps / abs(K))
-            f = K * x / (K * K * x * x + eps * eps)
-            pos, neg = float(np.sum(w * f)), float(np.sum(w * (-f)))
-            worst = worse_error(worst, pos + neg, 0.0, pos, f"K={K:.6g}, eps={eps:g}")
+        x, w = graded_nodes(0.0, st.R, eps / abs(K))
+        f = K * x / (K * K * x * x + eps * eps)
+        pos, neg = float(np.sum(w * f)), float(np.sum(w * (-f)))
+        return pos + neg, 0.0, pos, f"K={K:.6g}, eps={eps:g}"
     return equality_result("pl_constant_term", density, f"{_L} (Appendix A, Step 1): constant term int_{{-R}}^R K s/(K^2 s^2+eps^2) ds = 0",
-                  worst, PARITY_RTOL, "graded Gauss-Legendre on [-R, 0] and [0, R]", "odd parity; error relative to int_0^R",
-                  detail="the two half-integrals are exact negatives up to rounding")
+                           sweep_error(at, st.gains, EPS_GRID), PARITY_RTOL, "graded Gauss-Legendre on [-R, 0] and [0, R]",
+                           "odd parity; error relative to int_0^R", detail="the two half-integrals are exact negatives up to rounding")
 
 
 def check_pl_linear_term(density: str, bound: Optional[float] = None) -> CheckResult:
@@ -182,52 +184,52 @@ def check_pl_quadratic_term(density: str, bound: Optional[float] = None) -> Chec
     """Step 1: |int_{-R}^R r(s) s/(K^2 s^2 + eps^2) ds| <= ||g''|| R^2/(2 (|K*|-delta)^2)."""
     st = setup(density)
     cq = _C_quad(st) if bound is None else bound
-    worst = None
-    for K in st.gains:
-        for eps in EPS_GRID:
-            _, _, _, q = _near_parts(st, float(K), eps)
-            worst = worse_ratio(worst, abs(q), cq + QUAD_ABS, f"K={K:.6g}, eps={eps:g}")
+
+    def at(K, eps):
+        _, _, _, q = _near_parts(st, float(K), eps)
+        return abs(q), cq + QUAD_ABS, f"K={K:.6g}, eps={eps:g}"
     return bound_result("pl_quadratic_term", density, f"{_L} (Appendix A, Step 1): quadratic remainder <= ||g''|| R^2/(2(|K*|-delta)^2)",
-                  worst, "graded Gauss-Legendre of r(s) s/(K^2 s^2+eps^2), r = g(b_s+s) - g(b_s) - s g'(b_s)",
-                  detail=f"bound = {cq:.6g}; ||g''|| = {st.g2_sup:.6g}")
+                        sweep_ratio(at, st.gains, EPS_GRID),
+                        "graded Gauss-Legendre of r(s) s/(K^2 s^2+eps^2), r = g(b_s+s) - g(b_s) - s g'(b_s)",
+                        detail=f"bound = {cq:.6g}; ||g''|| = {st.g2_sup:.6g}")
 
 
 def check_pl_near_decomposition(density: str) -> CheckResult:
     """Step 1: I_near = constant + linear + quadratic (Taylor split), and I_eps = I_near + I_far = numerics' I_eps."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K, eps):
         K = float(K)
         bs = -1.0 / K
-        for eps in EPS_GRID:
-            In, c, l, q = _near_parts(st, K, eps)
-            worst = worse_error(worst, In, c + l + q, max(1.0, abs(In)), f"K={K:.6g}, eps={eps:g} (Taylor split)")
-            far = 0.0
-            f = lambda s: hess_g(st.rho, bs + s) * s / (K * K * s * s + eps * eps)  # noqa: E731
-            _, _, sm, sp = zone(st, K)
-            if sp > st.R:
-                far -= one_sided(f, st.R, sp, eps / abs(K), 1.0)
-            if sm > st.R:
-                far -= one_sided(f, st.R, sm, eps / abs(K), -1.0)
-            Inum = float(numerics.hessian_parts(st.rho, K, eps).integral)
-            worst = worse_error(worst, In + far, Inum, max(1.0, abs(Inum)), f"K={K:.6g}, eps={eps:g} (I_near + I_far vs numerics I_eps)")
+        In, c, l, q = _near_parts(st, K, eps)
+        far = 0.0
+        f = lambda s: hess_g(st.rho, bs + s) * s / (K * K * s * s + eps * eps)  # noqa: E731
+        _, _, sm, sp = zone(st, K)
+        if sp > st.R:
+            far -= one_sided(f, st.R, sp, eps / abs(K), 1.0)
+        if sm > st.R:
+            far -= one_sided(f, st.R, sm, eps / abs(K), -1.0)
+        Inum = float(numerics.hessian_parts(st.rho, K, eps).integral)
+        return [(In, c + l + q, max(1.0, abs(In)), f"K={K:.6g}, eps={eps:g} (Taylor split)"),
+                (In + far, Inum, max(1.0, abs(Inum)), f"K={K:.6g}, eps={eps:g} (I_near + I_far vs numerics I_eps)")]
     return equality_result("pl_near_decomposition", density, f"{_L} (Appendix A, Step 1): I_eps = I_near + I_far, I_near = constant + linear + quadratic",
-                  worst, INTEGRAL_RTOL, "graded Gauss-Legendre pieces vs numerics.hessian_parts.integral", "bounded integrands after the odd pairing")
+                           sweep_error(at, st.gains, EPS_GRID), INTEGRAL_RTOL, "graded Gauss-Legendre pieces vs numerics.hessian_parts.integral",
+                           "bounded integrands after the odd pairing")
 
 
 def check_pl_L0_bound(density: str) -> CheckResult:
     """Step 2: |d2J_eps/dK2| <= L0 := C_B + C_I^near + C_I^far on N_delta x [0, 1]."""
     st = setup(density)
     L0 = _L0_paper(st)
-    worst = None
-    for eps in (0.0, *EPS_GRID, 1.0):
+
+    def at(eps):
         H = np.abs(np.asarray(numerics.hessian(st.rho, st.gains, eps)))
         i = int(np.argmax(H))
-        worst = worse_ratio(worst, H[i], L0, f"K={st.gains[i]:.6g}, eps={eps:g}")
+        return H[i], L0, f"K={st.gains[i]:.6g}, eps={eps:g}"
     return bound_result("pl_L0_bound", density, f"{_L} (Appendix A, Step 2): |d2J_eps/dK2| <= L0 := C_B + C_I^near + C_I^far on N_delta x [0,1]",
-                  worst, "numerics.hessian on the grid vs the paper's L0",
-                  detail=f"L0 (paper) = {L0:.6g} = C_B {_C_B(st):.4g} + lin {_C_lin(st):.4g} + quad {_C_quad(st):.4g} + far {_C_far(st):.4g}; "
-                  f"max Hessian (numerics.local_constants) = {st.L0:.6g}")
+                        sweep_ratio(at, (0.0, *EPS_GRID, 1.0)), "numerics.hessian on the grid vs the paper's L0",
+                        detail=f"L0 (paper) = {L0:.6g} = C_B {_C_B(st):.4g} + lin {_C_lin(st):.4g} + quad {_C_quad(st):.4g} + far {_C_far(st):.4g}; "
+                        f"max Hessian (numerics.local_constants) = {st.L0:.6g}")
 
 
 def check_pl_joint_continuity(density: str) -> CheckResult:
