@@ -13,13 +13,15 @@ False
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 import sympy as sp
 
 import numerics
 from proofs_checks.basin import DELTA, EPS_GRID, Setup, k_eps_star, setup
 from proofs_checks.result import CheckResult
-from proofs_checks.sweep import bound_result, worse_ratio
+from proofs_checks.sweep import bound_result, sweep_ratio
 from proofs_checks.symbolic import make_result
 
 __all__ = [
@@ -70,31 +72,41 @@ def _pl_data(st: Setup, eps: float) -> tuple[np.ndarray, np.ndarray, np.ndarray,
     return K, J, G, ke, je
 
 
+def _pl_sweep(st: Setup, step: Callable[..., tuple[int, float, float]]) -> tuple[float, float, str]:
+    """The worst point of a step over eps in EPS_GRID and the 41 gains of :func:`_pl_data`:
+    ``step(K, J, G, K_eps*, J_eps*)`` returns (index of its worst gain, lhs there, rhs there)."""
+
+    def at(eps):
+        K, J, G, ke, je = _pl_data(st, eps)
+        i, lhs, rhs = step(K, J, G, ke, je)
+        return lhs, rhs, f"K={K[i]:.6g}, eps={eps:g}"
+    return sweep_ratio(at, EPS_GRID)
+
+
 def check_plineq_taylor(density: str) -> CheckResult:
     """J_eps(K) - J_eps* >= mu0/2 (K - K_eps*)^2 on N_delta."""
     st = setup(density)
-    worst = None
-    for eps in EPS_GRID:
-        K, J, _, ke, je = _pl_data(st, eps)
+
+    def step(K, J, G, ke, je):
         rhs = J - je
         lhs = st.mu0 / 2 * (K - ke) ** 2
         i = int(np.argmax(lhs - rhs))
-        worst = worse_ratio(worst, lhs[i], max(rhs[i], 0.0) + 1e-15, f"K={K[i]:.6g}, eps={eps:g}")
-    return bound_result("plineq_taylor", density, f"{_T} (proof): J_eps(K) - J_eps* >= mu0/2 (K - K_eps*)^2", worst,
-                  "numerics.cost on 41 gains; K_eps* by Brent on numerics.grad; mu0 = numerics.local_constants(eps0=0.1)",
-                  detail=f"mu0 = {st.mu0:.6g}; reported as mu0/2 (K-K_eps*)^2 (value) vs J_eps - J_eps* (reference)")
+        return i, lhs[i], max(rhs[i], 0.0) + 1e-15
+    return bound_result("plineq_taylor", density, f"{_T} (proof): J_eps(K) - J_eps* >= mu0/2 (K - K_eps*)^2", _pl_sweep(st, step),
+                        "numerics.cost on 41 gains; K_eps* by Brent on numerics.grad; mu0 = numerics.local_constants(eps0=0.1)",
+                        detail=f"mu0 = {st.mu0:.6g}; reported as mu0/2 (K-K_eps*)^2 (value) vs J_eps - J_eps* (reference)")
 
 
 def check_plineq_mvt(density: str) -> CheckResult:
     """|dJ_eps/dK(K)| >= mu0 |K - K_eps*| on N_delta."""
     st = setup(density)
-    worst = None
-    for eps in EPS_GRID:
-        K, _, G, ke, _ = _pl_data(st, eps)
+
+    def step(K, J, G, ke, je):
         lhs = st.mu0 * np.abs(K - ke)
         i = int(np.argmax(lhs - np.abs(G)))
-        worst = worse_ratio(worst, lhs[i], abs(G[i]) + 1e-15, f"K={K[i]:.6g}, eps={eps:g}")
-    return bound_result("plineq_mvt", density, f"{_T} (proof): |dJ_eps/dK(K)| >= mu0 |K - K_eps*|", worst, "numerics.grad on 41 gains")
+        return i, lhs[i], abs(G[i]) + 1e-15
+    return bound_result("plineq_mvt", density, f"{_T} (proof): |dJ_eps/dK(K)| >= mu0 |K - K_eps*|", _pl_sweep(st, step),
+                        "numerics.grad on 41 gains")
 
 
 def check_plineq_chain(density: str) -> CheckResult:
@@ -104,27 +116,25 @@ def check_plineq_chain(density: str) -> CheckResult:
     (J_eps - J_eps* >= mu0/2 (K - K_eps*)^2): it holds only where d2J_eps/dK2 = mu0 between K and K_eps*.
     """
     st = setup(density)
-    worst = None
-    for eps in EPS_GRID:
-        K, J, G, ke, je = _pl_data(st, eps)
+
+    def step(K, J, G, ke, je):
         mid = st.mu0 ** 2 / 2 * (K - ke) ** 2
         rhs = st.mu0 * (J - je)
         j = int(np.argmax(rhs - mid))
-        worst = worse_ratio(worst, rhs[j], mid[j] + 1e-15, f"K={K[j]:.6g}, eps={eps:g}")
-    return bound_result("plineq_chain", density, f"{_T} (proof): mu0^2/2 (K - K_eps*)^2 >= mu0 (J_eps(K) - J_eps*)", worst,
-                  "numerics.cost on 41 gains; K_eps* by Brent; mu0 = numerics.local_constants(eps0=0.1)",
-                  detail="reported as mu0 (J_eps - J_eps*) (value) vs mu0^2/2 (K - K_eps*)^2 (reference); the step would need "
-                  "d2J_eps/dK2 <= mu0; with L0 in its place the chain gives the PL constant mu0^2/L0")
+        return j, rhs[j], mid[j] + 1e-15
+    return bound_result("plineq_chain", density, f"{_T} (proof): mu0^2/2 (K - K_eps*)^2 >= mu0 (J_eps(K) - J_eps*)", _pl_sweep(st, step),
+                        "numerics.cost on 41 gains; K_eps* by Brent; mu0 = numerics.local_constants(eps0=0.1)",
+                        detail="reported as mu0 (J_eps - J_eps*) (value) vs mu0^2/2 (K - K_eps*)^2 (reference); the step would need "
+                        "d2J_eps/dK2 <= mu0; with L0 in its place the chain gives the PL constant mu0^2/L0")
 
 
 def check_plineq_conclusion(density: str) -> CheckResult:
     """eq. (PL_ineq): 1/2 (dJ_eps/dK)^2 >= mu0 (J_eps(K) - J_eps*) (the conclusion, checked directly)."""
     st = setup(density)
-    worst = None
-    for eps in EPS_GRID:
-        K, J, G, ke, je = _pl_data(st, eps)
+
+    def step(K, J, G, ke, je):
         rhs = st.mu0 * (J - je)
         i = int(np.argmax(rhs - 0.5 * G * G))
-        worst = worse_ratio(worst, rhs[i], 0.5 * G[i] ** 2 + 1e-15, f"K={K[i]:.6g}, eps={eps:g}")
-    return bound_result("plineq_conclusion", density, f"{_T}: eq. (PL_ineq) 1/2 (dJ_eps/dK)^2 >= mu0 (J_eps(K) - J_eps*)", worst,
-                  "numerics.cost/grad on 41 gains", detail="reported as mu0 (J_eps - J_eps*) (value) vs 1/2 (dJ_eps/dK)^2 (reference)")
+        return i, rhs[i], 0.5 * G[i] ** 2 + 1e-15
+    return bound_result("plineq_conclusion", density, f"{_T}: eq. (PL_ineq) 1/2 (dJ_eps/dK)^2 >= mu0 (J_eps(K) - J_eps*)", _pl_sweep(st, step),
+                        "numerics.cost/grad on 41 gains", detail="reported as mu0 (J_eps - J_eps*) (value) vs 1/2 (dJ_eps/dK)^2 (reference)")
