@@ -34,7 +34,8 @@ from proofs_checks.eps_limits import (ASYM_DPS, COEFF_RTOL, LIMIT_RTOL, NUM_ABS,
                                       richardson)
 from proofs_checks.references.graded_gl import sym_integral
 from proofs_checks.result import CheckResult
-from proofs_checks.sweep import bound_result, check_name, equality_result, worse_error, worse_ratio
+from proofs_checks.sweep import (bound_result, check_name, equality_result, sweep_error, sweep_ratio, worse_error,
+                                 worse_ratio)
 from proofs_checks.symbolic import (METHOD_LIMIT, METHOD_SIMPLIFY, R, Kneg, atan_term, b, both_signs, definite, eps,
                                     exact_check, is_identically_zero, make_result, s)
 
@@ -300,14 +301,14 @@ def check_persistence_linear_term(density: str) -> CheckResult:
     """(b.1) f'(0) int_{-R}^R K* s^2/(K*^2 s^2 + eps^2) ds = f'(0)/K* [2R - (2 eps/|K*|) arctan(|K*| R/eps)]."""
     st = setup(density)
     K = st.k_star
-    worst = None
     fp = float(st.rho.pdf(np.array(st.b_star)) + st.b_star * st.rho.dpdf(np.array(st.b_star)))
-    for eps in EPS_GRID:
+
+    def at(eps):
         q = fp * sym_integral(lambda s: K * s * s / (K * K * s * s + eps * eps), 0.0, st.R, eps / abs(K))
         closed = fp / K * (2 * st.R - 2 * eps / abs(K) * math.atan(abs(K) * st.R / eps))
-        worst = worse_error(worst, q, closed, max(1.0, abs(closed)), f"eps={eps:g}")
+        return q, closed, max(1.0, abs(closed)), f"eps={eps:g}"
     return equality_result("persistence_linear_term", density, f"{_PE} (b.1) proof: linear term f'(0) int K* s^2/(K*^2 s^2+eps^2) = f'(0)/K* [2R - 2eps/|K*| arctan(|K*|R/eps)]",
-                  worst, INTEGRAL_RTOL, "graded Gauss-Legendre vs the closed form", "smooth bounded integrand")
+                           sweep_error(at, EPS_GRID), INTEGRAL_RTOL, "graded Gauss-Legendre vs the closed form", "smooth bounded integrand")
 
 
 def check_persistence_quadratic_term(density: str) -> CheckResult:
@@ -321,21 +322,26 @@ def check_persistence_quadratic_term(density: str) -> CheckResult:
     f1 = float((_f_pers(st, np.array(d)) - _f_pers(st, np.array(-d))) / (2 * d))
     printed = f2 * st.R ** 2 / (2 * K * K)
     derived = f2 * st.R ** 2 / (2 * abs(K))
-    worst = None
-    for eps in EPS_GRID:
+
+    def at(eps):
         q = sym_integral(lambda s: (_f_pers(st, s) - f0 - s * f1) * K * s / (K * K * s * s + eps * eps), 0.0, st.R, eps / abs(K))
-        worst = worse_ratio(worst, abs(q), printed + QUAD_ABS, f"eps={eps:g}")
-    return bound_result("persistence_quadratic_term", density, f"{_PE} (b.1) proof: quadratic remainder <= ||f''|| R^2/(2 (K*)^2)", worst,
-                  "graded Gauss-Legendre of r(s) K* s/(K*^2 s^2+eps^2), r = f(s) - f(0) - s f'(0)",
+        return abs(q), printed + QUAD_ABS, f"eps={eps:g}"
+    return bound_result("persistence_quadratic_term", density, f"{_PE} (b.1) proof: quadratic remainder <= ||f''|| R^2/(2 (K*)^2)",
+                  sweep_ratio(at, EPS_GRID), "graded Gauss-Legendre of r(s) K* s/(K*^2 s^2+eps^2), r = f(s) - f(0) - s f'(0)",
                   detail=f"printed bound {printed:.4g}; the displayed integrand |r||K* s|/(K*^2 s^2) gives ||f''|| R^2/(2|K*|) = {derived:.4g} "
                   f"(the printed 1/K*^2 omits the factor |K*| of the numerator; it is the larger bound here since |K*| = {abs(K):.4g} < 1)")
+
+
+def _c_k(st: Setup) -> tuple[float, float]:
+    """(C_1, C_K) of (b): C_1 = pi |rho'(b*) b* + rho(b*)|/K*^2, C_K = 2 C_1/mu0."""
+    c1 = math.pi * abs(float(st.rho.dpdf(np.array(st.b_star))) * st.b_star + float(st.rho.pdf(np.array(st.b_star)))) / st.k_star ** 2
+    return c1, 2 * c1 / st.mu0
 
 
 def check_persistence_ck(density: str) -> CheckResult:
     """(b) |K_eps* - K*| <= C_K eps, C_K = 2 pi |rho'(b*) b* + rho(b*)|/(mu0 K*^2); (b.2) MVT quotient's Hessian >= mu0."""
     st = setup(density)
-    c1 = math.pi * abs(float(st.rho.dpdf(np.array(st.b_star))) * st.b_star + float(st.rho.pdf(np.array(st.b_star)))) / st.k_star ** 2
-    ck = 2 * c1 / st.mu0
+    c1, ck = _c_k(st)
     worst = None
     mvt = []
     for eps in EPS_GRID:
@@ -354,8 +360,7 @@ def check_persistence_ck(density: str) -> CheckResult:
 def check_persistence_gap_bound(density: str) -> CheckResult:
     """(c) 0 <= J_eps(K*) - J_eps(K_eps*) <= L0/2 (K_eps* - K*)^2 <= L0 C_K^2 eps^2/2."""
     st = setup(density)
-    c1 = math.pi * abs(float(st.rho.dpdf(np.array(st.b_star))) * st.b_star + float(st.rho.pdf(np.array(st.b_star)))) / st.k_star ** 2
-    ck = 2 * c1 / st.mu0
+    c1, ck = _c_k(st)
     worst = None
     neg = []
     for eps in EPS_GRID:
