@@ -26,6 +26,7 @@ from numerics.kde import KDE, algorithm2_bandwidth, kde, sup_errors
 from proofs_checks.basin import DENSITY_INDEX, KDE_SEED, N1_GRID, S_ORDER, Setup, setup
 
 __all__ = [
+    "NO_EVENT",
     "KdeCase",
     "kde_case",
     "nu_at",
@@ -36,6 +37,9 @@ __all__ = [
     "bias_gains",
     "plugin_moments",
 ]
+
+#: the worst point reported by a KDE step when no n1 satisfies the event hypotheses (nothing to check)
+NO_EVENT = (0.0, 1.0, "no n1 in the event")
 
 
 @dataclass(frozen=True)

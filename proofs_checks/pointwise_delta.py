@@ -22,9 +22,9 @@ import sympy as sp
 
 from numerics.estimators import weight_discrepancy
 from proofs_checks.basin import N1_GRID, POINT_RTOL, Setup, setup, zone
-from proofs_checks.kde_cases import KdeCase, event_cases, event_note, kde_case, nu_at, sk_points, skipped
+from proofs_checks.kde_cases import NO_EVENT, KdeCase, event_cases, event_note, kde_case, nu_at, sk_points, skipped
 from proofs_checks.result import CheckResult
-from proofs_checks.sweep import bound_result, check_name, equality_result, worse_error, worse_ratio
+from proofs_checks.sweep import bound_result, check_name, equality_result, sweep_error, sweep_ratio, worse_ratio
 from proofs_checks.symbolic import METHOD_SIMPLIFY, b, delta_expr, is_identically_zero, make_result, rho, rho_hat, y
 
 __all__ = [
@@ -91,57 +91,53 @@ def check_kde_event(density: str) -> CheckResult:
 def check_delta_numerator(density: str) -> CheckResult:
     """N(b) = rho_hat(b) rho(b_bar) - rho_hat(b_bar) rho(b) = f(b) rho(b_bar) - f(b_bar) rho(b), f = rho_hat - rho; N(b_s) = 0."""
     st = setup(density)
-    worst = None
-    for c in (kde_case(density, n1) for n1 in N1_GRID):
-        for K in st.gains:
-            b, s = sk_points(st, float(K))
-            bb = -2.0 / float(K) - b
-            rh, rhb, r, rb = c.est.pdf(b), c.est.pdf(bb), st.rho.pdf(b), st.rho.pdf(bb)
-            lhs = rh * rb - rhb * r
-            rhs = (rh - r) * rb - (rhb - rb) * r
-            scale = np.abs(rh * rb) + np.abs(rhb * r)
-            i = int(np.argmax(np.abs(lhs - rhs) / scale))
-            worst = worse_error(worst, float(lhs[i]), float(rhs[i]), float(scale[i]), f"n1={c.n1}, K={float(K):.6g}, s={s[i]:.4g}")
+
+    def at(c, K):
+        b, s = sk_points(st, float(K))
+        bb = -2.0 / float(K) - b
+        rh, rhb, r, rb = c.est.pdf(b), c.est.pdf(bb), st.rho.pdf(b), st.rho.pdf(bb)
+        lhs = rh * rb - rhb * r
+        rhs = (rh - r) * rb - (rhb - rb) * r
+        scale = np.abs(rh * rb) + np.abs(rhb * r)
+        i = int(np.argmax(np.abs(lhs - rhs) / scale))
+        return float(lhs[i]), float(rhs[i]), float(scale[i]), f"n1={c.n1}, K={float(K):.6g}, s={s[i]:.4g}"
     return equality_result("delta_numerator", density, f"{_D} (proof): N(b) = rho_hat(b) rho(b_bar) - rho_hat(b_bar) rho(b) = f(b) rho(b_bar) - f(b_bar) rho(b)",
-                  worst, POINT_RTOL, "pointwise on S_K(R), the KDE of each n1", "a difference of O(1) products")
+                           sweep_error(at, [kde_case(density, n1) for n1 in N1_GRID], st.gains), POINT_RTOL,
+                           "pointwise on S_K(R), the KDE of each n1", "a difference of O(1) products")
 
 
 def check_delta_rho_hat_min(density: str) -> CheckResult:
     """On the event nu <= rho_min/4: rho_hat_min(K) >= rho_min(K)/2 (minima of the half sums over S_K(R) ⊂ I)."""
     st = setup(density)
-    worst = None
-    for c in event_cases(density):
-        for K in st.gains:
-            b, s = sk_points(st, float(K))
-            bb = -2.0 / float(K) - b
-            hat = float(np.min(0.5 * (c.est.pdf(b) + c.est.pdf(bb))))
-            true = float(np.min(0.5 * (st.rho.pdf(b) + st.rho.pdf(bb))))
-            worst = worse_ratio(worst, true / 2, hat, f"n1={c.n1}, K={float(K):.6g}")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
-    return bound_result("delta_rho_hat_min", density, f"{_D}: on nu <= rho_min/4, rho_hat_min(K) >= rho_min(K)/2 > 0", worst,
-                  "half sums of the KDE on S_K(R)", detail=skipped(density) + "; reported as rho_min/2 (value) vs rho_hat_min (reference)")
+
+    def at(c, K):
+        b, s = sk_points(st, float(K))
+        bb = -2.0 / float(K) - b
+        hat = float(np.min(0.5 * (c.est.pdf(b) + c.est.pdf(bb))))
+        true = float(np.min(0.5 * (st.rho.pdf(b) + st.rho.pdf(bb))))
+        return true / 2, hat, f"n1={c.n1}, K={float(K):.6g}"
+    return bound_result("delta_rho_hat_min", density, f"{_D}: on nu <= rho_min/4, rho_hat_min(K) >= rho_min(K)/2 > 0",
+                        sweep_ratio(at, event_cases(density), st.gains, empty=NO_EVENT), "half sums of the KDE on S_K(R)",
+                        detail=skipped(density) + "; reported as rho_min/2 (value) vs rho_hat_min (reference)")
 
 
 def check_delta_rho_hat_min_literal(density: str) -> CheckResult:
     """The same with the paper's literal rho_min(K) = min over |s| <= delta_K (reaching outside I, where nu says nothing)."""
     st = setup(density)
-    worst = None
-    for c in event_cases(density):
-        for K in st.gains:
-            bs, dk, _, _ = zone(st, float(K))
-            s = np.linspace(-dk, dk, 801)
-            b, bb = np.clip(bs + s, st.rho.lo, st.rho.hi), np.clip(bs - s, st.rho.lo, st.rho.hi)
-            hat = float(np.min(0.5 * (c.est.pdf(b) + c.est.pdf(bb))))
-            true = float(np.min(0.5 * (st.rho.pdf(b) + st.rho.pdf(bb))))
-            worst = worse_ratio(worst, true / 2, hat, f"n1={c.n1}, K={float(K):.6g}")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
+
+    def at(c, K):
+        bs, dk, _, _ = zone(st, float(K))
+        s = np.linspace(-dk, dk, 801)
+        b, bb = np.clip(bs + s, st.rho.lo, st.rho.hi), np.clip(bs - s, st.rho.lo, st.rho.hi)
+        hat = float(np.min(0.5 * (c.est.pdf(b) + c.est.pdf(bb))))
+        true = float(np.min(0.5 * (st.rho.pdf(b) + st.rho.pdf(bb))))
+        return true / 2, hat, f"n1={c.n1}, K={float(K):.6g}"
     return bound_result("delta_rho_hat_min_literal", density,
-                  f"{_D}: rho_hat_min(K) >= rho_min(K)/2 with rho_min(K) over |s| <= delta_K (prop:unbiased-variance-psi-tilde(c))",
-                  worst, "half sums of the KDE on S_K(delta_K) (clipped to the support)",
-                  detail=skipped(density) + "; S_K(delta_K) reaches the support edge, outside I where the KDE's boundary bias "
-                  "is not controlled by nu")
+                        f"{_D}: rho_hat_min(K) >= rho_min(K)/2 with rho_min(K) over |s| <= delta_K (prop:unbiased-variance-psi-tilde(c))",
+                        sweep_ratio(at, event_cases(density), st.gains, empty=NO_EVENT),
+                        "half sums of the KDE on S_K(delta_K) (clipped to the support)",
+                        detail=skipped(density) + "; S_K(delta_K) reaches the support edge, outside I where the KDE's boundary bias "
+                        "is not controlled by nu")
 
 
 def _N_parts(c: KdeCase, st: Setup, K: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
@@ -168,9 +164,7 @@ def check_delta_nprime_bound(density: str) -> CheckResult:
             worst = worse_ratio(worst, float(np.max(np.abs(Np))), bound, f"n1={c.n1}, K={float(K):.6g}")
             nz = s != 0
             mvt = worse_ratio(mvt, float(np.max(np.abs(N[nz] / s[nz]))), float(np.max(np.abs(Np))) * (1 + 1e-3), f"n1={c.n1}, K={float(K):.6g}")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
-    r = bound_result("delta_nprime_bound", density, f"{_D} (proof): |N'(xi)| <= 2 nu' ||rho|| + 2 nu ||rho'||", worst,
+    r = bound_result("delta_nprime_bound", density, f"{_D} (proof): |N'(xi)| <= 2 nu' ||rho|| + 2 nu ||rho'||", worst or NO_EVENT,
                "N' = f' rho_bar - f rho_bar' + f_bar' rho - f_bar rho' on 401 points of S_K(R)",
                detail=skipped(density) + (f"; MVT |N(b_s+s)/s| <= (1 + 1e-3) max|N'| (401-point grid max, a lower bound of the sup): worst ratio {mvt[0] / mvt[1]:.4g}" if mvt else ""))
     ok = r.passed and (mvt is None or mvt[0] <= mvt[1])
@@ -180,37 +174,35 @@ def check_delta_nprime_bound(density: str) -> CheckResult:
 def check_delta_nprime_merged(density: str) -> CheckResult:
     """For nu <= nu': 2 nu' ||rho|| + 2 nu ||rho'|| <= 2 (||rho|| + ||rho'||) nu'."""
     st = setup(density)
-    worst = None
-    for n1 in N1_GRID:
+
+    def at(n1):
         c = kde_case(density, n1)
         if not c.event_nu_le_nup:
-            continue
-        worst = worse_ratio(worst, 2 * c.nu_prime * st.rho_inf_I + 2 * c.nu * st.drho_inf_I, 2 * (st.rho_inf_I + st.drho_inf_I) * c.nu_prime, f"n1={n1}")
-    if worst is None:
-        worst = (0.0, 1.0, "nu > nu' at every n1")
+            return None
+        return 2 * c.nu_prime * st.rho_inf_I + 2 * c.nu * st.drho_inf_I, 2 * (st.rho_inf_I + st.drho_inf_I) * c.nu_prime, f"n1={n1}"
     return bound_result("delta_nprime_merged", density, f"{_D} (proof): nu <= nu' gives 2 nu' ||rho|| + 2 nu ||rho'|| <= 2(||rho|| + ||rho'||) nu'",
-                  worst, "measured nu, nu' (sup_errors)", detail=event_note(density))
+                        sweep_ratio(at, N1_GRID, empty=(0.0, 1.0, "nu > nu' at every n1")), "measured nu, nu' (sup_errors)",
+                        detail=event_note(density))
 
 
 def check_delta_denominator(density: str) -> CheckResult:
     """D(b) = [rho_hat(b) + rho_hat(b_bar)][rho(b) + rho(b_bar)] >= 4 rho_hat_min rho_min >= 2 rho_min^2."""
     st = setup(density)
-    worst = None
-    for c in event_cases(density):
-        for K in st.gains:
-            b, s = sk_points(st, float(K), 401)
-            bb = -2.0 / float(K) - b
-            D = (c.est.pdf(b) + c.est.pdf(bb)) * (st.rho.pdf(b) + st.rho.pdf(bb))
-            hat_min = float(np.min(0.5 * (c.est.pdf(b) + c.est.pdf(bb))))
-            worst = worse_ratio(worst, 4 * hat_min * st.rho_min_I, float(np.min(D)), f"n1={c.n1}, K={float(K):.6g} (4 rho_hat_min rho_min vs min D)")
-            worst = worse_ratio(worst, 2 * st.rho_min_I ** 2, 4 * hat_min * st.rho_min_I, f"n1={c.n1}, K={float(K):.6g} (2 rho_min^2 vs 4 rho_hat_min rho_min)")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
-    return bound_result("delta_denominator", density, f"{_D} (proof): D(b) >= 4 rho_hat_min(K) rho_min(K) >= 2 rho_min(K)^2", worst,
-                  "KDE on S_K(R)", detail=skipped(density) + f"; rho_min = min_I rho = {st.rho_min_I:.4g}")
+
+    def at(c, K):
+        b, s = sk_points(st, float(K), 401)
+        bb = -2.0 / float(K) - b
+        D = (c.est.pdf(b) + c.est.pdf(bb)) * (st.rho.pdf(b) + st.rho.pdf(bb))
+        hat_min = float(np.min(0.5 * (c.est.pdf(b) + c.est.pdf(bb))))
+        return [(4 * hat_min * st.rho_min_I, float(np.min(D)), f"n1={c.n1}, K={float(K):.6g} (4 rho_hat_min rho_min vs min D)"),
+                (2 * st.rho_min_I ** 2, 4 * hat_min * st.rho_min_I, f"n1={c.n1}, K={float(K):.6g} (2 rho_min^2 vs 4 rho_hat_min rho_min)")]
+    return bound_result("delta_denominator", density, f"{_D} (proof): D(b) >= 4 rho_hat_min(K) rho_min(K) >= 2 rho_min(K)^2",
+                        sweep_ratio(at, event_cases(density), st.gains, empty=NO_EVENT), "KDE on S_K(R)",
+                        detail=skipped(density) + f"; rho_min = min_I rho = {st.rho_min_I:.4g}")
 
 
 def delta_constant(st: Setup, rho_min: Optional[float] = None) -> float:
+    """C_Delta = (||rho||_I + ||rho'||_I)/rho_min^2 of lem:pointwise-bound-delta (rho_min = min_I rho by default; inf if 0)."""
     rm = st.rho_min_I if rho_min is None else rho_min
     return math.inf if rm == 0 else (st.rho_inf_I + st.drho_inf_I) / rm ** 2
 
@@ -219,20 +211,17 @@ def check_delta_conclusion(density: str, C_Delta: Optional[float] = None) -> Che
     """|Delta(b_s + s)| <= C_Delta nu' |s| for |s| <= R, C_Delta = (||rho||_I + ||rho'||_I)/rho_min^2."""
     st = setup(density)
     cd = delta_constant(st) if C_Delta is None else C_Delta
-    worst = None
-    for c in event_cases(density):
-        for K in st.gains:
-            b, s = sk_points(st, float(K), 401)
-            bb = -2.0 / float(K) - b
-            nu, nup = nu_at(c, st, np.concatenate([b, bb]))
-            d = np.abs(weight_discrepancy(b, float(K), st.rho, c.est.pdf))
-            rhs = cd * nup * np.abs(s)
-            nz = s != 0
-            i = int(np.argmax(d[nz] / rhs[nz]))
-            worst = worse_ratio(worst, float(d[nz][i]), float(rhs[nz][i]), f"n1={c.n1}, K={float(K):.6g}, s={s[nz][i]:.4g}")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
-    return bound_result("delta_conclusion", density, f"{_D}: |Delta(b_sing(K)+s)| <= C_Delta nu' |s|, |s| <= R", worst,
-                  "numerics.weight_discrepancy with the KDE on S_K(R)",
-                  detail=skipped(density) + f"; C_Delta = {cd:.6g} (rho_min = min_I rho); with the literal rho_min "
-                  f"(inf_N_delta rho_min(K) = {st.rho_min_literal:.3g}) C_Delta = {delta_constant(st, st.rho_min_literal):.6g}")
+
+    def at(c, K):
+        b, s = sk_points(st, float(K), 401)
+        bb = -2.0 / float(K) - b
+        nu, nup = nu_at(c, st, np.concatenate([b, bb]))
+        d = np.abs(weight_discrepancy(b, float(K), st.rho, c.est.pdf))
+        rhs = cd * nup * np.abs(s)
+        nz = s != 0
+        i = int(np.argmax(d[nz] / rhs[nz]))
+        return float(d[nz][i]), float(rhs[nz][i]), f"n1={c.n1}, K={float(K):.6g}, s={s[nz][i]:.4g}"
+    return bound_result("delta_conclusion", density, f"{_D}: |Delta(b_sing(K)+s)| <= C_Delta nu' |s|, |s| <= R",
+                        sweep_ratio(at, event_cases(density), st.gains, empty=NO_EVENT), "numerics.weight_discrepancy with the KDE on S_K(R)",
+                        detail=skipped(density) + f"; C_Delta = {cd:.6g} (rho_min = min_I rho); with the literal rho_min "
+                        f"(inf_N_delta rho_min(K) = {st.rho_min_literal:.3g}) C_Delta = {delta_constant(st, st.rho_min_literal):.6g}")
