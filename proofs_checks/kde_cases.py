@@ -30,6 +30,7 @@ __all__ = [
     "KdeCase",
     "kde_case",
     "nu_at",
+    "nu_on_pairs",
     "event_note",
     "event_cases",
     "skipped",
@@ -70,6 +71,12 @@ def nu_at(case: KdeCase, st: Setup, pts: np.ndarray) -> tuple[float, float]:
     """nu, nu' raised to the errors at the points a step evaluates (all in I)."""
     return (max(case.nu, float(np.max(np.abs(case.est.pdf(pts) - st.rho.pdf(pts))))),
             max(case.nu_prime, float(np.max(np.abs(case.est.dpdf(pts) - st.rho.dpdf(pts))))))
+
+
+def nu_on_pairs(c: KdeCase, st: Setup, K: float, n: int = 401) -> tuple[float, float]:
+    """nu, nu' raised (:func:`nu_at`) to the n points of S_K(R) (:func:`sk_points`) and their reflections 2 b_s - b."""
+    b, _ = sk_points(st, K, n)
+    return nu_at(c, st, np.concatenate([b, -2.0 / K - b]))
 
 
 def event_note(name: str) -> str:

@@ -22,10 +22,11 @@ import sympy as sp
 
 from numerics.estimators import plugin_paired_psi
 from proofs_checks.basin import BOUND_RTOL, EPS_GRID, KDE_PANELS, MOMENTS_KDE_RTOL, Setup, psi_s, setup, zone
-from proofs_checks.kde_cases import KdeCase, bias_gains, event_cases, nu_at, plugin_moments, sk_points, skipped
+from proofs_checks.kde_cases import (NO_EVENT, KdeCase, bias_gains, event_cases, nu_at, nu_on_pairs, plugin_moments, sk_points,
+                                     skipped)
 from proofs_checks.references.graded_gl import one_sided, sym_integral
 from proofs_checks.result import CheckResult
-from proofs_checks.sweep import bound_result, equality_result, worse_error, worse_ratio
+from proofs_checks.sweep import bound_result, equality_result, sweep_ratio, worse_error, worse_ratio
 from proofs_checks.symbolic import R, Kneg, definite, exact_check, s
 
 __all__ = [
@@ -55,11 +56,20 @@ _V = "prop:uniform-variance-bound"
 
 
 def ms_hat(st: Setup, K: float, nu: float, nup: float) -> float:
+    """M_S^hat(K) = 2(||h||_{C^1(I)} + nu + b_max nu')/(|K| rho_min): the bound on |psi~_{rho_hat,R}| on S_K(R)."""
     return 2 * (st.h_c1_I + nu + st.rho.hi * nup) / (abs(K) * st.rho_min_I)
 
 
 def sigma_constant(st: Setup, ms_hat_sup: float) -> float:
+    """C_sigma = 2 b_max^2 ||rho||/K_min^2 + 2 R^2 ||rho|| M_S^2 (the proposition's '+ O(1)' made explicit)."""
     return 2 * st.rho.hi ** 2 * st.rho_max / st.k_min ** 2 + 2 * st.R ** 2 * st.rho_max * ms_hat_sup ** 2
+
+
+def _unpaired_second_moment(st: Setup, K: float, eps: float) -> float:
+    """I_A = int_{A_K(R)} psi^2 rho db (both sides of S_K(R)) by graded Gauss-Legendre."""
+    bs, _, sm, sp = zone(st, K)
+    f = lambda s: psi_s(s, K, eps) ** 2 * st.rho.pdf(bs + s)  # noqa: E731
+    return one_sided(f, st.R, sp, eps / abs(K), 1.0) + one_sided(f, st.R, sm, eps / abs(K), -1.0)
 
 
 def check_pvar_second_moment_split(density: str) -> CheckResult:
@@ -69,78 +79,67 @@ def check_pvar_second_moment_split(density: str) -> CheckResult:
     for c in event_cases(density):
         for K in bias_gains(st):
             K = float(K)
-            bs, _, sm, sp = zone(st, K)
+            bs = -1.0 / K
             for eps in EPS_GRID:
                 m = plugin_moments(st, c, K, eps)
-                sc = eps / abs(K)
                 tp = lambda s: plugin_paired_psi(bs + s, K, eps, c.est.pdf, st.R, st.rho) ** 2 * st.rho.pdf(bs + s)  # noqa: E731
-                iS = sym_integral(tp, 0.0, st.R, sc, c.est.h / KDE_PANELS)
-                f = lambda s: psi_s(s, K, eps) ** 2 * st.rho.pdf(bs + s)  # noqa: E731
-                iA = one_sided(f, st.R, sp, sc, 1.0) + one_sided(f, st.R, sm, sc, -1.0)
+                iS = sym_integral(tp, 0.0, st.R, eps / abs(K), c.est.h / KDE_PANELS)
+                iA = _unpaired_second_moment(st, K, eps)
                 worst = worse_error(worst, float(m.second_moment), iS + iA, iS + iA, f"n1={c.n1}, K={K:.6g}, eps={eps:g}")
-                if float(m.variance) > float(m.second_moment):
+                if float(m.variance) > float(m.second_moment):  # pinned: no later point can replace an infinite error
                     worst = (float(m.variance), float(m.second_moment), math.inf, f"Var > E[psi~^2] at n1={c.n1}, K={K:.6g}")
-    if worst is None:
-        worst = (0.0, 0.0, 0.0, "no n1 in the event")
-    return equality_result("pvar_second_moment_split", density, f"{_V} (proof): Var <= E[psi~^2] = I_S + I_A", worst, MOMENTS_KDE_RTOL,
-                  "numerics.estimator_moments('plugin') vs graded Gauss-Legendre of I_S + I_A (panels <= h/32 on S_K(R))",
-                  "relative; MOMENTS_KDE_RTOL: estimator_moments does not resolve the KDE's kinks", detail=skipped(density))
+    return equality_result("pvar_second_moment_split", density, f"{_V} (proof): Var <= E[psi~^2] = I_S + I_A",
+                           worst or (0.0, 0.0, 0.0, "no n1 in the event"), MOMENTS_KDE_RTOL,
+                           "numerics.estimator_moments('plugin') vs graded Gauss-Legendre of I_S + I_A (panels <= h/32 on S_K(R))",
+                           "relative; MOMENTS_KDE_RTOL: estimator_moments does not resolve the KDE's kinks", detail=skipped(density))
 
 
 def check_pvar_ms_hat(density: str) -> CheckResult:
     """|psi~_{rho_hat,R}| <= M_S = (2||h||_{C^1} + O(nu'))/(|K| rho_min) on S_K(R), O(nu') = 2(nu + b_max nu')."""
     st = setup(density)
-    worst = None
-    for c in event_cases(density):
-        for K in st.gains:
-            K = float(K)
-            b, _ = sk_points(st, K, 801)
-            b = b[1:-1]  # the closed S_K(R) minus its two edges, where the rounding of b - b_s may leave the pairing zone
-            nu, nup = nu_at(c, st, np.concatenate([b, -2.0 / K - b]))
-            ms = ms_hat(st, K, nu, nup)
-            for eps in EPS_GRID:
-                v = np.abs(plugin_paired_psi(b, K, eps, c.est.pdf, st.R, st.rho))
-                worst = worse_ratio(worst, float(np.max(v)), ms, f"n1={c.n1}, K={K:.6g}, eps={eps:g}")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
-    return bound_result("pvar_ms_hat", density, f"{_V} (proof): |psi~_(rho_hat,R)| <= (2||h||_C1 + O(nu'))/(|K| rho_min) =: M_S", worst,
-                  "numerics.plugin_paired_psi on 801 points of S_K(R)",
-                  detail=skipped(density) + f"; ||h||_C1(I) = max(||h||, ||h'||) = {st.h_c1_I:.4g}; O(nu') taken as 2(nu + b_max nu')")
+
+    def at(c, K):
+        K = float(K)
+        b, _ = sk_points(st, K, 801)
+        b = b[1:-1]  # the closed S_K(R) minus its two edges, where the rounding of b - b_s may leave the pairing zone
+        nu, nup = nu_at(c, st, np.concatenate([b, -2.0 / K - b]))
+        ms = ms_hat(st, K, nu, nup)
+        return [(float(np.max(np.abs(plugin_paired_psi(b, K, eps, c.est.pdf, st.R, st.rho)))), ms, f"n1={c.n1}, K={K:.6g}, eps={eps:g}")
+                for eps in EPS_GRID]
+    return bound_result("pvar_ms_hat", density, f"{_V} (proof): |psi~_(rho_hat,R)| <= (2||h||_C1 + O(nu'))/(|K| rho_min) =: M_S",
+                        sweep_ratio(at, event_cases(density), st.gains, empty=NO_EVENT), "numerics.plugin_paired_psi on 801 points of S_K(R)",
+                        detail=skipped(density) + f"; ||h||_C1(I) = max(||h||, ||h'||) = {st.h_c1_I:.4g}; O(nu') taken as 2(nu + b_max nu')")
 
 
 def check_pvar_paired_zone(density: str) -> CheckResult:
     """I_S <= M_S^2 Pr(B in S_K(R)) <= M_S^2 2R ||rho||_inf."""
     st = setup(density)
-    worst = None
-    for c in event_cases(density):
-        for K in bias_gains(st):
-            K = float(K)
-            bs = -1.0 / K
-            b, _ = sk_points(st, K, 801)
-            nu, nup = nu_at(c, st, np.concatenate([b, -2.0 / K - b]))
-            ms = ms_hat(st, K, nu, nup)
-            pS = float(st.rho.cdf(bs + st.R) - st.rho.cdf(bs - st.R))
-            worst = worse_ratio(worst, pS, 2 * st.R * st.rho_max, f"K={K:.6g} (Pr(S) vs 2R||rho||)")
-            for eps in EPS_GRID:
-                tp = lambda s: plugin_paired_psi(bs + s, K, eps, c.est.pdf, st.R, st.rho) ** 2 * st.rho.pdf(bs + s)  # noqa: E731
-                iS = sym_integral(tp, 0.0, st.R, eps / abs(K), c.est.h / KDE_PANELS)
-                worst = worse_ratio(worst, iS, ms ** 2 * pS, f"n1={c.n1}, K={K:.6g}, eps={eps:g}")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
-    return bound_result("pvar_paired_zone", density, f"{_V} (proof): I_S <= M_S^2 Pr(B in S_K(R)) <= M_S^2 2R ||rho||_inf", worst,
-                  "graded Gauss-Legendre", detail=skipped(density))
+
+    def at(c, K):
+        K = float(K)
+        bs = -1.0 / K
+        ms = ms_hat(st, K, *nu_on_pairs(c, st, K, 801))
+        pS = float(st.rho.cdf(bs + st.R) - st.rho.cdf(bs - st.R))
+        rows = [(pS, 2 * st.R * st.rho_max, f"K={K:.6g} (Pr(S) vs 2R||rho||)")]
+        for eps in EPS_GRID:
+            tp = lambda s: plugin_paired_psi(bs + s, K, eps, c.est.pdf, st.R, st.rho) ** 2 * st.rho.pdf(bs + s)  # noqa: E731
+            iS = sym_integral(tp, 0.0, st.R, eps / abs(K), c.est.h / KDE_PANELS)
+            rows.append((iS, ms ** 2 * pS, f"n1={c.n1}, K={K:.6g}, eps={eps:g}"))
+        return rows
+    return bound_result("pvar_paired_zone", density, f"{_V} (proof): I_S <= M_S^2 Pr(B in S_K(R)) <= M_S^2 2R ||rho||_inf",
+                        sweep_ratio(at, event_cases(density), bias_gains(st), empty=NO_EVENT), "graded Gauss-Legendre", detail=skipped(density))
 
 
 def check_pvar_unpaired_domain(density: str) -> CheckResult:
     """"For b in A_K(R), |s| in [R, delta_K]": the largest |s| on A_K(R) against delta_K."""
     st = setup(density)
-    worst = None
-    for K in st.gains:
+
+    def at(K):
         bs, dk, sm, sp = zone(st, float(K))
-        worst = worse_ratio(worst, max(sm, sp), dk, f"K={float(K):.6g} (max |s| on A_K(R) vs delta_K)")
-    return bound_result("pvar_unpaired_domain", density, f"{_V} (proof): for b in A_K(R), |s| in [R, delta_K]", worst,
-                  "geometry of A_K(R) = [b_min, b_max] minus S_K(R)",
-                  detail="A_K(R) reaches the far endpoint, |s| up to max(b_s - b_min, b_max - b_s) > delta_K unless b_s is the midpoint")
+        return max(sm, sp), dk, f"K={float(K):.6g} (max |s| on A_K(R) vs delta_K)"
+    return bound_result("pvar_unpaired_domain", density, f"{_V} (proof): for b in A_K(R), |s| in [R, delta_K]", sweep_ratio(at, st.gains),
+                        "geometry of A_K(R) = [b_min, b_max] minus S_K(R)",
+                        detail="A_K(R) reaches the far endpoint, |s| up to max(b_s - b_min, b_max - b_s) > delta_K unless b_s is the midpoint")
 
 
 def check_pvar_unpaired_bound(density: str) -> CheckResult:
@@ -156,24 +155,22 @@ def check_pvar_unpaired_bound(density: str) -> CheckResult:
             rhs = (bs + s) ** 2 / (K * K * s * s)
             i = int(np.argmax(ps2 / rhs))
             worst = worse_ratio(worst, ps2[i], rhs[i], f"K={K:.6g}, eps={eps:g}, s={s[i]:.4g} (|psi|^2 vs b^2/(K^2 s^2))")
-            f = lambda x: psi_s(x, K, eps) ** 2 * st.rho.pdf(bs + x)  # noqa: E731
-            iA = one_sided(f, st.R, sp, eps / abs(K), 1.0) + one_sided(f, st.R, sm, eps / abs(K), -1.0)
+            iA = _unpaired_second_moment(st, K, eps)
             mid = 2 * st.rho.hi ** 2 * st.rho_max / st.k_min ** 2 * (1 / st.R - 1 / dk)
             worst_mid = worse_ratio(worst_mid, iA, mid, f"K={K:.6g}, eps={eps:g}")
             worst = worse_ratio(worst, iA, 2 * st.rho.hi ** 2 * st.rho_max / (st.k_min ** 2 * st.R), f"K={K:.6g}, eps={eps:g} (I_A vs final bound)")
     mid_ok = worst_mid[0] <= worst_mid[1] * (1 + BOUND_RTOL)
     r = bound_result("pvar_unpaired_bound", density, f"{_V} (proof): I_A <= 2 b_max^2 ||rho||/K_min^2 (1/R - 1/delta_K) <= 2 b_max^2 ||rho||/(K_min^2 R)",
-               worst, "graded Gauss-Legendre of I_A over the whole A_K(R)",
-               detail=f"middle expression (1/R - 1/delta_K): {'holds' if mid_ok else 'FAILS'}, worst ratio {worst_mid[0] / worst_mid[1]:.4g} at {worst_mid[2]}")
+                     worst, "graded Gauss-Legendre of I_A over the whole A_K(R)",
+                     detail=f"middle expression (1/R - 1/delta_K): {'holds' if mid_ok else 'FAILS'}, worst ratio {worst_mid[0] / worst_mid[1]:.4g} at {worst_mid[2]}")
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and mid_ok)})
 
 
 def sigma_constant_for(st: Setup, c: KdeCase) -> float:
+    """C_sigma (:func:`sigma_constant`) with sup_{N_delta} M_S^hat for the KDE of case ``c``."""
     ms = 0.0
     for K in st.gains:
-        b, _ = sk_points(st, float(K), 801)
-        nu, nup = nu_at(c, st, np.concatenate([b, -2.0 / float(K) - b]))
-        ms = max(ms, ms_hat(st, float(K), nu, nup))
+        ms = max(ms, ms_hat(st, float(K), *nu_on_pairs(c, st, float(K), 801)))
     return sigma_constant(st, ms)
 
 
@@ -185,15 +182,13 @@ def check_pvar_conclusion(density: str, C_sigma: Optional[float] = None) -> Chec
     for c in event_cases(density):
         cs = sigma_constant_for(st, c) if C_sigma is None else C_sigma
         cs_used.append(f"n1={c.n1}: {cs:.4g}")
-        for K in bias_gains(st):
+
+        def at(K, eps):
             K = float(K)
-            for eps in EPS_GRID:
-                if eps > abs(K) * st.R:
-                    continue
-                m = plugin_moments(st, c, K, eps)
-                worst = worse_ratio(worst, float(m.variance), cs / st.R, f"n1={c.n1}, K={K:.6g}, eps={eps:g}")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
+            if eps > abs(K) * st.R:
+                return None
+            return float(plugin_moments(st, c, K, eps).variance), cs / st.R, f"n1={c.n1}, K={K:.6g}, eps={eps:g}"
+        worst = sweep_ratio(at, bias_gains(st), EPS_GRID, start=worst)
     return bound_result("pvar_conclusion", density, f"{_V}: Var[psi~_(rho_hat,R)] <= C_sigma/R, C_sigma = 2 b_max^2||rho||/K_min^2 + O(1)",
-                  worst, "numerics.estimator_moments('plugin').variance vs C_sigma/R",
-                  detail=skipped(density) + "; C_sigma " + ", ".join(cs_used))
+                        worst or NO_EVENT, "numerics.estimator_moments('plugin').variance vs C_sigma/R",
+                        detail=skipped(density) + "; C_sigma " + ", ".join(cs_used))

@@ -21,11 +21,11 @@ import numpy as np
 import numerics
 from numerics.estimators import plugin_paired_psi, weight_discrepancy
 from proofs_checks.basin import EPS_GRID, INTEGRAL_RTOL, KDE_PANELS, Setup, psi_s, setup, zone
-from proofs_checks.kde_cases import KdeCase, bias_gains, event_cases, nu_at, plugin_moments, sk_points, skipped
+from proofs_checks.kde_cases import NO_EVENT, KdeCase, bias_gains, event_cases, nu_on_pairs, plugin_moments, skipped
 from proofs_checks.pointwise_delta import delta_constant
 from proofs_checks.references.graded_gl import one_sided, quad_pieces, sym_integral
 from proofs_checks.result import CheckResult
-from proofs_checks.sweep import bound_result, equality_result, worse_error, worse_ratio
+from proofs_checks.sweep import bound_result, equality_result, sweep_error, sweep_ratio, worse_error
 
 __all__ = [
     "check_bias_representation",
@@ -90,42 +90,38 @@ def check_bias_representation(density: str) -> CheckResult:
 def check_bias_parity(density: str) -> CheckResult:
     """int Delta psi_e rho_tilde ds = 0 (odd), so beta = int_{-R}^R Delta psi_o rho_tilde ds."""
     st = setup(density)
-    worst = None
-    for c in event_cases(density):
-        for K in bias_gains(st):
-            K = float(K)
-            for eps in EPS_GRID:
-                fe = _bias_integrand(st, c, K, eps, "even")
-                sc = eps / abs(K)
-                pos = one_sided(fe, 0.0, st.R, sc, 1.0, c.est.h / KDE_PANELS)
-                neg = one_sided(fe, 0.0, st.R, sc, -1.0, c.est.h / KDE_PANELS)
-                worst = worse_error(worst, pos + neg, 0.0, max(abs(pos), 1e-300), f"n1={c.n1}, K={K:.6g}, eps={eps:g}")
-    if worst is None:
-        worst = (0.0, 0.0, 0.0, "no n1 in the event")
+
+    def at(c, K, eps):
+        K = float(K)
+        fe = _bias_integrand(st, c, K, eps, "even")
+        sc = eps / abs(K)
+        pos = one_sided(fe, 0.0, st.R, sc, 1.0, c.est.h / KDE_PANELS)
+        neg = one_sided(fe, 0.0, st.R, sc, -1.0, c.est.h / KDE_PANELS)
+        return pos + neg, 0.0, max(abs(pos), 1e-300), f"n1={c.n1}, K={K:.6g}, eps={eps:g}"
+    worst = sweep_error(at, event_cases(density), bias_gains(st), EPS_GRID, empty=(0.0, 0.0, 0.0, "no n1 in the event"))
     return equality_result("bias_parity", density, f"{_B} (proof): Delta psi_e rho_tilde is odd, integrates to 0; beta = int Delta psi_o rho_tilde ds",
-                  worst, 1e-9, "graded Gauss-Legendre on [-R, 0] and [0, R] (same nodes reflected)",
-                  "Delta is odd only to rounding: weight_discrepancy evaluates rho_hat at b and at the float 2b_s - b",
-                  detail=skipped(density) + "; error relative to the half-line integral")
+                           worst, 1e-9, "graded Gauss-Legendre on [-R, 0] and [0, R] (same nodes reflected)",
+                           "Delta is odd only to rounding: weight_discrepancy evaluates rho_hat at b and at the float 2b_s - b",
+                           detail=skipped(density) + "; error relative to the half-line integral")
 
 
 def check_bias_delta_bound(density: str) -> CheckResult:
     """|beta| <= 2 ||rho||_inf C_Delta nu' int_{-R}^R s^2/(K^2 s^2 + eps^2) ds (rho_tilde <= 2||rho||, |Delta| <= C_Delta nu'|s|)."""
     st = setup(density)
     cd = delta_constant(st)
-    worst = None
-    for c in event_cases(density):
-        for K in bias_gains(st):
-            K = float(K)
-            b, _ = sk_points(st, K, 401)
-            _, nup = nu_at(c, st, np.concatenate([b, -2.0 / K - b]))
-            for eps in EPS_GRID:
-                beta = sym_integral(_bias_integrand(st, c, K, eps, "odd"), 0.0, st.R, eps / abs(K), c.est.h / KDE_PANELS)
-                integ = sym_integral(lambda s: s * s / (K * K * s * s + eps * eps), 0.0, st.R, eps / abs(K))
-                worst = worse_ratio(worst, abs(beta), 2 * st.rho_max * cd * nup * integ, f"n1={c.n1}, K={K:.6g}, eps={eps:g}")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
+
+    def at(c, K):
+        K = float(K)
+        _, nup = nu_on_pairs(c, st, K)
+        rows = []
+        for eps in EPS_GRID:
+            beta = sym_integral(_bias_integrand(st, c, K, eps, "odd"), 0.0, st.R, eps / abs(K), c.est.h / KDE_PANELS)
+            integ = sym_integral(lambda s: s * s / (K * K * s * s + eps * eps), 0.0, st.R, eps / abs(K))
+            rows.append((abs(beta), 2 * st.rho_max * cd * nup * integ, f"n1={c.n1}, K={K:.6g}, eps={eps:g}"))
+        return rows
     return bound_result("bias_delta_bound", density, f"{_B} (proof): |beta(K)| <= 2 ||rho||_inf C_Delta nu' int_{{-R}}^R s^2/(K^2 s^2+eps^2) ds",
-                  worst, "graded Gauss-Legendre", detail=skipped(density) + f"; C_Delta = {cd:.6g}")
+                        sweep_ratio(at, event_cases(density), bias_gains(st), empty=NO_EVENT), "graded Gauss-Legendre",
+                        detail=skipped(density) + f"; C_Delta = {cd:.6g}")
 
 
 def check_bias_arctan_integral(density: str) -> CheckResult:
@@ -149,19 +145,18 @@ def check_bias_conclusion(density: str, C_beta: Optional[float] = None) -> Check
     """|E[psi~_{rho_hat,R}] - dJ_eps/dK| <= C_beta nu' R, C_beta = 4 ||rho||_inf C_Delta/K_min^2, eps <= |K| R."""
     st = setup(density)
     cb = 4 * st.rho_max * delta_constant(st) / st.k_min ** 2 if C_beta is None else C_beta
-    worst = None
-    for c in event_cases(density):
-        for K in bias_gains(st):
-            K = float(K)
-            b, _ = sk_points(st, K, 401)
-            _, nup = nu_at(c, st, np.concatenate([b, -2.0 / K - b]))
-            for eps in EPS_GRID:
-                if eps > abs(K) * st.R:
-                    continue  # outside the proposition's hypothesis eps <= |K| R
-                beta = float(plugin_moments(st, c, K, eps).mean) - float(numerics.grad(st.rho, K, eps))
-                worst = worse_ratio(worst, abs(beta), cb * nup * st.R, f"n1={c.n1}, K={K:.6g}, eps={eps:g}")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
+
+    def at(c, K):
+        K = float(K)
+        _, nup = nu_on_pairs(c, st, K)
+        rows = []
+        for eps in EPS_GRID:
+            if eps > abs(K) * st.R:
+                continue  # outside the proposition's hypothesis eps <= |K| R
+            beta = float(plugin_moments(st, c, K, eps).mean) - float(numerics.grad(st.rho, K, eps))
+            rows.append((abs(beta), cb * nup * st.R, f"n1={c.n1}, K={K:.6g}, eps={eps:g}"))
+        return rows
     return bound_result("bias_conclusion", density, f"{_B}: |E[psi~_(rho_hat,R)] - dJ_eps/dK| <= C_beta nu' R, C_beta = 4||rho|| C_Delta/K_min^2",
-                  worst, "numerics.estimator_moments('plugin') - numerics.grad vs the paper's constant",
-                  detail=skipped(density) + f"; C_beta = {cb:.6g}; eps > |K| R skipped (outside the hypothesis)")
+                        sweep_ratio(at, event_cases(density), bias_gains(st), empty=NO_EVENT),
+                        "numerics.estimator_moments('plugin') - numerics.grad vs the paper's constant",
+                        detail=skipped(density) + f"; C_beta = {cb:.6g}; eps > |K| R skipped (outside the hypothesis)")
