@@ -27,6 +27,7 @@ from proofs_checks.basin import DENSITY_INDEX, KDE_SEED, N1_GRID, S_ORDER, Setup
 
 __all__ = [
     "NO_EVENT",
+    "seeded_kde",
     "KdeCase",
     "kde_case",
     "nu_at",
@@ -57,12 +58,19 @@ class KdeCase:
         return self.event_rho_min and self.event_nu_le_nup
 
 
+def seeded_kde(name: str, n1: int, *stream: int, c_h: float = 1.0) -> KDE:
+    """The biweight KDE (order S_ORDER, Algorithm 2's bandwidth with constant c_h) of n1 samples of density ``name``
+    drawn with SeedSequence([KDE_SEED, density index, n1, *stream])."""
+    st = setup(name)
+    rng = np.random.default_rng(np.random.SeedSequence([KDE_SEED, DENSITY_INDEX[name], n1, *stream]))
+    x = st.rho.sample(rng, n1)
+    return kde(x, algorithm2_bandwidth(x, S_ORDER, c_h), S_ORDER, support=st.rho.support)
+
+
 @lru_cache(maxsize=None)
 def kde_case(name: str, n1: int) -> KdeCase:
     st = setup(name)
-    rng = np.random.default_rng(np.random.SeedSequence([KDE_SEED, DENSITY_INDEX[name], n1]))
-    x = st.rho.sample(rng, n1)
-    est = kde(x, algorithm2_bandwidth(x, S_ORDER), S_ORDER, support=st.rho.support)
+    est = seeded_kde(name, n1)
     se = sup_errors(est, st.rho, st.interval, n_grid=8001)
     return KdeCase(n1, est, se.nu, se.nu_prime, bool(se.nu <= st.rho_min_I / 4), bool(se.nu <= se.nu_prime))
 

@@ -23,11 +23,11 @@ import scipy.optimize
 import sympy as sp
 
 import numerics
-from numerics.kde import algorithm2_bandwidth, kde, sup_errors
+from numerics.kde import sup_errors
 from numerics.plugin import plugin_pv_gradient, plugin_pv_hessian
-from proofs_checks.basin import DELTA, DENSITY_INDEX, KDE_SEED, N1_GRID, S_ORDER, setup
+from proofs_checks.basin import DELTA, N1_GRID, setup
 from proofs_checks.exponent_algebra import METHOD_EXP, k, s, x
-from proofs_checks.kde_cases import kde_case, skipped
+from proofs_checks.kde_cases import kde_case, seeded_kde, skipped
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, worse_ratio
 from proofs_checks.symbolic import MPMATH_DPS, MPMATH_RTOL, exact_check, is_identically_zero, make_result, u, verified_antiderivative
@@ -145,9 +145,7 @@ def _pas(name: str, n1: int, seed: int) -> tuple[float, float, float, float, flo
         c = kde_case(name, n1)
         est, ev = c.est, c.event
     else:
-        rng = np.random.default_rng(np.random.SeedSequence([KDE_SEED, DENSITY_INDEX[name], n1, seed]))
-        x = st.rho.sample(rng, n1)
-        est = kde(x, algorithm2_bandwidth(x, S_ORDER), S_ORDER, support=st.rho.support)
+        est = seeded_kde(name, n1, seed)
         se = sup_errors(est, st.rho, st.interval, n_grid=2001)
         ev = bool(se.nu <= st.rho_min_I / 4 and se.nu <= se.nu_prime)
     dom = est.estimate_support
