@@ -27,9 +27,9 @@ from numerics.kde import sup_errors
 from numerics.plugin import plugin_pv_gradient, plugin_pv_hessian
 from proofs_checks.basin import DELTA, N1_GRID, setup
 from proofs_checks.exponent_algebra import METHOD_EXP, k, s, x
-from proofs_checks.kde_cases import kde_case, seeded_kde, skipped
+from proofs_checks.kde_cases import NO_EVENT, kde_case, seeded_kde, skipped
 from proofs_checks.result import CheckResult
-from proofs_checks.sweep import bound_result, worse_ratio
+from proofs_checks.sweep import bound_result, sweep_ratio
 from proofs_checks.symbolic import MPMATH_DPS, MPMATH_RTOL, exact_check, is_identically_zero, make_result, u, verified_antiderivative
 
 __all__ = [
@@ -171,72 +171,72 @@ def _pas_cases(name: str) -> list[tuple[int, tuple]]:
 def check_pas_ift(density: str) -> CheckResult:
     """eq. (plug-and-solve-ift): K_hat - K* = -(F(K*,rho_hat) - F(K*,rho))/dF/dK(xi, rho_hat), xi in [K*, K_hat] (MVT)."""
     st = setup(density)
-    worst = None
     notes = []
-    for n1, (kh, F0, gap, hmin, hmax, ev) in _pas_cases(density):
+
+    def at(case):
+        n1, (kh, F0, gap, hmin, hmax, ev) = case
         if math.isnan(kh):
             notes.append(f"n1={n1}: no root in N_delta")
-            worst = worse_ratio(worst, math.inf, 1.0, f"n1={n1}: no plug-in root")
-            continue
+            return math.inf, 1.0, f"n1={n1}: no plug-in root"
         q = -F0 / (kh - st.k_star)  # the dF/dK(xi) the identity requires
         notes.append(f"n1={n1}: K_hat={kh:.8g}, required dF/dK(xi)={q:.6g} in [{hmin:.6g}, {hmax:.6g}]")
         # q must lie in the range of dF/dK on [K*, K_hat] (9-point grid: widen by 1e-6 relative for the grid)
-        worst = worse_ratio(worst, max(hmin - q, q - hmax, 0.0) + 1.0, 1.0 + 1e-6 * abs(q), f"n1={n1}")
+        return max(hmin - q, q - hmax, 0.0) + 1.0, 1.0 + 1e-6 * abs(q), f"n1={n1}"
+    worst = sweep_ratio(at, _pas_cases(density))
     return bound_result("pas_ift", density, f"{_S} (proof): eq. (plug-and-solve-ift) K_hat - K* = -(F(K*,rho_hat) - F(K*,rho))/dF/dK(xi,rho_hat)",
-                  worst, "numerics.plugin_pv_gradient root (Brent) and plugin_pv_hessian on [K*, K_hat] (KDE support domain)",
-                  reason="MVT: the required derivative lies within the derivative's range on the segment (grid of 9, 1e-6 slack)",
-                  detail="; ".join(notes))
+                        worst, "numerics.plugin_pv_gradient root (Brent) and plugin_pv_hessian on [K*, K_hat] (KDE support domain)",
+                        reason="MVT: the required derivative lies within the derivative's range on the segment (grid of 9, 1e-6 slack)",
+                        detail="; ".join(notes))
 
 
 def check_pas_derivative_floor(density: str) -> CheckResult:
     """|dF/dK(xi, rho_hat)| >= mu0/2 on [K*, K_hat] "for nu + nu' small enough"."""
     st = setup(density)
-    worst = None
     notes = []
-    for n1, (kh, F0, gap, hmin, hmax, ev) in _pas_cases(density):
+
+    def at(case):
+        n1, (kh, F0, gap, hmin, hmax, ev) = case
         c = kde_case(density, n1)
         notes.append(f"n1={n1}: min dF/dK={hmin:.4g} (nu+nu'={c.nu + c.nu_prime:.3g}, event {ev})")
         if not ev or math.isnan(kh):
-            continue
-        worst = worse_ratio(worst, st.mu0 / 2, abs(hmin), f"n1={n1}")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
+            return None
+        return st.mu0 / 2, abs(hmin), f"n1={n1}"
+    worst = sweep_ratio(at, _pas_cases(density), empty=NO_EVENT)
     return bound_result("pas_derivative_floor", density, f"{_S} (proof): |dF/dK(xi, rho_hat)| >= mu0/2", worst,
-                  "numerics.plugin_pv_hessian on [K*, K_hat]", detail=f"mu0 = {st.mu0:.4g}; " + "; ".join(notes)
-                  + "; reported as mu0/2 (value) vs min |dF/dK| (reference)")
+                        "numerics.plugin_pv_hessian on [K*, K_hat]", detail=f"mu0 = {st.mu0:.4g}; " + "; ".join(notes)
+                        + "; reported as mu0/2 (value) vs min |dF/dK| (reference)")
 
 
 def check_pas_J_bound(density: str) -> CheckResult:
     """eq. (plug-and-solve-J): J(K_hat) - J* = 1/2 H(xi') (K_hat-K*)^2 <= L0/(2 mu0^2/4) |F(K*,rho_hat) - F(K*,rho)|^2."""
     st = setup(density)
-    worst = None
-    for n1, (kh, F0, gap, hmin, hmax, ev) in _pas_cases(density):
+
+    def at(case):
+        n1, (kh, F0, gap, hmin, hmax, ev) = case
         if not ev or math.isnan(kh):
-            continue
-        worst = worse_ratio(worst, gap, st.L0 / (2 * st.mu0 ** 2 / 4) * F0 ** 2, f"n1={n1}")
-        worst = worse_ratio(worst, gap, st.L0 / 2 * (kh - st.k_star) ** 2 + 1e-16, f"n1={n1} (Taylor with d2J/dK2 <= L0)")
-    if worst is None:
-        worst = (0.0, 1.0, "no n1 in the event")
+            return None
+        return [(gap, st.L0 / (2 * st.mu0 ** 2 / 4) * F0 ** 2, f"n1={n1}"),
+                (gap, st.L0 / 2 * (kh - st.k_star) ** 2 + 1e-16, f"n1={n1} (Taylor with d2J/dK2 <= L0)")]
     return bound_result("pas_J_bound", density, f"{_S} (proof): eq. (plug-and-solve-J) J(K_hat) - J* <= L0/(2 mu0^2/4) |F(K*,rho_hat) - F(K*,rho)|^2",
-                  worst, "numerics.cost at K_hat and K*; F(K*, rho) = 0 (K* is the PV root)", detail=skipped(density))
+                        sweep_ratio(at, _pas_cases(density), empty=NO_EVENT), "numerics.cost at K_hat and K*; F(K*, rho) = 0 (K* is the PV root)",
+                        detail=skipped(density))
 
 
 def check_pas_mse(density: str) -> CheckResult:
     """eq. (plug-and-solve-MSE): mean over seeds of J(K_hat) - J* <= 2 L0/mu0^2 mean |F(K*,rho_hat) - F(K*,rho)|^2."""
     st = setup(density)
-    worst = None
     notes = []
-    for n1 in N1_GRID[:2]:
+
+    def at(n1):
         runs = [_pas(density, n1, sd) for sd in range(PAS_SEEDS)]
         ok = [r for r in runs if r[5] and not math.isnan(r[0])]
         if not ok:
             notes.append(f"n1={n1}: no seed in the event")
-            continue
+            return None
         mg = float(np.mean([r[2] for r in ok]))
         mf = float(np.mean([r[1] ** 2 for r in ok]))
         notes.append(f"n1={n1}: E[J(K_hat)-J*] = {mg:.3g}, 2L0/mu0^2 E|F|^2 = {2 * st.L0 / st.mu0 ** 2 * mf:.3g} ({len(ok)}/{PAS_SEEDS} seeds in the event)")
-        worst = worse_ratio(worst, mg, 2 * st.L0 / st.mu0 ** 2 * mf, f"n1={n1}")
-    if worst is None:
-        worst = (0.0, 1.0, "no seed in the event")
+        return mg, 2 * st.L0 / st.mu0 ** 2 * mf, f"n1={n1}"
+    worst = sweep_ratio(at, N1_GRID[:2], empty=(0.0, 1.0, "no seed in the event"))
     return bound_result("pas_mse", density, f"{_S} (proof): eq. (plug-and-solve-MSE) E[J(K_hat) - J*] <= 2L0/mu0^2 E|F(K*,rho_hat) - F(K*,rho)|^2",
-                  worst, f"sample means over {PAS_SEEDS} seeded KDEs on the event (n1 = 1e3, 1e4)", detail="; ".join(notes))
+                        worst, f"sample means over {PAS_SEEDS} seeded KDEs on the event (n1 = 1e3, 1e4)", detail="; ".join(notes))
