@@ -291,9 +291,9 @@ def check_persistence_far_identity(density: str) -> CheckResult:
     bound = float(np.max(st.rho.pdf(b) * np.abs(b) / np.abs(v) ** 3)) * (st.rho.hi - st.rho.lo)
     ok_far = max(ratios) <= bound
     r = equality_result("persistence_far_identity", density, f"{_PE} (b.1) proof: far-region difference = -eps^2 rho b/((1+bK*)((1+bK*)^2+eps^2)) = O(eps^2)",
-               worst, POINT_RTOL * 1e3, "pointwise on 400 far-region points; far integral by scipy.integrate.quad",
-               "the left side subtracts two O(1) numbers whose difference is O(eps^2): relative to the terms, ~1e-13",
-               detail="|far part|/eps^2 = " + ", ".join(f"{x:.4g}" for x in ratios) + f" <= majorant (b_max-b_min) sup rho|b|/|v|^3 = {bound:.4g}: {ok_far}")
+                        worst, POINT_RTOL * 1e3, "pointwise on 400 far-region points; far integral by scipy.integrate.quad",
+                        "the left side subtracts two O(1) numbers whose difference is O(eps^2): relative to the terms, ~1e-13",
+                        detail="|far part|/eps^2 = " + ", ".join(f"{x:.4g}" for x in ratios) + f" <= majorant (b_max-b_min) sup rho|b|/|v|^3 = {bound:.4g}: {ok_far}")
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and ok_far)})
 
 
@@ -327,9 +327,9 @@ def check_persistence_quadratic_term(density: str) -> CheckResult:
         q = sym_integral(lambda s: (_f_pers(st, s) - f0 - s * f1) * K * s / (K * K * s * s + eps * eps), 0.0, st.R, eps / abs(K))
         return abs(q), printed + QUAD_ABS, f"eps={eps:g}"
     return bound_result("persistence_quadratic_term", density, f"{_PE} (b.1) proof: quadratic remainder <= ||f''|| R^2/(2 (K*)^2)",
-                  sweep_ratio(at, EPS_GRID), "graded Gauss-Legendre of r(s) K* s/(K*^2 s^2+eps^2), r = f(s) - f(0) - s f'(0)",
-                  detail=f"printed bound {printed:.4g}; the displayed integrand |r||K* s|/(K*^2 s^2) gives ||f''|| R^2/(2|K*|) = {derived:.4g} "
-                  f"(the printed 1/K*^2 omits the factor |K*| of the numerator; it is the larger bound here since |K*| = {abs(K):.4g} < 1)")
+                        sweep_ratio(at, EPS_GRID), "graded Gauss-Legendre of r(s) K* s/(K*^2 s^2+eps^2), r = f(s) - f(0) - s f'(0)",
+                        detail=f"printed bound {printed:.4g}; the displayed integrand |r||K* s|/(K*^2 s^2) gives ||f''|| R^2/(2|K*|) = {derived:.4g} "
+                        f"(the printed 1/K*^2 omits the factor |K*| of the numerator; it is the larger bound here since |K*| = {abs(K):.4g} < 1)")
 
 
 def _c_k(st: Setup) -> tuple[float, float]:
@@ -352,8 +352,8 @@ def check_persistence_ck(density: str) -> CheckResult:
             mvt.append(hq / st.mu0)
     ok_mvt = all(x >= 1 - BOUND_RTOL for x in mvt)
     r = bound_result("persistence_ck", density, f"{_PE} (b): |K_eps* - K*| <= C_K eps, C_K = 2 pi|rho'(b*) b* + rho(b*)|/(mu0 K*^2)", worst,
-               "K_eps* by Brent on numerics.grad; mu0 = numerics.local_constants(eps0=0.1)",
-               detail=f"C_1 = {c1:.6g}, C_K = {ck:.6g}; (b.2) MVT Hessian / mu0 = " + ", ".join(f"{x:.4g}" for x in mvt) + f" (>= 1: {ok_mvt})")
+                     "K_eps* by Brent on numerics.grad; mu0 = numerics.local_constants(eps0=0.1)",
+                     detail=f"C_1 = {c1:.6g}, C_K = {ck:.6g}; (b.2) MVT Hessian / mu0 = " + ", ".join(f"{x:.4g}" for x in mvt) + f" (>= 1: {ok_mvt})")
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and ok_mvt)})
 
 
@@ -371,7 +371,7 @@ def check_persistence_gap_bound(density: str) -> CheckResult:
         worst = worse_ratio(worst, gap, st.L0 / 2 * (ke - st.k_star) ** 2 + 1e-16, f"eps={eps:g} (gap vs L0/2 (K_eps*-K*)^2)")
         worst = worse_ratio(worst, st.L0 / 2 * (ke - st.k_star) ** 2, st.L0 * ck ** 2 * eps ** 2 / 2, f"eps={eps:g} (vs L0 C_K^2 eps^2/2)")
     r = bound_result("persistence_gap_bound", density, f"{_PE} (c): 0 <= J_eps(K*) - J_eps(K_eps*) <= L0/2 (K_eps*-K*)^2 <= L0 C_K^2 eps^2/2",
-               worst, "numerics.cost at K* and K_eps*; L0 = max Hessian (numerics.local_constants)",
-               reason="a bound; the 1e-16 floor is the rounding of a difference of two O(1) costs",
-               detail=f"negative gaps at eps = {neg}" if neg else "gaps nonnegative")
+                     worst, "numerics.cost at K* and K_eps*; L0 = max Hessian (numerics.local_constants)",
+                     reason="a bound; the 1e-16 floor is the rounding of a difference of two O(1) costs",
+                     detail=f"negative gaps at eps = {neg}" if neg else "gaps nonnegative")
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and not neg)})

@@ -175,8 +175,8 @@ def check_pl_linear_term(density: str, bound: Optional[float] = None) -> CheckRe
             worst_eq = worse_error(worst_eq, lin, closed, max(1.0, abs(closed)), f"K={K:.6g}, eps={eps:g}")
             worst_b = worse_ratio(worst_b, abs(closed), cl, f"K={K:.6g}, eps={eps:g}")
     r = bound_result("pl_linear_term", density, f"{_L} (Appendix A, Step 1): linear term = -g'(b_s)/K^2 [2R - 2 eps/|K| arctan(|K|R/eps)], |.| <= 2 sup|g'| R/(|K*|-delta)^2",
-               worst_b, "closed form vs graded Gauss-Legendre; bound from sup|g'| (20001 points)",
-               detail=f"closed form vs quadrature: max rel err {worst_eq[2]:.2g} at {worst_eq[3]}; bound = {cl:.6g}")
+                     worst_b, "closed form vs graded Gauss-Legendre; bound from sup|g'| (20001 points)",
+                     detail=f"closed form vs quadrature: max rel err {worst_eq[2]:.2g} at {worst_eq[3]}; bound = {cl:.6g}")
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and worst_eq[2] <= INTEGRAL_RTOL)})
 
 

@@ -165,8 +165,8 @@ def check_delta_nprime_bound(density: str) -> CheckResult:
             nz = s != 0
             mvt = worse_ratio(mvt, float(np.max(np.abs(N[nz] / s[nz]))), float(np.max(np.abs(Np))) * (1 + 1e-3), f"n1={c.n1}, K={float(K):.6g}")
     r = bound_result("delta_nprime_bound", density, f"{_D} (proof): |N'(xi)| <= 2 nu' ||rho|| + 2 nu ||rho'||", worst or NO_EVENT,
-               "N' = f' rho_bar - f rho_bar' + f_bar' rho - f_bar rho' on 401 points of S_K(R)",
-               detail=skipped(density) + (f"; MVT |N(b_s+s)/s| <= (1 + 1e-3) max|N'| (401-point grid max, a lower bound of the sup): worst ratio {mvt[0] / mvt[1]:.4g}" if mvt else ""))
+                     "N' = f' rho_bar - f rho_bar' + f_bar' rho - f_bar rho' on 401 points of S_K(R)",
+                     detail=skipped(density) + (f"; MVT |N(b_s+s)/s| <= (1 + 1e-3) max|N'| (401-point grid max, a lower bound of the sup): worst ratio {mvt[0] / mvt[1]:.4g}" if mvt else ""))
     ok = r.passed and (mvt is None or mvt[0] <= mvt[1])
     return CheckResult(**{**r.as_dict(), "passed": bool(ok)})
 

@@ -49,7 +49,7 @@ def check_name(short: str, density: str) -> str:
 
 
 def bound_result(short: str, density: str, ref: str, worst: tuple[float, float, str], method: str, reason: str = "",
-           detail: str = "", tol: float = 1.0 + BOUND_RTOL) -> CheckResult:
+                 detail: str = "", tol: float = 1.0 + BOUND_RTOL) -> CheckResult:
     """worst = (lhs, rhs, where) at the largest ratio lhs/rhs."""
     lhs, rhs, where = worst
     ratio = lhs / rhs if rhs not in (0.0, math.inf) else (0.0 if rhs == math.inf or lhs <= 0 else math.inf)
@@ -71,7 +71,7 @@ def worse_ratio(cur: Optional[tuple[float, float, str]], lhs: float, rhs: float,
 
 
 def equality_result(short: str, density: str, ref: str, worst: tuple[float, float, float, str], tol: float, method: str,
-           reason: str, kind: str = "rel", detail: str = "") -> CheckResult:
+                    reason: str, kind: str = "rel", detail: str = "") -> CheckResult:
     """worst = (value, reference, error, where)."""
     val, refv, err, where = worst
     return CheckResult(name=check_name(short, density), ref=ref, reference=refv, value=val, error=err, tolerance=tol,

@@ -282,7 +282,7 @@ def make_result(
 
 
 def both_signs(name: str, ref: str, build: Callable[[sp.Symbol], tuple[sp.Expr, sp.Expr]],
-                detail: str) -> CheckResult:
+               detail: str) -> CheckResult:
     """Run an identity for K > 0 and K < 0; ``build(K) -> (reference, value)``."""
     refs, vals, ok = [], [], True
     for K in (Kpos, Kneg):

@@ -168,7 +168,7 @@ def check_budget_unroll(density: str) -> CheckResult:
             a = gamma * a + c_
             worst = worse_ratio(worst, a, gamma ** n * a0 + c_ * st.L0 / st.mu0, f"c={c_:g}, n={n}")
     return bound_result("budget_unroll", density, f"{_TT} (proof, Step 4): a_n <= gamma^n Delta_init + (bias + variance terms) L0/mu0 ... /(2 mu0)",
-                  worst, "the recursion iterated with equality vs the unrolled bound", detail=f"gamma = 1 - mu0/L0 = {gamma:.6g}")
+                        worst, "the recursion iterated with equality vs the unrolled bound", detail=f"gamma = 1 - mu0/L0 = {gamma:.6g}")
 
 
 def check_budget_delta_init(density: str) -> CheckResult:

@@ -81,10 +81,10 @@ def check_bias_representation(density: str) -> CheckResult:
     if worst is None:
         worst = (0.0, 0.0, 0.0, "no n1 in the event")
     return equality_result("bias_representation", density, f"{_B} (proof): beta(K) = int_{{S_K(R)}} Delta psi [rho + rho(2b_sing - b)] db",
-                  worst, 1e-9, "E[psi~_(rho_hat,R)] (graded rule, panels <= h/32) - numerics.grad vs the integral of Delta psi (rho + rho_bar)",
-                  "relative to max(1, |beta|); the graded rule is converged to ~1e-11 on the KDE integrands",
-                  detail=skipped(density) + f"; numerics.estimator_moments('plugin').mean - grad differs from the integral by up to {em:.2g} "
-                  "(its panels do not resolve the KDE's kinks)")
+                           worst, 1e-9, "E[psi~_(rho_hat,R)] (graded rule, panels <= h/32) - numerics.grad vs the integral of Delta psi (rho + rho_bar)",
+                           "relative to max(1, |beta|); the graded rule is converged to ~1e-11 on the KDE integrands",
+                           detail=skipped(density) + f"; numerics.estimator_moments('plugin').mean - grad differs from the integral by up to {em:.2g} "
+                           "(its panels do not resolve the KDE's kinks)")
 
 
 def check_bias_parity(density: str) -> CheckResult:
@@ -137,7 +137,7 @@ def check_bias_arctan_integral(density: str) -> CheckResult:
             ok_le = ok_le and closed <= 2 * st.R / K ** 2
             worst = worse_error(worst, q, closed, closed, f"K={K:.6g}, eps={eps:g}")
     r = equality_result("bias_arctan_integral", density, f"{_B} (proof): int s^2/(K^2 s^2+eps^2) ds = 2R/K^2 - 2eps/|K|^3 arctan(|K|R/eps) <= 2R/K^2",
-               worst, INTEGRAL_RTOL, "scipy.integrate.quad (split at +-(eps/|K|) 4^k) vs the closed form", "smooth integrand")
+                        worst, INTEGRAL_RTOL, "scipy.integrate.quad (split at +-(eps/|K|) 4^k) vs the closed form", "smooth integrand")
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and ok_le)})
 
 

@@ -62,7 +62,7 @@ def sym_integral(f: Callable[[np.ndarray], np.ndarray], a: float, b: float, scal
 
 
 def one_sided(f: Callable[[np.ndarray], np.ndarray], a: float, b: float, scale: float, sign: float,
-               max_width: Optional[float] = None) -> float:
+              max_width: Optional[float] = None) -> float:
     x, w = graded_nodes(a, b, scale, max_width=max_width)
     return float(np.sum(w * f(sign * x)))
 
