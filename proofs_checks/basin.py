@@ -66,65 +66,38 @@ __all__ = [
 
 #: half-width of N_delta (the brief; the section 6 basin)
 DELTA = 0.14
-
-
 #: eps values where eps enters a step
 EPS_GRID = (1e-1, 1e-3, 1e-6)
-
-
 #: eps_0 of lem:uniform-PL-constant for mu0/L0: the largest eps of the grid
 EPS0 = 0.1
-
-
 #: KDE sample sizes
 N1_GRID = (1000, 10000, 100000)
-
-
 #: gains per grid of N_delta
 N_GAINS = 9
-
-
 #: root of the KDE seeds (SeedSequence([KDE_SEED, density index, n1]))
 KDE_SEED = 20240517
-
-
 #: kernel order of the KDE (s = 2: the biweight, nonnegative)
 S_ORDER = 2
-
-
 #: a bound LHS <= RHS is accepted up to this relative slack: float64 rounding of both sides (~1e-15) and the
 #: 1e-12 relative accuracy of the quadratures entering either side
 BOUND_RTOL = 1e-9
-
-
 #: identities between two quadratures of a bounded integrand (20-point graded Gauss-Legendre vs numerics):
 #: both are good to ~1e-13 relative; 1e-10 leaves room for the cancellation in odd integrands
 INTEGRAL_RTOL = 1e-10
-
-
 #: an integral that vanishes by odd parity is compared with the integral of the absolute integrand
 PARITY_RTOL = 1e-11
-
-
 #: absolute floor of a quadrature bound whose right side can be 0 (D1: g'' = f'' = 0): the rule's rounding on
 #: integrands of size <= 1/eps cancels to ~1e-12
 QUAD_ABS = 1e-11
-
-
 #: float64 identities evaluated pointwise (products and sums of O(1) numbers; eps-scale cancellations excluded)
 POINT_RTOL = 1e-11
-
-
 #: panels of a KDE integrand: at most h / KDE_PANELS wide (resolves the n1 kinks of rho_hat''; measured converged
 #: to ~1e-11 against h/256 at n1 = 1e4)
 KDE_PANELS = 32
-
-
 #: numerics.estimator_moments with a KDE plug-in: its panels do not resolve rho_hat's kinks (measured 2.4e-7 relative
 #: on E[psi~^2] and 4e-7 absolute on E[psi~] at n1 = 1e4); used where estimator_moments is the value side
 MOMENTS_KDE_RTOL = 1e-5
-
-
+#: the density index entering the KDE seeds
 DENSITY_INDEX = {"D1": 1, "D2": 2, "D3": 3, "D4": 4, "SM5": 5}
 
 

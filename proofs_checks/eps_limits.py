@@ -62,45 +62,27 @@ __all__ = [
 
 #: working digits of every sequence element (36 + the reference's guard digits).
 ASYM_DPS = 36
-
-
 #: digits for the Theorem 3.3 identity (the brief: dps >= 40).
 IDENTITY_DPS = 40
-
-
 #: eps_k = EPS0 / 2^k, k < LEVELS.
 EPS0 = Fraction(1, 10**5)
-
-
 LEVELS = 6
-
-
 #: a Richardson limit from 6 levels of eps <= 1e-5 (5 powers eliminated, truncation
 #: ~ (eps0/(|K| dist))^6 2^-15 < 1e-30) at 36-digit data: 25 digits demanded.
 LIMIT_RTOL = 1e-25
-
-
 #: the same for a *derived correction coefficient* (one more division by eps: one level fewer).
 COEFF_RTOL = 1e-18
-
-
 #: Theorem 3.3 identity B_eps + I_eps = raw (the brief: 25 digits at dps >= 40).
 IDENTITY_RTOL = 1e-25
-
-
 #: float64 quadrature: 1e-14 absolute on cost and grad (the eps = 0 contract's absolute part);
 #: a quotient by eps is held to NUM_ABS / eps.
 NUM_ABS = 1e-14
-
-
 #: numerics' Hessian parts for eps > 0 (the issue's contract, relative).
 NUM_EPS_RTOL = 1e-12
-
-
 #: the eps at which float64 counterparts are compared.
 NUM_EPS = 1e-3
 
-
+#: what a check accepts as ``density``
 Channel = Union[str, "numerics.Density", mpr.MpDensity]
 
 

@@ -40,17 +40,9 @@ __all__ = [
 
 
 METHOD_EXP = "sympy: exact exponent arithmetic (log-slopes in eta)"
-
-
 k = sp.Symbol("k", integer=True, nonnegative=True)
-
-
 s = k + 2  # smoothness exponent, an integer >= 2
-
-
 eta = sp.Symbol("eta", positive=True)
-
-
 x = sp.Symbol("x", real=True)  # an unknown exponent
 
 

@@ -106,15 +106,21 @@ def _m_s(st: Setup, K: float) -> tuple[float, float]:
     return rmin, (math.inf if rmin == 0 else st.h_prime_sup / (abs(K) * rmin))
 
 
+def _paired_integral(st: Setup, K: float, eps: float) -> tuple[Callable[[np.ndarray], np.ndarray], float]:
+    """(N, int_{S_K} N rho db) by graded Gauss-Legendre, N of :func:`_N_of`."""
+    bs, dk, _, _ = zone(st, float(K))
+    N = _N_of(st, float(K), eps)
+    return N, sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, eps / abs(K))
+
+
 def check_unbiased_split(density: str) -> CheckResult:
     """(a) E[psi~] = int_S N rho db + int_A psi rho db, against numerics.estimator_moments("paired").mean."""
     st = setup(density)
 
     def at(K, eps):
         bs, dk, sm, sp = zone(st, float(K))
-        N = _N_of(st, float(K), eps)
         sc = eps / abs(K)
-        iS = sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, sc)
+        N, iS = _paired_integral(st, K, eps)
         iA = one_sided(lambda s: psi_s(s, float(K), eps) * st.rho.pdf(bs + s), dk, sp, sc, 1.0) if sp > dk else 0.0
         iA += one_sided(lambda s: psi_s(s, float(K), eps) * st.rho.pdf(bs + s), dk, sm, sc, -1.0) if sm > dk else 0.0
         m = estimator_moments("paired", st.rho, float(K), eps).mean
@@ -131,10 +137,8 @@ def check_unbiased_involution(density: str) -> CheckResult:
 
     def at(K, eps):
         bs, dk, _, _ = zone(st, float(K))
-        N = _N_of(st, float(K), eps)
-        sc = eps / abs(K)
-        a = sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, sc)
-        b = sym_integral(lambda s: N(s) * st.rho.pdf(bs - s), 0.0, dk, sc)
+        N, a = _paired_integral(st, K, eps)
+        b = sym_integral(lambda s: N(s) * st.rho.pdf(bs - s), 0.0, dk, eps / abs(K))
         return a, b, max(1.0, abs(b)), f"K={K:.6g}, eps={eps:g}"
     return equality_result("unbiased_involution", density, f"{_P} (a) proof: int_S N rho db = int_S N rho(2b_sing - b) db",
                            sweep_error(at, st.gains, EPS_GRID), INTEGRAL_RTOL, "graded Gauss-Legendre, both sides",
@@ -147,12 +151,10 @@ def check_unbiased_half_sum(density: str) -> CheckResult:
 
     def at(K, eps):
         bs, dk, _, _ = zone(st, float(K))
-        N = _N_of(st, float(K), eps)
-        sc = eps / abs(K)
-        a = sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, sc)
+        _, a = _paired_integral(st, K, eps)
         # the half sum, integrated on each half-line separately (each piece is O(log(1/eps)))
         f = lambda s: 0.5 * (st.rho.pdf(bs + s) * psi_s(s, float(K), eps) + st.rho.pdf(bs - s) * psi_s(-s, float(K), eps))  # noqa: E731
-        b = sym_integral(f, 0.0, dk, sc)
+        b = sym_integral(f, 0.0, dk, eps / abs(K))
         return a, b, max(1.0, abs(b)), f"K={K:.6g}, eps={eps:g}"
     return equality_result("unbiased_half_sum", density, f"{_P} (a) proof: int_S N rho db = 1/2 int_S [rho psi + rho_bar psi_bar] db",
                            sweep_error(at, st.gains, EPS_GRID), INTEGRAL_RTOL, "graded Gauss-Legendre, both sides",

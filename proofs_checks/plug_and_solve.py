@@ -132,8 +132,6 @@ def check_supnorm_remark(claimed: sp.Expr = -(2 * s + 1) / (2 * (s - 1))) -> Che
 
 #: Monte-Carlo-free expectations in the plug-and-solve MSE check: seeds per n1
 PAS_SEEDS = 6
-
-
 _S = "prop:plug-and-solve-rate"
 
 

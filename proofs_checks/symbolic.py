@@ -72,79 +72,35 @@ __all__ = [
 
 
 METHOD_SIMPLIFY = "sympy: simplify(value - reference) == 0"
-
-
 METHOD_LIMIT = "sympy: exact closed form, then limit/series"
 
 
 # Numeric cross-checks (mpmath) are smoke tests of an exact result; 1e-10 relative
 # is far above the quadrature error at 30 digits and far below any real discrepancy.
 MPMATH_DPS = 30
-
-
 MPMATH_RTOL = 1e-10
 
-
+# symbols, with their assumptions declared once
 t = sp.Symbol("t", real=True)
-
-
 s = sp.Symbol("s", real=True)
-
-
 b = sp.Symbol("b", real=True)
-
-
 u = sp.Symbol("u", real=True)
-
-
 y = sp.Symbol("y", real=True)
-
-
 T = sp.Symbol("T", positive=True)
-
-
 eps = sp.Symbol("epsilon", positive=True)
-
-
 R = sp.Symbol("R", positive=True)
-
-
 h = sp.Symbol("h", real=True)
-
-
 delta = sp.Symbol("delta", positive=True)
-
-
 c = sp.Symbol("c", positive=True)
-
-
 Kpos = sp.Symbol("K", positive=True)
-
-
 Kneg = sp.Symbol("K", negative=True)
-
-
 Kreal = sp.Symbol("K", real=True, nonzero=True)
-
-
 s_plus = sp.Symbol("s_plus", positive=True)
-
-
 s_minus_abs = sp.Symbol("m", positive=True)  # |s_-|
-
-
 s_minus = -s_minus_abs
-
-
 b_min = sp.Symbol("b_min", positive=True)
-
-
 b_max = sp.Symbol("b_max", positive=True)
-
-
 rho = sp.Function("rho")
-
-
 rho_hat = sp.Function("rho_hat")
 
 

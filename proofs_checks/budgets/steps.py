@@ -44,13 +44,9 @@ __all__ = [
 
 #: eta values of the budget (Step 5) checks
 ETA_GRID = (1e-2, 1e-3)
-
-
 #: section-6 Algorithm 2 constants (c_R, c_1, c_h) used for the Step 5 budget (numerics.plugin.SECTION6_ALG2_CONSTANTS)
 # INTEGRATE: import the section-6 Algorithm 2 constants from numerics
 C_R, C_1, C_H = 0.6, 0.5, 1.0
-
-
 _TT = "thm:total-sample-complexity-pl-basin"
 
 
