@@ -47,7 +47,7 @@ __all__ = [
 
 
 #: joint continuity at eps = 0: sup_K |H(K, eps) - H(K, 0)| at the smallest eps may be up to this factor times the
-#: leading O(eps) term pi sup|g'| eps / K_min^3 (proofs_checks.asymptotics: (H_eps - H_0)/eps -> pi g'(b_s)/|K|^3)
+#: leading O(eps) term pi sup|g'| eps / K_min^3 (proofs_checks.hessian_decomposition.check_hessian_eps_rate: (H_eps - H_0)/eps -> pi g'(b_s)/|K|^3)
 CONTINUITY_FACTOR = 2.0
 _L = "lem:uniform-PL-constant"
 
