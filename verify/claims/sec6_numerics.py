@@ -86,16 +86,8 @@ def _unique_root(name: str):
         mp = src.mp_kstar(ctx, name)
         n_mp = len(mp.roots)
         methods = {"mp_reference roots (24-point sign scan + Anderson-Bjorck)": float(n_mp)}
-        try:
-            n_num = float(len(src.kstar(ctx, name).roots))
-            methods["numerics.k_star roots"] = n_num
-        except NotImplementedError:
-            grad = src.need("numerics", "grad")
-            rho = src.density(ctx, name)
-            b = np.linspace(rho.lo, rho.hi, 2001)[1:-1]
-            g = grad(rho, -1.0 / b)
-            n_num = float(np.count_nonzero(np.sign(g[1:]) != np.sign(g[:-1])))
-            methods["sign changes of numerics.grad on 1999 poles"] = n_num
+        n_num = float(len(src.kstar(ctx, name).roots))
+        methods["numerics.k_star roots"] = n_num
         return Recomputed(value=float(n_num), methods=methods, passed=bool(n_num == n_mp == 1),
                           detail=f"{int(n_num)} root(s) of dJ/dK in (-1/b_min, -1/b_max) (numerics), {n_mp} (mpmath).")
 
@@ -157,11 +149,8 @@ def _d2_extremes(ctx: AuditContext, delta: float) -> dict[str, float]:
         Hc = (np.asarray(grad(rho, Ks + step)) - np.asarray(grad(rho, Ks - step))) / (2 * step)
         out = {"mu0": float(H.min()), "L0": float(H.max()), "mu0_cd": float(Hc.min()), "L0_cd": float(Hc.max()),
                "k_mu": float(Ks[H.argmin()]), "k_L": float(Ks[H.argmax()])}
-        try:
-            lc = src.local_constants(ctx, "D2", delta)
-            out["mu0_lc"], out["L0_lc"] = float(lc.mu0), float(lc.L0)
-        except NotImplementedError:
-            pass
+        lc = src.local_constants(ctx, "D2", delta)
+        out["mu0_lc"], out["L0_lc"] = float(lc.mu0), float(lc.L0)
         return out
 
     return ctx.cached(("d2_extremes", delta), compute)
