@@ -31,7 +31,7 @@ import numpy as np
 import scipy.optimize
 
 import numerics
-from numerics.constants import pole_margin
+from numerics.basin import pole_margin
 
 __all__ = [
     "DELTA",
