@@ -39,7 +39,7 @@ import mpmath
 from mpmath import mpf
 
 import numerics
-from proofs_checks import mp_reference as mpr
+from proofs_checks.references import mp as mpr
 from proofs_checks.result import CheckResult
 
 __all__ = [

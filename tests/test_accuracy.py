@@ -27,7 +27,7 @@ from hypothesis import Phase, example, given, settings
 from hypothesis import strategies as st
 
 import numerics
-from proofs_checks import mp_reference as mpr
+from proofs_checks.references import mp as mpr
 
 # ---------------------------------------------------------------- contract
 #: PV gradient at eps = 0 (the issue's contract): relative ...

@@ -1,4 +1,5 @@
-"""Tests of the certified Arb enclosures (proofs_checks/arb_enclosures.py).
+"""Tests of the certified Arb enclosures (proofs_checks/references/arb) and their checks
+(proofs_checks/certificates.py).
 
 The mpmath references below are written inline, from the paper's text (sec. 6 Setup),
 independently of both the Arb module and numerics: PV integrals by subtraction of f(s),
@@ -19,17 +20,15 @@ from hypothesis import strategies as st
 import flint
 from flint import arb
 
-from proofs_checks.arb_enclosures import (
+from proofs_checks.certificates import check_numerics, check_radii, run_all
+from proofs_checks.references.arb import (
     DENSITY_NAMES,
     TARGET_RADIUS,
     ULP_TOLERANCE,
     arb_density,
     ball_distance_ulp,
-    check_numerics,
-    check_radii,
     enclosures,
     pv_contour_residue,
-    run_all,
 )
 
 MP_DPS = 30

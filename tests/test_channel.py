@@ -19,7 +19,7 @@ import pytest
 from flint import arb, ctx
 
 import numerics
-from proofs_checks.arb_enclosures import (
+from proofs_checks.references.arb import (
     PREC,
     TARGET_RADIUS,
     ULP_TOLERANCE,

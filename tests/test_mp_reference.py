@@ -1,4 +1,4 @@
-"""Self-tests of the mpmath reference (proofs_checks/mp_reference.py).
+"""Self-tests of the mpmath reference (proofs_checks/references/mp).
 
 Known answers, each from a method other than the reference's own:
 * sympy closed forms of J, J', J'' and J_eps, J_eps', J_eps'' for the
@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from proofs_checks import mp_reference as mpr
+from proofs_checks.references import mp as mpr
 
 #: precision of the reference in these tests, and the digits demanded of it.
 DPS = 32

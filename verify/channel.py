@@ -284,7 +284,7 @@ class Channel:
 
 
 def _arb_family(family: str, params: Sequence[str], lo: str, hi: str, name: str) -> tuple[Any, str]:
-    from proofs_checks import arb_enclosures as ae
+    from proofs_checks.references import arb as ae
 
     try:
         if family == "uniform":
@@ -417,7 +417,7 @@ def build_channel(spec: Optional[str], *, support: Optional[str] = None, gains_f
     if cs.kind == "paper":
         d = numerics.paper_density(cs.family)
         if cs.family in ("D1", "D2", "D3", "D4"):
-            from proofs_checks.arb_enclosures import arb_density
+            from proofs_checks.references.arb import arb_density
 
             a, why = arb_density(cs.family), ""
         else:
@@ -550,7 +550,7 @@ class ChannelReport:
 
 
 def _enclosure(ch: Channel, ks: Any) -> dict:
-    from proofs_checks.arb_enclosures import ULP_TOLERANCE, ball_distance_ulp, enclosures_for
+    from proofs_checks.references.arb import ULP_TOLERANCE, ball_distance_ulp, enclosures_for
 
     if ch.arb is None:
         return {"certified": False, "reason": ch.arb_reason}

@@ -57,7 +57,7 @@ def density(ctx: AuditContext, name: str) -> Any:
 
 
 def mp_density(ctx: AuditContext, name: str) -> Any:
-    return ctx.cached(("mp_density", name), lambda: need("proofs_checks.mp_reference", "mp_density")(name))
+    return ctx.cached(("mp_density", name), lambda: need("proofs_checks.references.mp", "mp_density")(name))
 
 
 def kstar(ctx: AuditContext, name: str) -> Any:
@@ -67,12 +67,12 @@ def kstar(ctx: AuditContext, name: str) -> Any:
 
 def mp_kstar(ctx: AuditContext, name: str) -> Any:
     """proofs_checks.mp_reference.k_star at ctx.mp_dps (subtraction PV quadrature + Anderson-Bjorck)."""
-    return ctx.cached(("mp_kstar", name, ctx.mp_dps), lambda: need("proofs_checks.mp_reference", "k_star")(mp_density(ctx, name), dps=ctx.mp_dps))
+    return ctx.cached(("mp_kstar", name, ctx.mp_dps), lambda: need("proofs_checks.references.mp", "k_star")(mp_density(ctx, name), dps=ctx.mp_dps))
 
 
 def arb(ctx: AuditContext, name: str) -> Any:
     """proofs_checks.arb_enclosures.enclosures(name): certified Arb balls of K*, H*, J*."""
-    return ctx.cached(("arb", name), lambda: need("proofs_checks.arb_enclosures", "enclosures")(name))
+    return ctx.cached(("arb", name), lambda: need("proofs_checks.references.arb", "enclosures")(name))
 
 
 def local_constants(ctx: AuditContext, name: str, delta: float, eps0: float = 0.0) -> Any:
@@ -94,13 +94,22 @@ def _call_run_all(fn: Callable[..., Any], ctx: AuditContext) -> Any:
     return fn(**kw)
 
 
+#: suites whose module path differs from proofs_checks.<suite name> (the name stays in claim ids)
+SUITE_MODULES = {"arb_enclosures": "proofs_checks.certificates"}
+
+
+def suite_module(module: str) -> str:
+    """The dotted module path of the proofs_checks suite named ``module``."""
+    return SUITE_MODULES.get(module, f"proofs_checks.{module}")
+
+
 def run_suite(module: str, mode: str = "quick", dps: int = 20, seed: int = 0) -> list[Any]:
     """Run proofs_checks.<module>: one entry per ALL_CHECKS callable (a CheckResult, a list of them,
     or the string "EXCEPTION: ..." when the check itself raised); [run_all()] without ALL_CHECKS."""
-    m = need(f"proofs_checks.{module}")
+    m = need(suite_module(module))
     fns = getattr(m, "ALL_CHECKS", None)
     if not fns:
-        return [list(_call_run_all(need(f"proofs_checks.{module}", "run_all"), AuditContext(mode, seed, max(dps, 10), parallel=False)))]
+        return [list(_call_run_all(need(suite_module(module), "run_all"), AuditContext(mode, seed, max(dps, 10), parallel=False)))]
     out: list[Any] = []
     for fn in fns:
         try:
@@ -130,7 +139,7 @@ def prefetch(ctx: AuditContext, modules: list[str]) -> None:
     """Start the proofs_checks suites in the background worker (slowest first)."""
     for mod in modules:
         try:
-            need(f"proofs_checks.{mod}")
+            need(suite_module(mod))
         except NotImplementedError:
             continue
         ctx.background(("suite", mod), run_suite, mod, ctx.mode, ctx.mp_dps, ctx.seed)

@@ -43,7 +43,7 @@ def claims() -> list[Claim]:
     out: list[Claim] = []
     for mod in SUITES:
         try:
-            m = importlib.import_module(f"proofs_checks.{mod}")
+            m = importlib.import_module(src.suite_module(mod))
         except ModuleNotFoundError:
             m = None
         fns = getattr(m, "ALL_CHECKS", None) if m is not None else None

@@ -175,7 +175,7 @@ def _d2_const(which: str):
             methods["numerics.local_constants"] = e[key + "_lc"]
         if not ctx.quick:
             methods["mp_reference.hessian at the extremal grid point"] = src.fnum(
-                src.need("proofs_checks.mp_reference", "hessian")(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
+                src.need("proofs_checks.references.mp", "hessian")(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
         return Recomputed(value=e[key], methods=methods, settings={"eps range": "eps = 0 (SM6 defines mu0(delta), L0(delta) from eq. hess_Kstar)", "grid": GRID_POINTS},
                           detail=f"Attained at K - K* = {at - numerics_kstar(ctx, 'D2')[0]:+.3g}.")
 
@@ -247,7 +247,7 @@ def _gap_approx(ctx: AuditContext) -> Recomputed:
     ok = offs[errs_a <= GAP_TOLERANCE_PAPER]
     thr = float(ok.max()) if ok.size else 0.0
     # second method: mpmath gaps at the threshold and at the warm start
-    mpr = src.need("proofs_checks.mp_reference")
+    mpr = src.need("proofs_checks.references.mp")
     md = src.mp_density(ctx, "D2")
     km = src.mp_kstar(ctx, "D2")
     gw = src.fnum(mpr.cost(md, km.k_star + WARM_START_OFFSET, dps=ctx.mp_dps)) - src.fnum(km.j_star)

@@ -49,7 +49,7 @@ def _central_difference_agreement(ctx: AuditContext) -> Recomputed:
     rho = src.density(ctx, "D4")
     cost = src.need("numerics", "cost")
     cd = float((cost(rho, k + CD_STEP) - 2 * cost(rho, k) + cost(rho, k - CD_STEP)) / CD_STEP ** 2)
-    mpr = src.need("proofs_checks.mp_reference")
+    mpr = src.need("proofs_checks.references.mp")
     md = src.mp_density(ctx, "D4")
     km = src.mp_kstar(ctx, "D4")
     cdm = src.fnum((mpr.cost(md, km.k_star + CD_STEP, dps=ctx.mp_dps) - 2 * km.j_star + mpr.cost(md, km.k_star - CD_STEP, dps=ctx.mp_dps)) / CD_STEP ** 2)

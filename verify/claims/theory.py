@@ -131,7 +131,7 @@ def _hess_decomp(name: str):
         k, _ = numerics_kstar(ctx, name)
         rho = src.density(ctx, name)
         parts = src.need("numerics", "hessian_parts")(rho, k, 1e-2)
-        mpr = src.need("proofs_checks.mp_reference")
+        mpr = src.need("proofs_checks.references.mp")
         raw = mpr.hessian_eps_raw(src.mp_density(ctx, name), k, mpmath.mpf("0.01"), dps=ctx.mp_dps)
         return float(parts.boundary + parts.integral), src.fnum(raw), f"{name}, K = K*, eps = 1e-2: numerics B_eps + I_eps vs mpmath eq. hess_raw;"
 
@@ -140,7 +140,7 @@ def _hess_decomp(name: str):
 
 def _pv_equals_derivative(name: str):
     def fn(ctx):
-        mpr = src.need("proofs_checks.mp_reference")
+        mpr = src.need("proofs_checks.references.mp")
         md = src.mp_density(ctx, name)
         K = mpmath.mpf("-1.05")
         h = mpmath.mpf("1e-7")
@@ -153,7 +153,7 @@ def _pv_equals_derivative(name: str):
 
 def _one_sided(name: str, side: int):
     def fn(ctx):
-        mpr = src.need("proofs_checks.mp_reference")
+        mpr = src.need("proofs_checks.references.mp")
         md = src.mp_density(ctx, name)
         K = mpmath.mpf("-1.05")
         h = side * mpmath.mpf("1e-7")
@@ -175,7 +175,7 @@ def _phi_signs(ctx):
 
 def _log_divergence(name: str):
     def fn(ctx):
-        mpr = src.need("proofs_checks.mp_reference")
+        mpr = src.need("proofs_checks.references.mp")
         md = src.mp_density(ctx, name)
         K = mpmath.mpf("-1.05")
         h1, h2 = mpmath.mpf("1e-4"), mpmath.mpf("1e-6")
@@ -191,7 +191,7 @@ def _log_divergence(name: str):
 
 def _variance_leading(name: str):
     def fn(ctx):
-        mpr = src.need("proofs_checks.mp_reference")
+        mpr = src.need("proofs_checks.references.mp")
         md = src.mp_density(ctx, name)
         k = src.mp_kstar(ctx, name).k_star
         e = mpmath.mpf("1e-5")
@@ -218,7 +218,7 @@ def _asymmetry_sign(name: str):
         md = src.mp_density(ctx, name)
         km = src.fnum(src.mp_kstar(ctx, name).k_star)
         tm = term(km, lambda b: float(md.pdf(mpmath.mpf(b))), lambda b: float(md.dpdf(mpmath.mpf(b))))
-        mpr = src.need("proofs_checks.mp_reference")
+        mpr = src.need("proofs_checks.references.mp")
         with mpmath.workdps(ctx.mp_dps):
             e = mpmath.mpf("1e-5")
             kk = src.mp_kstar(ctx, name).k_star
@@ -278,7 +278,7 @@ def _boundary_bound(ctx: AuditContext) -> Recomputed:
 
 def _persistence(part: str):
     def recompute(ctx: AuditContext) -> Recomputed:
-        mpr = src.need("proofs_checks.mp_reference")
+        mpr = src.need("proofs_checks.references.mp")
         md = src.mp_density(ctx, "D2")
         ks = src.mp_kstar(ctx, "D2")
         e = mpmath.mpf("1e-3")
@@ -303,7 +303,7 @@ def _persistence(part: str):
 
 
 def _bias_rate(ctx: AuditContext) -> Recomputed:
-    mpr = src.need("proofs_checks.mp_reference")
+    mpr = src.need("proofs_checks.references.mp")
     md = src.mp_density(ctx, "D2")
     ks = src.mp_kstar(ctx, "D2")
     k = ks.k_star
@@ -339,7 +339,7 @@ def _variance_bound(ctx: AuditContext) -> Recomputed:
         PS = mpmath.quad(md.pdf, S)
         supA = max(abs(b / (1 + b * k)) for b in mpmath.linspace(A[0], A[1], 201))
         bound = M ** 2 * PS + supA ** 2
-        gj = src.fnum(src.need("proofs_checks.mp_reference").grad_eps(md, k, e, dps=15))
+        gj = src.fnum(src.need("proofs_checks.references.mp").grad_eps(md, k, e, dps=15))
     return Recomputed(value=float(var - bound), methods={"mpmath": float(var - bound)},
                       detail=f"D2, K*, eps = 1e-3: Var[psi~] = {float(var):.4g} <= M_S^2 Pr(S) + sup_A|b/(1+bK)|^2 = {float(bound):.4g}; "
                              f"E[psi~] = {float(m1):.6g} vs dJ_eps/dK = {gj:.6g} (unbiasedness).")

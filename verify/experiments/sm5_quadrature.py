@@ -42,7 +42,7 @@ import numpy as np
 import scipy.integrate
 
 import numerics
-from proofs_checks import mp_reference as mpr
+from proofs_checks.references import mp as mpr
 
 __all__ = [
     "CUTOFF_H",

@@ -1,0 +1,53 @@
+r"""The population cost J(K) (eq. cost_param) and its regularization J_eps(K) (eq. reg_cost) in mpmath.
+
+.. math:: J(K) = \int \rho(b)\log|1+bK|\,db, \qquad
+          J_\varepsilon(K) = \int \rho(b)\,\tfrac12\log\big((1+bK)^2+\varepsilon^2\big)\,db,
+
+by tanh-sinh split at the pole b_sing = -1/K (an integrable log singularity at the end of a
+piece) and at the kinks of rho; for eps > 0 also at b_s +- 10^j eps/|K|.
+
+>>> from proofs_checks.references.mp.densities import mp_density
+>>> print(cost(mp_density("D1"), -1, dps=15))          # int_{1/2}^{3/2} log|1 - b| db = -1 - log 2
+-1.69314718055995
+"""
+
+from __future__ import annotations
+
+import mpmath
+from mpmath import mpf
+
+from proofs_checks.references.mp.densities import MpDensity
+from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
+from proofs_checks.references.mp.quadrature import eps_value, gain, peak_points, quad, split_points, working_dps
+
+__all__ = ["cost", "cost_eps", "cost_at", "cost_eps_at"]
+
+
+def cost_at(rho: MpDensity, k: mpf) -> mpf:
+    """J(k) at the working precision (no rounding)."""
+    bs = -1 / k
+    return quad(lambda b: rho.pdf(b) * mpmath.log(abs(1 + b * k)), split_points(rho, (bs,)))
+
+
+def cost_eps_at(rho: MpDensity, k: mpf, e: mpf) -> mpf:
+    """J_eps(k) at the working precision (no rounding)."""
+    bs = -1 / k
+    pts = split_points(rho, peak_points(rho, bs, e / abs(k)))
+    e2 = e * e
+    return quad(lambda b: rho.pdf(b) * mpmath.log((1 + b * k) ** 2 + e2) / 2, pts)
+
+
+def cost(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mpf:
+    """J(K) (eq. cost_param) at ``eps = 0``, J_eps(K) (eq. reg_cost) otherwise."""
+    with mpmath.workdps(working_dps(rho, dps)):
+        k, e = gain(K), eps_value(eps)
+        val = cost_at(rho, k) if e == 0 else cost_eps_at(rho, k, e)
+    return round_to(val, dps)
+
+
+def cost_eps(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> mpf:
+    """J_eps(K) = int rho(b) (1/2) log((1+bK)^2 + eps^2) db, eq. (reg_cost); ``eps > 0``."""
+    with mpmath.workdps(30):
+        if not eps_value(eps) > 0:
+            raise ValueError(f"eps must lie in (0, inf) for cost_eps, got {eps!r}")
+    return cost(rho, K, eps, dps)

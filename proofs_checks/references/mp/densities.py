@@ -1,0 +1,259 @@
+"""Gain densities evaluated in mpmath, from exact parameters (sec. 6 Setup; SM5).
+
+An :class:`MpDensity` stores its family and parameters *exactly* (decimal strings,
+``Fraction``, ints or floats at their binary value) and evaluates rho and rho' at the
+precision in force, so a float64 :class:`numerics.Density` and an :class:`MpDensity` built
+from the same floats describe the same channel bit for bit.  Families (the same spec as
+:attr:`numerics.Density.family` / ``.params``):
+
+* ``uniform`` ``()``: rho = 1/L on [lo, hi], L = hi - lo;
+* ``beta`` ``(a, b)``: rho = t^(a-1) (1-t)^(b-1) / (L B(a, b)), t = (b - lo)/L, a, b >= 1;
+* ``truncnorm`` ``(mu, sigma)``: rho = exp(-(b-mu)^2/(2 sigma^2)) / (sigma Z sqrt(2 pi)),
+  Z = Phi((hi-mu)/sigma) - Phi((lo-mu)/sigma);
+* ``triangular`` ``(apex,)``: height 2/L at the apex, a kink of rho there if interior.
+
+>>> import mpmath
+>>> d2 = mp_density("D2")
+>>> with mpmath.workdps(20):
+...     print(d2.pdf(mpmath.mpf(1)), d2.dpdf(mpmath.mpf(1)))     # 6 (b - 1/2)(3/2 - b) at its top
+1.5 0.0
+>>> len(mp_density_from_spec("triangular", ("0.7",), "0.5", "2").kinks)   # the interior apex
+1
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Optional
+
+import mpmath
+from mpmath import mpf
+
+from proofs_checks.references.mp.precision import Exact, exact_key, to_mpf
+
+__all__ = [
+    "MpDensity",
+    "uniform",
+    "beta",
+    "truncated_normal",
+    "triangular",
+    "mp_density",
+    "mp_density_from_spec",
+]
+
+
+@dataclass(frozen=True)
+class MpDensity:
+    """A gain density on ``[lo, hi]`` whose pdf is evaluated in mpmath.
+
+    ``family`` is one of ``"uniform"``, ``"beta"`` (params ``(a, b)``),
+    ``"truncnorm"`` (params ``(mu, sigma)``), ``"triangular"`` (params ``(apex,)``).
+    Parameters are stored exactly (strings, Fractions, ints or floats), and
+    converted at the precision in force when :meth:`pdf` is called.
+    """
+
+    name: str
+    family: str
+    params: tuple
+    lo_: Exact
+    hi_: Exact
+
+    # -- support & breakpoints (at the current precision) ---------------
+    @property
+    def lo(self) -> mpf:
+        return to_mpf(self.lo_)
+
+    @property
+    def hi(self) -> mpf:
+        return to_mpf(self.hi_)
+
+    @property
+    def kinks(self) -> tuple[mpf, ...]:
+        """Interior points where rho' jumps (the apex of a triangular density)."""
+        if self.family == "triangular":
+            apex = to_mpf(self.params[0])
+            if self.lo < apex < self.hi:
+                return (apex,)
+        return ()
+
+    @property
+    def breakpoints(self) -> tuple[mpf, ...]:
+        return (self.lo, *self.kinks, self.hi)
+
+    @property
+    def endpoint_singular(self) -> bool:
+        """rho' has an (integrable) algebraic singularity at an endpoint: Beta with a or b non-integer."""
+        if self.family != "beta":
+            return False
+        with mpmath.workdps(30):
+            return any(to_mpf(p) != mpmath.floor(to_mpf(p)) for p in self.params)
+
+    def cache_key(self) -> tuple:
+        return (self.family, tuple(exact_key(p) for p in self.params), exact_key(self.lo_), exact_key(self.hi_))
+
+    # -- pdf and its derivative ------------------------------------------
+    def _const(self) -> mpf:
+        """Normalizing constant, cached per precision."""
+        return _norm_const(self.cache_key(), mpmath.mp.prec)
+
+    def pdf(self, b: mpf) -> mpf:
+        """rho(b) (zero outside ``[lo, hi]``)."""
+        lo, hi = self.lo, self.hi
+        if b < lo or b > hi:
+            return mpf(0)
+        f = self.family
+        c = self._const()
+        if f == "uniform":
+            return c
+        if f == "beta":
+            a, bb = to_mpf(self.params[0]), to_mpf(self.params[1])
+            t = (b - lo) / (hi - lo)
+            return c * _pow(t, a - 1) * _pow(1 - t, bb - 1)
+        if f == "truncnorm":
+            mu, sg = to_mpf(self.params[0]), to_mpf(self.params[1])
+            return c * mpmath.exp(-((b - mu) / sg) ** 2 / 2)
+        if f == "triangular":
+            apex = to_mpf(self.params[0])
+            if b < apex:
+                return c * (b - lo) / (apex - lo)
+            if b > apex or apex == hi:
+                return c * (hi - b) / (hi - apex) if apex < hi else c
+            return c
+        raise ValueError(f"unknown family {f!r}")  # pragma: no cover
+
+    def dpdf(self, b: mpf) -> mpf:
+        """rho'(b); the right derivative at a kink (the left one at ``hi``)."""
+        lo, hi = self.lo, self.hi
+        if b < lo or b > hi:
+            return mpf(0)
+        f = self.family
+        c = self._const()
+        if f == "uniform":
+            return mpf(0)
+        if f == "beta":
+            a, bb = to_mpf(self.params[0]), to_mpf(self.params[1])
+            L = hi - lo
+            t = (b - lo) / L
+            left = 0 if a == 1 else (a - 1) * _pow(t, a - 2) * _pow(1 - t, bb - 1)
+            right = 0 if bb == 1 else (bb - 1) * _pow(t, a - 1) * _pow(1 - t, bb - 2)
+            return c * (left - right) / L
+        if f == "truncnorm":
+            mu, sg = to_mpf(self.params[0]), to_mpf(self.params[1])
+            return -(b - mu) / sg**2 * self.pdf(b)
+        if f == "triangular":
+            apex = to_mpf(self.params[0])
+            if b < apex or (b == apex and apex == hi):
+                return c / (apex - lo)
+            return -c / (hi - apex)
+        raise ValueError(f"unknown family {f!r}")  # pragma: no cover
+
+
+def _pow(x: mpf, e: mpf) -> mpf:
+    if e == 0:
+        return mpf(1)
+    if x == 0:
+        # e < 0 only for rho' of a Beta with a or b in (1, 2): an integrable endpoint
+        # singularity.  The endpoint itself is never a quadrature node except by
+        # rounding (a tanh-sinh node closer than one ulp), where its weight is negligible.
+        return mpf(0)
+    return x**e
+
+
+@lru_cache(maxsize=512)
+def _norm_const(key: tuple, prec: int) -> mpf:
+    family, params, lo_, hi_ = key
+    with mpmath.workprec(prec):
+        lo, hi = to_mpf(lo_), to_mpf(hi_)
+        L = hi - lo
+        if family == "uniform":
+            return 1 / L
+        if family == "beta":
+            a, b = to_mpf(params[0]), to_mpf(params[1])
+            return 1 / (L * mpmath.beta(a, b))
+        if family == "truncnorm":
+            mu, sg = to_mpf(params[0]), to_mpf(params[1])
+            z = mpmath.ncdf((hi - mu) / sg) - mpmath.ncdf((lo - mu) / sg)
+            return 1 / (sg * z * mpmath.sqrt(2 * mpmath.pi))
+        if family == "triangular":
+            return 2 / L  # the apex height
+        raise ValueError(f"unknown family {family!r}")
+
+
+def _check_support(lo: Exact, hi: Exact) -> None:
+    with mpmath.workdps(30):
+        l, h = to_mpf(lo), to_mpf(hi)
+        if not l > 0:
+            raise ValueError(f"support must satisfy 0 < lo (Assumption 1), got lo = {lo!r}")
+        if not h > l:
+            raise ValueError(f"support must satisfy lo < hi (Assumption 1), got [{lo!r}, {hi!r}]")
+
+
+def uniform(lo: Exact, hi: Exact, name: Optional[str] = None) -> MpDensity:
+    """Uniform density on ``[lo, hi]``."""
+    _check_support(lo, hi)
+    return MpDensity(name or f"uniform@[{lo},{hi}]", "uniform", (), lo, hi)
+
+
+def beta(a: Exact, b: Exact, lo: Exact, hi: Exact, name: Optional[str] = None) -> MpDensity:
+    """Beta(a, b) scaled to ``[lo, hi]``, ``a, b >= 1``."""
+    _check_support(lo, hi)
+    with mpmath.workdps(30):
+        if not (to_mpf(a) >= 1 and to_mpf(b) >= 1):
+            raise ValueError(f"Beta shapes must satisfy a >= 1 and b >= 1, got a = {a!r}, b = {b!r}")
+    return MpDensity(name or f"beta({a},{b})@[{lo},{hi}]", "beta", (a, b), lo, hi)
+
+
+def truncated_normal(mu: Exact, sigma: Exact, lo: Exact, hi: Exact, name: Optional[str] = None) -> MpDensity:
+    """N(mu, sigma^2) restricted to ``[lo, hi]``; normalizer by ``mpmath.ncdf``."""
+    _check_support(lo, hi)
+    with mpmath.workdps(30):
+        if not to_mpf(sigma) > 0:
+            raise ValueError(f"sigma must be positive, got {sigma!r}")
+    return MpDensity(name or f"truncnorm({mu},{sigma})@[{lo},{hi}]", "truncnorm", (mu, sigma), lo, hi)
+
+
+def triangular(lo: Exact, apex: Exact, hi: Exact, name: Optional[str] = None) -> MpDensity:
+    """Triangular density on ``[lo, hi]`` with apex in ``[lo, hi]`` (a kink there if interior)."""
+    _check_support(lo, hi)
+    with mpmath.workdps(30):
+        if not to_mpf(lo) <= to_mpf(apex) <= to_mpf(hi):
+            raise ValueError(f"apex must lie in [lo, hi] = [{lo}, {hi}], got {apex!r}")
+    return MpDensity(name or f"triangular({lo},{apex},{hi})", "triangular", (apex,), lo, hi)
+
+
+_PAPER = {
+    # section 6 "Setup" and SM5 ("narrow-support uniform on [0.92, 1.08]").
+    "D1": lambda: uniform("0.5", "1.5", name="D1"),
+    "D2": lambda: beta(2, 2, "0.5", "1.5", name="D2"),
+    "D3": lambda: truncated_normal(1, "0.3", "0.5", "1.5", name="D3"),
+    "D4": lambda: triangular("0.5", 1, "1.5", name="D4"),
+    "SM5": lambda: uniform("0.92", "1.08", name="SM5"),
+}
+
+
+def mp_density(name: str) -> MpDensity:
+    """The paper's test densities (section 6 Setup; SM5), from exact decimal parameters."""
+    key = str(name).upper()
+    if key not in _PAPER:
+        raise ValueError(f"name must be one of {tuple(_PAPER)}, got {name!r}")
+    return _PAPER[key]()
+
+
+def mp_density_from_spec(family: str, params: tuple, lo: Exact, hi: Exact, name: Optional[str] = None) -> MpDensity:
+    """Build a density from ``(family, params, lo, hi)``, the same spec :mod:`numerics` uses.
+
+    ``family``/``params`` follow :attr:`numerics.Density.family` / ``.params``:
+    ``"uniform"`` ``()``; ``"beta"`` ``(a, b)``; ``"truncnorm"`` ``(mu, sigma)``;
+    ``"triangular"`` ``(apex,)``.  Floats are taken at their exact binary value.
+    """
+    params = tuple(params)
+    if family == "uniform":
+        return uniform(lo, hi, name)
+    if family == "beta":
+        return beta(params[0], params[1], lo, hi, name)
+    if family == "truncnorm":
+        return truncated_normal(params[0], params[1], lo, hi, name)
+    if family == "triangular":
+        return triangular(lo, params[0], hi, name)
+    raise ValueError(f"family must be one of 'uniform', 'beta', 'truncnorm', 'triangular', got {family!r}")

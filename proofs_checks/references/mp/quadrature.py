@@ -1,0 +1,159 @@
+r"""mpmath quadrature near the pole b_sing = -1/K: split points, guard digits, PV by subtraction.
+
+Every integral of the reference is ``mpmath.quad`` (tanh-sinh) over the support of rho,
+split so that each piece is a mild problem:
+
+* at the kinks of rho and at the pole b_s = -1/K (:func:`split_points`): tanh-sinh absorbs an
+  integrable log singularity at an endpoint of a piece;
+* for the eps-regularized integrands, also at b_s +- 10^j eps/|K| (:func:`peak_points`), so
+  the O(eps) peak is resolved;
+* the principal value by **subtraction of the pole** (:func:`pv_over_pole`, :func:`pv_gain`)::
+
+      PV int f(b)/(1+bK) db = (1/K) [ int (f(b)-f(b_s))/(b-b_s) db
+                                      + f(b_s) log((hi-b_s)/(b_s-lo)) ],
+
+  a different method from the parity shell or the symmetric cutoff of :mod:`numerics`.
+
+Working digits: :func:`working_dps` (GUARD_DPS more than asked, doubled for a Beta with a
+non-integer shape) and :func:`eps_guard` (log10(1/eps) more for the eps-peak).
+
+>>> import mpmath
+>>> from proofs_checks.references.mp.densities import mp_density
+>>> d1 = mp_density("D1")
+>>> with mpmath.workdps(30):                     # PV int_{1/2}^{3/2} b/(1-b) db = -1
+...     print(mpmath.nstr(pv_gain(d1, lambda b: b, mpmath.mpf(-1)), 20))
+-1.0
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import mpmath
+from mpmath import mpf
+
+from proofs_checks.references.mp.densities import MpDensity
+from proofs_checks.references.mp.precision import DEFAULT_DPS, GUARD_DPS, Exact, to_mpf
+
+__all__ = [
+    "SPLIT_RATIO",
+    "b_sing",
+    "gain",
+    "eps_value",
+    "split_points",
+    "peak_points",
+    "quad",
+    "working_dps",
+    "eps_guard",
+    "pv_over_pole",
+    "pv_gain",
+]
+
+#: the eps-peak splitting uses b_s +- eps/|K| * SPLIT_RATIO**j (ratio 10 keeps every
+#: piece a mild, well-resolved tanh-sinh problem).
+SPLIT_RATIO = 10
+
+
+def b_sing(K: Exact, dps: int = DEFAULT_DPS) -> mpf:
+    """b_sing(K) = -1/K (eq. bsing).
+
+    >>> b_sing("-0.8", dps=10)
+    mpf('1.25')
+    """
+    with mpmath.workdps(dps):
+        k = gain(K)
+        return -1 / k
+
+
+def gain(K: Exact) -> mpf:
+    """K as an mpf; ValueError at K = 0."""
+    k = to_mpf(K)
+    if k == 0:
+        raise ValueError("K = 0 is not allowed (b_sing = -1/K and the 1/K of Theorem 3.3 need K != 0)")
+    return k
+
+
+def eps_value(eps: Exact) -> mpf:
+    """eps as an mpf; ValueError for eps < 0."""
+    e = to_mpf(eps)
+    if e < 0:
+        raise ValueError(f"eps must lie in [0, inf), got {eps!r}")
+    return e
+
+
+def split_points(rho: MpDensity, extra: tuple = ()) -> list:
+    """lo, hi, the kinks of rho and the points of ``extra`` inside (lo, hi), sorted."""
+    lo, hi = rho.lo, rho.hi
+    pts = {lo, hi, *rho.kinks}
+    for p in extra:
+        if lo < p < hi:
+            pts.add(p)
+    return sorted(pts)
+
+
+def peak_points(rho: MpDensity, bs: mpf, width: mpf) -> tuple:
+    """b_s and b_s +- width * SPLIT_RATIO**j inside the support."""
+    lo, hi = rho.lo, rho.hi
+    pts = [bs]
+    if width > 0:
+        span = hi - lo
+        w = width
+        while w < 2 * span:
+            pts += [bs - w, bs + w]
+            w *= SPLIT_RATIO
+    return tuple(p for p in pts if lo < p < hi)
+
+
+def quad(f: Callable[[mpf], mpf], pts: list) -> mpf:
+    """Tanh-sinh quadrature of ``f`` over the pieces between consecutive ``pts``."""
+    return mpmath.quad(f, pts)
+
+
+def working_dps(rho: MpDensity, dps: int) -> int:
+    """Working digits for ``dps`` output digits: GUARD_DPS more, and doubled for a density with an
+    algebraic endpoint singularity of rho' (Beta with a or b non-integer), where tanh-sinh nodes that
+    round onto the endpoint cost about half the working digits."""
+    return (2 * dps if rho.endpoint_singular else dps) + GUARD_DPS
+
+
+def eps_guard(eps: mpf) -> int:
+    """Extra digits for the eps-peak: floor(log10(1/eps)) for 0 < eps < 1, else 0."""
+    if eps == 0:
+        return 0
+    return max(0, int(-mpmath.log10(eps))) if eps < 1 else 0
+
+
+def pv_over_pole(rho: MpDensity, f: Callable[[mpf], mpf], c: mpf) -> mpf:
+    """PV int_lo^hi f(b)/(b - c) db for c strictly inside (lo, hi), by subtraction of f(c).
+
+    Requires f continuous at c (else the symmetric limit diverges).
+    """
+    lo, hi = rho.lo, rho.hi
+    fc = f(c)
+
+    def q(b: mpf) -> mpf:
+        if b == c:  # a tanh-sinh node within one ulp of c: its weight is below the working precision
+            return mpf(0)
+        return (f(b) - fc) / (b - c)
+
+    return quad(q, split_points(rho, (c,))) + fc * mpmath.log((hi - c) / (c - lo))
+
+
+def pv_gain(rho: MpDensity, f: Callable[[mpf], mpf], k: mpf) -> mpf:
+    """PV int_lo^hi f(b)/(1+bk) db on the support of ``rho``, split at its kinks.
+
+    Pole b_s = -1/k inside (lo, hi): subtraction, ``pv_over_pole(rho, f, b_s) / k``;
+    pole outside [lo, hi]: the ordinary integral; pole at an endpoint: ValueError
+    (the integral diverges logarithmically).  ``f`` must accept mpf and be
+    continuous at b_s.
+    """
+    lo, hi = rho.lo, rho.hi
+    bs = -1 / k
+    if lo < bs < hi:
+        return pv_over_pole(rho, f, bs) / k
+    if bs == lo or bs == hi:
+        raise ValueError(
+            f"the pole b_sing = -1/K = {mpmath.nstr(bs, 15)} sits at a support endpoint "
+            f"[{mpmath.nstr(lo, 15)}, {mpmath.nstr(hi, 15)}]: the principal value diverges"
+        )
+    return quad(lambda b: f(b) / (1 + b * k), split_points(rho))

@@ -1,0 +1,52 @@
+r"""Moments of the per-sample gradient psi (section 4.1, Theorem 4.1) in mpmath.
+
+.. math:: \psi(B; K, \varepsilon) = \frac{B(1+BK)}{(1+BK)^2+\varepsilon^2},\qquad
+          \mathbb E[\psi] = J_\varepsilon'(K),\qquad
+          \mathrm{Var}[\psi] = \mathbb E[\psi^2] - \mathbb E[\psi]^2,
+
+by quadrature split at b_s +- 10^j eps/|K| (the peak of psi^2 has width eps/|K| and height
+~eps^-2, so twice the eps guard digits are used).
+
+>>> from proofs_checks.references.mp.densities import mp_density
+>>> m1, m2 = psi_moments(mp_density("D1"), -1, "0.1", dps=15)
+>>> bool(m2 > m1 * m1)
+True
+"""
+
+from __future__ import annotations
+
+import mpmath
+from mpmath import mpf
+
+from proofs_checks.references.mp.densities import MpDensity
+from proofs_checks.references.mp.gradient import grad_eps_at
+from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
+from proofs_checks.references.mp.quadrature import eps_guard, eps_value, gain, peak_points, quad, split_points, working_dps
+
+__all__ = ["psi_moments", "variance_psi"]
+
+
+def psi_moments(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> tuple[mpf, mpf]:
+    """(E[psi], E[psi^2]) for psi = B(1+BK)/((1+BK)^2+eps^2) (section 4.1), by quadrature."""
+    with mpmath.workdps(working_dps(rho, dps)):
+        k, e = gain(K), eps_value(eps)
+        if not e > 0:
+            raise ValueError(f"eps must lie in (0, inf), got {eps!r}")
+    with mpmath.workdps(working_dps(rho, dps) + 2 * eps_guard(e)):
+        bs = -1 / k
+        pts = split_points(rho, peak_points(rho, bs, e / abs(k)))
+        e2 = e * e
+
+        def sq(b: mpf) -> mpf:
+            v = 1 + b * k
+            return rho.pdf(b) * (b * v / (v * v + e2)) ** 2
+
+        m1 = grad_eps_at(rho, k, e)
+        m2 = quad(sq, pts)
+    return round_to(m1, dps), round_to(m2, dps)
+
+
+def variance_psi(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> mpf:
+    """Var[psi(B; K, eps)] = E[psi^2] - E[psi]^2 (Theorem 4.1), by quadrature."""
+    m1, m2 = psi_moments(rho, K, eps, dps + 5)
+    return round_to(m2 - m1 * m1, dps)
