@@ -13,6 +13,7 @@ Known answers, each from a method other than the reference's own:
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from fractions import Fraction
 
 import mpmath
@@ -20,6 +21,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+import numerics  # the code under test, for the cross-checks at the end (the reference never imports it)
 from proofs_checks.references import mp as mpr
 
 #: precision of the reference in these tests, and the digits demanded of it.
@@ -198,8 +200,6 @@ PDF_VS_NUMERICS_RTOL = 1e-13
 
 @pytest.mark.parametrize("name", ["D1", "D2", "D3", "D4", "SM5"])
 def test_paper_densities_match_numerics_definitions(name):
-    import numerics
-
     nd, md = numerics.paper_density(name), mpr.mp_density(name)
     xs = np.linspace(nd.lo, nd.hi, 23)[1:-1]
     with mpmath.workdps(30):
@@ -237,3 +237,75 @@ def test_richardson_recovers_known_limit():
     with mpmath.workdps(40):
         lim, err, _ = mpr.richardson([mpmath.mpf(1) / 3 + x / (1 - x) for x in xs], 2, dps=40)
         assert abs(lim - mpmath.mpf(1) / 3) < mpmath.mpf(10) ** -25
+
+
+# ----------------------------------------------------------------------------------------
+# numerics (float64) against the mpmath reference: declarative cross-checks
+# ----------------------------------------------------------------------------------------
+#: reference digits: 5 more than a float64 result can hold.
+CROSS_DPS = 20
+#: relative errors are measured against max(1, |reference|): J, J', J'' are O(1) on [1/2, 3/2].
+CROSS_SCALE_FLOOR = 1.0
+#: poles b_s = -1/K drawn per case, uniformly in the support less CROSS_EDGE of its length at each end.
+CROSS_SAMPLES = 3
+#: keeps the pole off the endpoints, where the PV gradient diverges (a rho(end) > 0 log singularity).
+CROSS_EDGE = 1e-3
+#: keeps the pole this far from D4's kink b = 1, where I_0 has no symmetric limit (ValueError).
+CROSS_KINK_MARGIN = 1e-2
+#: gains with the pole outside the support (the integrals are classical there).
+CROSS_OUTSIDE = (-0.3, -3.0)
+
+
+@dataclass(frozen=True)
+class CrossCheck:
+    """``numerics.<name>(rho, K, eps)`` against ``mpr.<name>(mp_rho, K, eps, dps=CROSS_DPS)``."""
+
+    name: str
+    eps: float
+    rtol: float
+
+
+CROSS_CHECKS = (
+    # J: float64 tanh-sinh / Gauss sums of a log-singular integrand; measured <= 3e-15, 30x slack
+    CrossCheck("cost", 0.0, 1e-13),
+    # PV gradient: the parity shell cancels O(1/h) terms; measured <= 3e-15, 30x slack
+    CrossCheck("grad", 0.0, 1e-13),
+    # finite-part Hessian B_0 + I_0: a second PV and the boundary term; measured <= 5e-15, 20x slack
+    CrossCheck("hessian", 0.0, 1e-13),
+    # eps = 1e-3: the peak of width eps/|K| is resolved by both; measured <= 5e-15, 20x slack
+    CrossCheck("cost", 1e-3, 1e-13),
+    CrossCheck("grad", 1e-3, 1e-13),
+    CrossCheck("hessian", 1e-3, 1e-13),
+    # eps = 0.1: a smooth integrand; float64 rounding only
+    CrossCheck("grad", 0.1, 1e-13),
+)
+CROSS_DENSITIES = ("D1", "D2", "D3", "D4", "SM5")
+
+
+def _cross_gains(nd: "numerics.Density", seed: int) -> list[float]:
+    """Seeded gains: CROSS_SAMPLES interior poles (off D4's kink by construction) and CROSS_OUTSIDE."""
+    g = np.random.default_rng(np.random.SeedSequence(seed))
+    width = nd.hi - nd.lo
+    poles = g.uniform(nd.lo + CROSS_EDGE * width, nd.hi - CROSS_EDGE * width, CROSS_SAMPLES)
+    for kink in nd.kinks:
+        poles = np.where(np.abs(poles - kink) < CROSS_KINK_MARGIN, kink + CROSS_KINK_MARGIN, poles)
+    return [float(-1 / p) for p in poles] + list(CROSS_OUTSIDE)
+
+
+@pytest.mark.highprec
+@pytest.mark.parametrize("name", CROSS_DENSITIES)
+@pytest.mark.parametrize("check", CROSS_CHECKS, ids=[f"{c.name}-eps={c.eps:g}" for c in CROSS_CHECKS])
+def test_numerics_matches_mp_reference(check: CrossCheck, name: str) -> None:
+    nd = numerics.paper_density(name)
+    # the same floats, taken at their exact binary value: the same channel bit for bit
+    md = mpr.mp_density_from_spec(nd.family, nd.params, nd.lo, nd.hi, name=name)
+    seed = CROSS_DENSITIES.index(name) * 100 + CROSS_CHECKS.index(check)
+    bad = []
+    for K in _cross_gains(nd, seed):
+        value = float(getattr(numerics, check.name)(nd, K, check.eps))
+        ref = getattr(mpr, check.name)(md, K, check.eps, dps=CROSS_DPS)
+        with mpmath.workdps(CROSS_DPS):
+            rel = float(abs(mpmath.mpf(value) - ref) / max(CROSS_SCALE_FLOOR, abs(ref)))
+        if not rel <= check.rtol:
+            bad.append(f"K={K!r}: numerics {value!r}, mpmath {mpmath.nstr(ref, 20)}, rel err {rel:.3g}")
+    assert not bad, f"numerics.{check.name} vs mpmath ({name}, eps={check.eps}, rtol {check.rtol}): " + "; ".join(bad)

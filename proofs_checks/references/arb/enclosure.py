@@ -21,7 +21,7 @@ from flint import arb
 
 from proofs_checks.references.arb.balls import PREC, TARGET_RADIUS, mid_str, rad_up
 from proofs_checks.references.arb.densities import ArbDensity, PiecewisePolynomialDensity
-from proofs_checks.references.arb.families import arb_density, beta_arb
+from proofs_checks.references.arb.families import arb_density
 from proofs_checks.references.arb.root import COARSE_WIDTH, INITIAL_BRACKET, KSTAR_HALF_WIDTH, certified_bracket, newton
 
 __all__ = ["Enclosure", "enclosures", "enclosures_for"]
@@ -114,6 +114,7 @@ def enclosures_for(dens: ArbDensity, bracket: Optional[tuple] = None) -> Enclosu
     ArithmeticError names every bracket if there are several: several local minima).  Then
     certified bisection, Newton on midpoints and the certificate of the module docstring.
 
+    >>> from proofs_checks.references.arb.families import beta_arb
     >>> e = enclosures_for(beta_arb(2, 5, "0.3", "1.8")); e.k_star_rad <= TARGET_RADIUS
     True
     """

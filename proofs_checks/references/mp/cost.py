@@ -18,7 +18,7 @@ from mpmath import mpf
 
 from proofs_checks.references.mp.densities import MpDensity
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
-from proofs_checks.references.mp.quadrature import eps_value, gain, peak_points, quad, split_points, working_dps
+from proofs_checks.references.mp.quadrature import eps_value, gain, peak_points, quad, require_positive_eps, split_points, working_dps
 
 __all__ = ["cost", "cost_eps", "cost_at", "cost_eps_at"]
 
@@ -47,7 +47,5 @@ def cost(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mp
 
 def cost_eps(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> mpf:
     """J_eps(K) = int rho(b) (1/2) log((1+bK)^2 + eps^2) db, eq. (reg_cost); ``eps > 0``."""
-    with mpmath.workdps(30):
-        if not eps_value(eps) > 0:
-            raise ValueError(f"eps must lie in (0, inf) for cost_eps, got {eps!r}")
+    require_positive_eps(eps, " for cost_eps")
     return cost(rho, K, eps, dps)

@@ -27,6 +27,7 @@ from proofs_checks.references.mp.quadrature import (
     peak_points,
     pv_gain,
     quad,
+    require_positive_eps,
     split_points,
     working_dps,
 )
@@ -64,9 +65,7 @@ def grad(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mp
 
 def grad_eps(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> mpf:
     """dJ_eps/dK of Prop 3.2(a) for ``eps > 0``."""
-    with mpmath.workdps(30):
-        if not eps_value(eps) > 0:
-            raise ValueError(f"eps must lie in (0, inf) for grad_eps, got {eps!r}")
+    require_positive_eps(eps, " for grad_eps")
     return grad(rho, K, eps, dps)
 
 

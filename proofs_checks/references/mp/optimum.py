@@ -27,7 +27,7 @@ from proofs_checks.references.mp.densities import MpDensity
 from proofs_checks.references.mp.gradient import grad_at, grad_eps_at
 from proofs_checks.references.mp.hessian import hessian_at
 from proofs_checks.references.mp.precision import DEFAULT_DPS, GUARD_DPS, Exact, exact_key, round_to
-from proofs_checks.references.mp.quadrature import eps_guard, eps_value, working_dps
+from proofs_checks.references.mp.quadrature import eps_guard, eps_value, require_positive_eps, working_dps
 
 __all__ = ["MpKStar", "MpKEpsStar", "k_star", "k_eps_star"]
 
@@ -148,7 +148,5 @@ def _k_eps_cached(key: tuple, rho: MpDensity, eps_key, dps: int) -> MpKEpsStar:
 
 def k_eps_star(rho: MpDensity, eps: Exact, dps: int = DEFAULT_DPS) -> MpKEpsStar:
     """K_eps*: root of dJ_eps/dK (Prop 3.2(a)) by the secant method from K*; J_eps* = J_eps(K_eps*)."""
-    with mpmath.workdps(30):
-        if not eps_value(eps) > 0:
-            raise ValueError(f"eps must lie in (0, inf), got {eps!r}")
+    require_positive_eps(eps)
     return _k_eps_cached(rho.cache_key(), rho, exact_key(eps), dps)

@@ -40,6 +40,7 @@ __all__ = [
     "b_sing",
     "gain",
     "eps_value",
+    "require_positive_eps",
     "split_points",
     "peak_points",
     "quad",
@@ -79,6 +80,19 @@ def eps_value(eps: Exact) -> mpf:
     if e < 0:
         raise ValueError(f"eps must lie in [0, inf), got {eps!r}")
     return e
+
+
+def require_positive_eps(eps: Exact, where: str = "") -> None:
+    """ValueError unless eps > 0 (checked at 30 digits); ``where`` names the caller in the message.
+
+    >>> require_positive_eps(0, " for grad_eps")
+    Traceback (most recent call last):
+    ...
+    ValueError: eps must lie in (0, inf) for grad_eps, got 0
+    """
+    with mpmath.workdps(30):
+        if not eps_value(eps) > 0:
+            raise ValueError(f"eps must lie in (0, inf){where}, got {eps!r}")
 
 
 def split_points(rho: MpDensity, extra: tuple = ()) -> list:
