@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 import flint
 from flint import arb
 
-from proofs_checks.certificates import check_numerics, check_radii, run_all
+from proofs_checks.certificates import ALL_CHECKS, check_numerics, check_radii, run_all
 from proofs_checks.references.arb import (
     DENSITY_NAMES,
     TARGET_RADIUS,
@@ -306,6 +306,12 @@ _NUMERICS_KNOWN_MISSES: dict = {}
 def test_numerics_within_ulp_tolerance(name: str, quantity: str) -> None:
     (r,) = [r for r in check_numerics(name) if r.name == f"arb.{name}.{quantity}.numerics"]
     assert r.passed, f"{r.name}: {r.value!r} is {r.error:.2f} ulp from {r.reference} ({r.detail})"
+
+
+def test_all_checks_names_fix_the_claim_ids() -> None:
+    """verify builds claim ids checks.arb_enclosures.<__name__> and statements from docstrings."""
+    assert [c.__name__ for c in ALL_CHECKS] == [f"arb_{n}" for n in DENSITY_NAMES]
+    assert all(c.__doc__ is None for c in ALL_CHECKS)
 
 
 def test_run_all_records() -> None:
