@@ -18,7 +18,15 @@ from mpmath import mpf
 
 from proofs_checks.references.mp.densities import MpDensity
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
-from proofs_checks.references.mp.quadrature import eps_value, gain, peak_points, quad, require_positive_eps, split_points, working_dps
+from proofs_checks.references.mp.quadrature import (
+    eps_split_points,
+    eps_value,
+    gain,
+    quad,
+    require_positive_eps,
+    split_points,
+    working_dps,
+)
 
 __all__ = ["cost", "cost_eps", "cost_at", "cost_eps_at"]
 
@@ -31,8 +39,7 @@ def cost_at(rho: MpDensity, k: mpf) -> mpf:
 
 def cost_eps_at(rho: MpDensity, k: mpf, e: mpf) -> mpf:
     """J_eps(k) at the working precision (no rounding)."""
-    bs = -1 / k
-    pts = split_points(rho, peak_points(rho, bs, e / abs(k)))
+    pts = eps_split_points(rho, k, e)
     e2 = e * e
     return quad(lambda b: rho.pdf(b) * mpmath.log((1 + b * k) ** 2 + e2) / 2, pts)
 

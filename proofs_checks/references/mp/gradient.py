@@ -22,13 +22,12 @@ from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to, 
 from proofs_checks.references.mp.quadrature import (
     SPLIT_RATIO,
     eps_guard,
+    eps_split_points,
     eps_value,
     gain,
-    peak_points,
     pv_gain,
     quad,
     require_positive_eps,
-    split_points,
     working_dps,
 )
 
@@ -42,8 +41,7 @@ def grad_at(rho: MpDensity, k: mpf) -> mpf:
 
 def grad_eps_at(rho: MpDensity, k: mpf, e: mpf) -> mpf:
     """dJ_eps/dK at k, at the working precision (no rounding)."""
-    bs = -1 / k
-    pts = split_points(rho, peak_points(rho, bs, e / abs(k)))
+    pts = eps_split_points(rho, k, e)
     e2 = e * e
 
     def f(b: mpf) -> mpf:

@@ -29,12 +29,11 @@ from proofs_checks.references.mp.gradient import grad_at
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
 from proofs_checks.references.mp.quadrature import (
     eps_guard,
+    eps_split_points,
     eps_value,
     gain,
-    peak_points,
     pv_gain,
     quad,
-    split_points,
     working_dps,
 )
 
@@ -85,8 +84,7 @@ def _integral0(rho: MpDensity, k: mpf) -> mpf:
 
 
 def _integral_eps(rho: MpDensity, k: mpf, e: mpf) -> mpf:
-    bs = -1 / k
-    pts = split_points(rho, peak_points(rho, bs, e / abs(k)))
+    pts = eps_split_points(rho, k, e)
     e2 = e * e
 
     def f(b: mpf) -> mpf:
@@ -97,8 +95,7 @@ def _integral_eps(rho: MpDensity, k: mpf, e: mpf) -> mpf:
 
 
 def _hess_raw(rho: MpDensity, k: mpf, e: mpf) -> mpf:
-    bs = -1 / k
-    pts = split_points(rho, peak_points(rho, bs, e / abs(k)))
+    pts = eps_split_points(rho, k, e)
     e2 = e * e
 
     def f(b: mpf) -> mpf:

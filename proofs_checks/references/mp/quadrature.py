@@ -43,6 +43,7 @@ __all__ = [
     "require_positive_eps",
     "split_points",
     "peak_points",
+    "eps_split_points",
     "quad",
     "working_dps",
     "eps_guard",
@@ -116,6 +117,13 @@ def peak_points(rho: MpDensity, bs: mpf, width: mpf) -> tuple:
             pts += [bs - w, bs + w]
             w *= SPLIT_RATIO
     return tuple(p for p in pts if lo < p < hi)
+
+
+def eps_split_points(rho: MpDensity, k: mpf, e: mpf) -> list:
+    """Split points of an eps-regularized integrand at gain k: the kinks, b_s = -1/k and
+    b_s +- (e/|k|) SPLIT_RATIO^j (:func:`peak_points`)."""
+    bs = -1 / k
+    return split_points(rho, peak_points(rho, bs, e / abs(k)))
 
 
 def quad(f: Callable[[mpf], mpf], pts: list) -> mpf:

@@ -21,7 +21,7 @@ from mpmath import mpf
 from proofs_checks.references.mp.densities import MpDensity
 from proofs_checks.references.mp.gradient import grad_eps_at
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
-from proofs_checks.references.mp.quadrature import eps_guard, eps_value, gain, peak_points, quad, split_points, working_dps
+from proofs_checks.references.mp.quadrature import eps_guard, eps_split_points, eps_value, gain, quad, working_dps
 
 __all__ = ["psi_moments", "variance_psi"]
 
@@ -33,8 +33,7 @@ def psi_moments(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) ->
         if not e > 0:
             raise ValueError(f"eps must lie in (0, inf), got {eps!r}")
     with mpmath.workdps(working_dps(rho, dps) + 2 * eps_guard(e)):
-        bs = -1 / k
-        pts = split_points(rho, peak_points(rho, bs, e / abs(k)))
+        pts = eps_split_points(rho, k, e)
         e2 = e * e
 
         def sq(b: mpf) -> mpf:
