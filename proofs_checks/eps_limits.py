@@ -30,7 +30,7 @@ import mpmath
 from mpmath import mpf
 
 import numerics
-from proofs_checks import mp_reference as mpr
+from proofs_checks.references import mp as mpr
 
 __all__ = [
     "ASYM_DPS",

@@ -24,7 +24,7 @@ import sympy as sp
 from mpmath import mpf
 
 import numerics
-from proofs_checks import mp_reference as mpr
+from proofs_checks.references import mp as mpr
 from proofs_checks.eps_limits import (ASYM_DPS, COEFF_RTOL, IDENTITY_DPS, IDENTITY_RTOL, NUM_EPS_RTOL, Channel, channel,
                                       eps_list, fmt, kstar, rel_err, richardson)
 from proofs_checks.result import CheckResult

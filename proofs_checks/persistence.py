@@ -26,7 +26,7 @@ import sympy as sp
 from mpmath import mpf
 
 import numerics
-from proofs_checks import mp_reference as mpr
+from proofs_checks.references import mp as mpr
 from proofs_checks.basin import (BOUND_RTOL, DELTA, EPS_GRID, INTEGRAL_RTOL, POINT_RTOL, QUAD_ABS, Setup, k_eps_star,
                                  rho_dd, setup)
 from proofs_checks.eps_limits import (ASYM_DPS, COEFF_RTOL, LIMIT_RTOL, NUM_ABS, NUM_EPS, Channel, channel, digits,

@@ -24,7 +24,7 @@ import sympy as sp
 from mpmath import mpf
 
 import numerics
-from proofs_checks import mp_reference as mpr
+from proofs_checks.references import mp as mpr
 from proofs_checks.eps_limits import ASYM_DPS, LEVELS, LIMIT_RTOL, Channel, channel, fmt, kstar, rel_err, richardson
 from proofs_checks.result import CheckResult
 from proofs_checks.symbolic import (METHOD_LIMIT, METHOD_SIMPLIFY, Kneg, Kreal, c, definite, delta, exact_check, h,

@@ -23,7 +23,7 @@ import sympy as sp
 from mpmath import mpf
 
 import numerics
-from proofs_checks import mp_reference as mpr
+from proofs_checks.references import mp as mpr
 from proofs_checks.eps_limits import (ASYM_DPS, LEVELS, LIMIT_RTOL, NUM_ABS, NUM_EPS, Channel, bias_seq, channel, digits,
                                       eps_list, fmt, keps_seq, kstar, prediction_bias, prediction_persistence, rel_err,
                                       richardson)

@@ -22,7 +22,7 @@ from __future__ import annotations
 import inspect
 from typing import Any, Callable
 
-from proofs_checks import arb_enclosures
+from proofs_checks import certificates
 from proofs_checks.budgets.exact import (
     check_sgd_cross_term_cancellation, check_density_known_budget, check_delta_init_bound, check_step5_budgets,
     check_regularization_budget_slack, check_step4_unroll,
@@ -140,7 +140,7 @@ SUITES: dict[str, tuple[Callable[..., Any], ...]] = {
         check_hessian_parts_numerics, check_nonlebesgue_log_slope, check_pv_directional_derivative,
         check_pv_numerics,
     ),
-    "arb_enclosures": arb_enclosures.ALL_CHECKS,
+    "arb_enclosures": certificates.ALL_CHECKS,
     "proof_steps": (
         check_unbiased_split, check_unbiased_involution, check_unbiased_half_sum, check_unbiased_reflection,
         check_closed_form_sum, check_closed_form_tildepsi, check_pointwise_mvt, check_pointwise_ms_bound,

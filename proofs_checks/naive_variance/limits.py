@@ -8,7 +8,7 @@ of SM4); and the growth of |R| at the support endpoints (a power law, not logari
 
 Example
 -------
->>> from proofs_checks.mp_reference import mp_density
+>>> from proofs_checks.references.mp import mp_density
 >>> round(float(remainder_closed_form(mp_density("D2"), -1.2, 15)["b_sing"]), 12)
 0.833333333333
 """
@@ -21,7 +21,7 @@ from functools import lru_cache
 import mpmath
 from mpmath import mpf
 
-from proofs_checks import mp_reference as mpr
+from proofs_checks.references import mp as mpr
 from proofs_checks.eps_limits import (ASYM_DPS, COEFF_RTOL, LIMIT_RTOL, Channel, channel, digits, eps_list, fmt, kstar,
                                       rel_err, richardson)
 from proofs_checks.result import CheckResult

@@ -109,7 +109,7 @@ class ChannelReport:
 
 
 def _enclosure(ch: Channel, ks: Any) -> dict:
-    from proofs_checks.arb_enclosures import ULP_TOLERANCE, ball_distance_ulp, enclosures_for
+    from proofs_checks.references.arb import ULP_TOLERANCE, ball_distance_ulp, enclosures_for
 
     if ch.arb is None:
         return {"certified": False, "reason": ch.arb_reason}

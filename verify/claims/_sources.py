@@ -49,7 +49,7 @@ def density(ctx: AuditContext, name: str) -> Any:
 
 
 def mp_density(ctx: AuditContext, name: str) -> Any:
-    return ctx.cached(("mp_density", name), lambda: need("proofs_checks.mp_reference", "mp_density")(name))
+    return ctx.cached(("mp_density", name), lambda: need("proofs_checks.references.mp", "mp_density")(name))
 
 
 def kstar(ctx: AuditContext, name: str) -> Any:
@@ -59,12 +59,12 @@ def kstar(ctx: AuditContext, name: str) -> Any:
 
 def mp_kstar(ctx: AuditContext, name: str) -> Any:
     """proofs_checks.mp_reference.k_star at ctx.mp_dps (subtraction PV quadrature + Anderson-Bjorck)."""
-    return ctx.cached(("mp_kstar", name, ctx.mp_dps), lambda: need("proofs_checks.mp_reference", "k_star")(mp_density(ctx, name), dps=ctx.mp_dps))
+    return ctx.cached(("mp_kstar", name, ctx.mp_dps), lambda: need("proofs_checks.references.mp", "k_star")(mp_density(ctx, name), dps=ctx.mp_dps))
 
 
 def arb(ctx: AuditContext, name: str) -> Any:
     """proofs_checks.arb_enclosures.enclosures(name): certified Arb balls of K*, H*, J*."""
-    return ctx.cached(("arb", name), lambda: need("proofs_checks.arb_enclosures", "enclosures")(name))
+    return ctx.cached(("arb", name), lambda: need("proofs_checks.references.arb", "enclosures")(name))
 
 
 def local_constants(ctx: AuditContext, name: str, delta: float, eps0: float = 0.0) -> Any:
