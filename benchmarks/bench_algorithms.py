@@ -20,7 +20,7 @@ import time
 import numerics
 from numerics.algorithms import paired_estimator, robbins_monro
 from numerics.estimators import paired_psi
-from numerics.plugin import algorithm2
+from numerics.algorithms import algorithm2
 from numerics.streams import DirectStream
 
 

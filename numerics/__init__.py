@@ -5,12 +5,24 @@ Population level (sections 2-3): :func:`cost`, :func:`grad`, :func:`hessian`, :f
 :mod:`numerics.density`, all through the parity-shell quadrature of :mod:`numerics.quadrature`.
 Stochastic side (sections 4-6): the closed loop (:mod:`numerics.closed_loop`), sample streams
 (:mod:`numerics.streams`), the estimators (:mod:`numerics.estimators`), order-s KDE
-(:mod:`numerics.kde`), the algorithms (:mod:`numerics.algorithms`, :mod:`numerics.plugin`),
-the zeroth-order baseline (:mod:`numerics.zeroth_order`) and the alternative regularizations
+(:mod:`numerics.kde`), the algorithms (:mod:`numerics.algorithms`), the zeroth-order baseline
+(:mod:`numerics.baselines.zeroth_order`) and the alternative regularizations
 (:mod:`numerics.regularizations`).
+
+``numerics.guarantee_ratios`` (a seeded Monte Carlo experiment) now lives in
+:mod:`verify.experiments.guarantee_ratios`; the name here still works, with a DeprecationWarning.
 """
 
-from numerics.algorithms import algorithm1, naive_pg, preliminary_phase, projected_pg, robbins_monro
+from numerics.algorithms import (
+    algorithm1,
+    algorithm2,
+    mle_plugin,
+    naive_pg,
+    plug_and_solve,
+    preliminary_phase,
+    projected_pg,
+    robbins_monro,
+)
 from numerics.closed_loop import ClosedLoopResult, observe_gains, simulate_closed_loop
 from numerics.constants import LocalConstants, bias_coefficient, local_constants, pole_margin, sigma_star_sq_bound
 from numerics.density import (
@@ -27,7 +39,6 @@ from numerics.density import (
 from numerics.estimators import estimator_moments, naive_psi, paired_psi, plugin_paired_psi, weight_discrepancy
 from numerics.kde import KDE, algorithm2_bandwidth, kde, lemma_bandwidth, order_s_kernel
 from numerics.optimum import KStarResult, NewtonResult, k_star, newton_pv, stationary_interval
-from numerics.plugin import algorithm2, guarantee_ratios, mle_plugin, plug_and_solve
 from numerics.population import HessianParts, b_sing, cost, grad, hessian, hessian_parts, pole_position
 from numerics.quadrature import pole_integral
 from numerics.streams import ClosedLoopStream, DirectStream
@@ -85,7 +96,23 @@ __all__ = [
     "projected_pg",
     "robbins_monro",
     "algorithm2",
-    "guarantee_ratios",
     "mle_plugin",
     "plug_and_solve",
 ]
+
+
+def __getattr__(name: str):
+    """Lazy, deprecated access to names that moved out of numerics (numerics never imports verify itself)."""
+    if name == "guarantee_ratios":
+        import warnings
+
+        warnings.warn(
+            "numerics.guarantee_ratios is an experiment and has moved to verify.experiments.guarantee_ratios; "
+            "import it from there",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        from verify.experiments.guarantee_ratios import guarantee_ratios
+
+        return guarantee_ratios
+    raise AttributeError(f"module 'numerics' has no attribute {name!r}")

@@ -58,7 +58,7 @@ import numerics
 from numerics.constants import pole_margin
 from numerics.estimators import estimator_moments, paired_psi, plugin_paired_psi, weight_discrepancy
 from numerics.kde import KDE, algorithm2_bandwidth, kde, sup_errors
-from numerics.plugin import algorithm2_parameters, plugin_pv_gradient, plugin_pv_hessian
+from numerics.algorithms import algorithm2_parameters, plugin_pv_gradient, plugin_pv_hessian
 from proofs_checks.result import CheckResult
 
 __all__ = [

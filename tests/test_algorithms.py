@@ -32,7 +32,7 @@ from numerics.algorithms import (
     robbins_monro,
 )
 from numerics.estimators import estimator_moments, naive_psi, paired_psi, plugin_paired_psi
-from numerics.plugin import algorithm2, algorithm2_parameters, mle_plugin, plug_and_solve, plugin_pv_gradient, plugin_pv_hessian
+from numerics.algorithms import algorithm2, algorithm2_parameters, mle_plugin, plug_and_solve, plugin_pv_gradient, plugin_pv_hessian
 from numerics.streams import ClosedLoopStream, DirectStream
 
 D2 = numerics.paper_density("D2")

@@ -21,12 +21,12 @@ from hypothesis import strategies as st
 
 import numerics
 from numerics.streams import ClosedLoopStream, DirectStream
-from numerics.zeroth_order import (
+from numerics.baselines.cost_oracles import fast_sampler
+from numerics.baselines.zeroth_order import (
     PRESCRIPTIONS,
     ClosedLoopCostOracle,
     DirectCostOracle,
     ZerothOrderConstants,
-    _fast_sampler,
     cost_variance,
     mean_costs,
     projected_zeroth_order,
@@ -255,14 +255,14 @@ def test_guarantee_smoke():
 def test_fast_samplers_have_the_density(name):
     rho = numerics.paper_density(name)
     x = np.empty(100_000)
-    _fast_sampler(rho)(np.random.default_rng(np.random.SeedSequence(99)), x)
+    fast_sampler(rho)(np.random.default_rng(np.random.SeedSequence(99)), x)
     assert scipy.stats.kstest(x, rho.cdf).pvalue > KS_P_MIN
     assert x.min() >= rho.lo and x.max() <= rho.hi
 
 
 def test_ks_check_can_fail():
     x = np.empty(100_000)
-    _fast_sampler(D3)(np.random.default_rng(1), x)
+    fast_sampler(D3)(np.random.default_rng(1), x)
     assert scipy.stats.kstest(x, D2.cdf).pvalue < KS_P_MIN
 
 

@@ -526,7 +526,7 @@ def _alg_funcs() -> tuple[Any, Any, Any, Any]:
 
 def _section6_constants() -> tuple[float, float, float, float]:
     try:
-        from numerics.plugin import SECTION6_ALG2_CONSTANTS
+        from numerics.algorithms import SECTION6_ALG2_CONSTANTS
     except ImportError:  # pragma: no cover - older layout
         from numerics.algorithms import SECTION6_ALG2_CONSTANTS  # type: ignore[attr-defined]
     return tuple(float(v) for v in SECTION6_ALG2_CONSTANTS)  # type: ignore[return-value]

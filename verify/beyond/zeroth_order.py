@@ -53,9 +53,9 @@ import scipy.stats
 import numerics
 from numerics.algorithms import algorithm1, algorithm1_parameters
 from numerics.estimators import estimator_moments
-from numerics.plugin import SECTION6_ALG2_CONSTANTS, algorithm2, algorithm2_parameters
+from numerics.algorithms import SECTION6_ALG2_CONSTANTS, algorithm2, algorithm2_parameters
 from numerics.streams import DirectStream
-from numerics.zeroth_order import (
+from numerics.baselines.zeroth_order import (
     DirectCostOracle,
     ZerothOrderConstants,
     zeroth_order_constants,

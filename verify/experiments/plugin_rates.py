@@ -41,7 +41,7 @@ import numpy as np
 import numerics
 from numerics.algorithms import algorithm1, naive_pg
 from numerics.estimators import estimator_moments
-from numerics.plugin import SECTION6_ALG2_CONSTANTS, algorithm2, plug_and_solve
+from numerics.algorithms import SECTION6_ALG2_CONSTANTS, algorithm2, plug_and_solve
 from numerics.streams import DirectStream
 from verify.experiments.stats import ScalarEstimate, SlopeEstimate, _bootstrap_ci, loglog_slope, seed_sequence
 

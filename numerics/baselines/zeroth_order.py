@@ -6,16 +6,12 @@ Gravell et al. 2020): perturb the gain by +-r, estimate the two costs by Monte C
 them.  This module implements that learner for the log-growth cost, so the rates can be measured
 side by side (``verify/beyond/zeroth_order.py``).
 
-What the learner sees.  Only per-step costs
-
-    c_t = log|X_{t+1}/X_t| - log|a| = log|1 + B_t K|,          E[c_t] = J(K)  (section 1.1),
-
-at a gain K it chooses.  It never forms B_t, psi or psi~, and never evaluates rho: a
-:class:`CostOracle` returns costs and nothing else.  :class:`ClosedLoopCostOracle` computes c_t from
-the simulated transitions of a :class:`numerics.streams.ClosedLoopStream` (the recovered gains the
-stream returns are discarded); :class:`DirectCostOracle` draws B_t ~ rho internally and hands out
-only log|1 + B_t K|.  The density enters only through the *constants* (mu0, L0, L3, sigma_c^2) that
-set the parameters -- as Algorithm 1 takes mu0, L0, C_b, sigma_star^2 as inputs.
+What the learner sees: only per-step costs c_t = log|1 + B_t K| at a gain K it chooses, from a
+:class:`~numerics.baselines.cost_oracles.CostOracle` (:mod:`numerics.baselines.cost_oracles`); it
+never forms B_t, psi or psi~, and never evaluates rho.  The density enters only through the
+*constants* (mu0, L0, L3, sigma_c^2) that set the parameters -- as Algorithm 1 takes mu0, L0, C_b,
+sigma_star^2 as inputs.  The loop is :func:`numerics.algorithms.driver.run_sgd` with the oracle
+:class:`~numerics.baselines.cost_oracles.TwoPointGradient`.
 
 Which objective.  The learner optimizes J itself (it sees unregularized costs; no eps appears).
 The two-point estimator
@@ -67,7 +63,7 @@ paper's; the verify measurement checks E[J(K_hat) - J*] <= eta empirically.
 Example
 -------
 >>> import numerics
->>> from numerics.zeroth_order import DirectCostOracle, zeroth_order_constants, zeroth_order_pg
+>>> from numerics.baselines.zeroth_order import DirectCostOracle, zeroth_order_constants, zeroth_order_pg
 >>> d3 = numerics.paper_density("D3")
 >>> zc = zeroth_order_constants(d3, 0.14)
 >>> res = zeroth_order_pg(0.05, DirectCostOracle(d3, seed=1, n_seeds=3), zc, k0=zc.k_star + 0.05)
@@ -79,15 +75,27 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Optional, Protocol, Union, runtime_checkable
+from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 
+from numerics.algorithms.checks import check_L0, nbhd
+from numerics.algorithms.driver import Projected, run_sgd
+from numerics.baselines.cost_oracles import (
+    COST_CHUNK,
+    ClosedLoopCostOracle,
+    CostOracle,
+    DirectCostOracle,
+    TwoPointGradient,
+    gain_per_run,
+    mean_costs,
+    smoothed_gradient,
+    two_point_gradient,
+)
 from numerics.validation import check_eta, check_finite_array, check_gain, check_int_at_least, check_positive
 
 if TYPE_CHECKING:  # pragma: no cover
     from numerics.density import Density
-    from numerics.streams import ClosedLoopStream
 
 __all__ = [
     "PRESCRIPTIONS",
@@ -99,6 +107,7 @@ __all__ = [
     "mean_costs",
     "two_point_gradient",
     "smoothed_gradient",
+    "TwoPointGradient",
     "cost_variance",
     "third_derivative",
     "ZerothOrderConstants",
@@ -115,8 +124,6 @@ __all__ = [
 PRESCRIPTIONS = ("literature", "c3")
 #: r <= RADIUS_CAP_FRACTION * delta: perturbed gains stay within N_{3 delta/2} of the basin's K*
 RADIUS_CAP_FRACTION = 0.5
-#: costs per run summed per oracle call (memory: 8 bytes x chunk x runs; 2**16 -> 0.5 MB per run)
-COST_CHUNK = 1 << 16
 #: central-difference step for J''' = d/dK of numerics.hessian: the Hessian is accurate to ~1e-12,
 #: so the rounding error is ~1e-8 and the truncation error h^2 J^(5)/6 ~ 1e-8 J^(5): both << L3 ~ 1e2
 THIRD_DERIVATIVE_STEP = 1e-4
@@ -124,215 +131,6 @@ THIRD_DERIVATIVE_STEP = 1e-4
 CONSTANT_GRID = 161
 #: default guard on 2 m n* (samples per run): beyond it the run is refused with the numbers
 DEFAULT_MAX_SAMPLES = 2 * 10**8
-
-Seed = Union[int, np.random.SeedSequence]
-
-
-# =============================================================================
-# cost oracles: what the learner observes
-# =============================================================================
-@runtime_checkable
-class CostOracle(Protocol):
-    """Per-step costs c_t = log|X_{t+1}/X_t| - log|a| at a chosen gain -- and nothing else.
-
-    ``costs(K, m)`` runs m transitions per run at gain ``K`` (scalar, or one gain per run) and returns
-    their costs, shape ``(m,)`` (single run) or ``(n_seeds, m)``; ``samples_used`` counts transitions
-    per run; ``n_seeds`` is ``None`` for a single run.
-    """
-
-    n_seeds: Optional[int]
-    samples_used: int
-
-    def costs(self, K: Any, m: int) -> np.ndarray: ...
-
-
-def _gain_per_run(K: Any, n_seeds: Optional[int]) -> np.ndarray:
-    k = check_gain(K)
-    shape = () if n_seeds is None else (n_seeds,)
-    try:
-        return np.array(np.broadcast_to(k, shape), dtype=float)
-    except ValueError as exc:
-        raise ValueError(f"K must be a scalar or have shape {shape or '()'} (one gain per run), got shape {k.shape}") from exc
-
-
-def _fast_sampler(rho: "Density"):
-    """An exact sampler ``fill(g, out)`` of rho into a preallocated row (same law as ``rho.sample``, other bits).
-
-    uniform: lo + (hi - lo) U;  Beta(2, 2) on [lo, hi]: the exact inverse cdf
-    x = 1/2 + sin(arcsin(2U - 1)/3) of F(x) = 3x^2 - 2x^3 (F(1/2 + sin p) = (1 + sin 3p)/2);
-    other beta: numpy's Beta sampler; truncnorm(mu, sigma): rejection from N(mu, sigma^2) (exact;
-    acceptance = the mass of [lo, hi], 0.90 for D3).  Other families fall back to ``rho.sample``.
-    scipy's truncated-normal sampler costs ~2 us per draw, numpy's Beta ~60 ns, these ~5-35 ns.
-    ``tests/test_zeroth_order.py`` KS-tests each against ``rho.cdf``.
-    """
-    lo, hi = float(rho.lo), float(rho.hi)
-    w = hi - lo
-    fam = getattr(rho, "family", "")
-    if fam == "uniform":
-        def fill_uniform(g: np.random.Generator, out: np.ndarray) -> None:
-            g.random(out=out)
-            out *= w
-            out += lo
-
-        return fill_uniform
-    if fam == "beta":
-        a, b = (float(v) for v in rho.params)
-        if a == 2.0 and b == 2.0:
-            def fill_beta22(g: np.random.Generator, out: np.ndarray) -> None:
-                g.random(out=out)
-                out *= 2.0
-                out -= 1.0
-                np.arcsin(out, out=out)
-                out /= 3.0
-                np.sin(out, out=out)
-                out += 0.5
-                out *= w
-                out += lo
-                np.clip(out, lo, hi, out=out)  # rounding at u -> 0 or 1
-
-            return fill_beta22
-
-        def fill_beta(g: np.random.Generator, out: np.ndarray) -> None:
-            out[:] = lo + w * g.beta(a, b, out.size)
-
-        return fill_beta
-    if fam == "truncnorm":
-        import scipy.special
-
-        mu, sig = (float(v) for v in rho.params)
-        p = float(scipy.special.ndtr((hi - mu) / sig) - scipy.special.ndtr((lo - mu) / sig))
-
-        def fill_truncnorm(g: np.random.Generator, out: np.ndarray) -> None:
-            n, filled = out.size, 0
-            while filled < n:
-                need = n - filled
-                x = mu + sig * g.standard_normal(int(need / p * 1.02) + 32)
-                x = x[(x >= lo) & (x <= hi)][:need]
-                out[filled : filled + x.size] = x
-                filled += x.size
-
-        return fill_truncnorm
-
-    def fill_generic(g: np.random.Generator, out: np.ndarray) -> None:
-        out[:] = rho.sample(g, out.size)
-
-    return fill_generic
-
-
-class DirectCostOracle:
-    """Costs log|1 + B_t K| with B_t ~ rho i.i.d. drawn inside the oracle (the learner sees only costs).
-
-    ``sampler="fast"`` (default) uses an exact family sampler (:func:`_fast_sampler`: scipy's
-    truncated-normal sampler costs ~2 us per draw); ``sampler="density"`` uses ``rho.sample`` and then
-    the B_t are the draws of ``numerics.streams.DirectStream(rho, seed, n_seeds)``.  Seeding as in
-    numerics.streams: run i of a batch uses child i of ``SeedSequence(seed).spawn(n_seeds)``.
-    """
-
-    def __init__(self, rho: "Density", seed: Seed, n_seeds: Optional[int] = None, *, sampler: str = "fast") -> None:
-        from numerics.streams import make_generators
-
-        if not hasattr(rho, "sample"):
-            raise ValueError(f"rho must be a numerics Density (with .sample), got {type(rho).__name__}")
-        if sampler not in ("fast", "density"):
-            raise ValueError(f"sampler must be 'fast' or 'density', got {sampler!r}")
-        self.n_seeds = n_seeds if n_seeds is None else check_int_at_least("n_seeds", n_seeds, 1)
-        self._rngs = make_generators(seed, n_seeds)
-        if sampler == "fast":
-            self._fill = _fast_sampler(rho)
-        else:
-            def fill(g: np.random.Generator, out: np.ndarray) -> None:
-                out[:] = rho.sample(g, out.size)
-
-            self._fill = fill
-        self.samples_used = 0
-
-    def costs(self, K: Any, m: int) -> np.ndarray:
-        k = _gain_per_run(K, self.n_seeds)
-        m = check_int_at_least("m", m, 1)
-        c = np.empty((len(self._rngs), m))
-        for i, g in enumerate(self._rngs):
-            self._fill(g, c[i])  # B_t (private to the oracle)
-        c *= np.atleast_1d(k)[:, None]
-        c += 1.0
-        np.abs(c, out=c)
-        np.log(c, out=c)
-        self.samples_used += m
-        return c if self.n_seeds is not None else c[0]
-
-
-class ClosedLoopCostOracle:
-    """Costs from the transitions of a :class:`numerics.streams.ClosedLoopStream` (section 1.1).
-
-    ``costs(K, m)``: ``stream.set_gain(K)``, ``stream.draw(m)`` (its return value -- the recovered
-    gains -- is discarded), then c_t = log|X_{t+1}/X_t| - log|a| from ``stream.last_transitions``
-    (exact ratios of the mantissa/exponent state representation).
-    """
-
-    def __init__(self, stream: "ClosedLoopStream") -> None:
-        for attr in ("set_gain", "draw", "a"):
-            if not hasattr(stream, attr):
-                raise ValueError(f"stream must be a numerics.streams.ClosedLoopStream (missing .{attr}), got {type(stream).__name__}")
-        self.stream = stream
-        self.n_seeds = getattr(stream, "n_seeds", None)
-        self._log_a = math.log(abs(float(stream.a)))
-
-    @property
-    def samples_used(self) -> int:
-        return int(self.stream.samples_used)
-
-    def costs(self, K: Any, m: int) -> np.ndarray:
-        m = check_int_at_least("m", m, 1)
-        self.stream.set_gain(_gain_per_run(K, self.n_seeds))
-        self.stream.draw(m)  # the recovered gains are NOT used
-        tr = self.stream.last_transitions
-        if tr is None or tr.n_steps != m:
-            raise ValueError(f"the stream did not expose the {m} transitions it simulated (last_transitions)")
-        return np.log(np.abs(tr.ratio())) - self._log_a
-
-
-def mean_costs(oracle: CostOracle, K: Any, m: int, chunk: int = COST_CHUNK) -> np.ndarray:
-    """(1/m) sum_{t<=m} c_t at gain K per run (shape ``(n_seeds,)``; ``()`` for a single run), in chunks."""
-    m = check_int_at_least("m", m, 1)
-    chunk = check_int_at_least("chunk", chunk, 1)
-    total = None
-    done = 0
-    while done < m:
-        n = min(chunk, m - done)
-        c = np.asarray(oracle.costs(K, n), dtype=float)
-        if c.shape[-1] != n:
-            raise ValueError(f"oracle.costs(K, {n}) returned shape {c.shape}, expected (..., {n})")
-        if not np.all(np.isfinite(c)):
-            raise ValueError("oracle returned non-finite costs (valid range: finite reals; a state hit 0?)")
-        s = c.sum(axis=-1)
-        total = s if total is None else total + s
-        done += n
-    return total / m
-
-
-def two_point_gradient(oracle: CostOracle, K: Any, radius: float, m: int, chunk: int = COST_CHUNK) -> np.ndarray:
-    """g_hat = (mean of m costs at K + r - mean of m costs at K - r) / (2 r)  (independent transitions).
-
-    Unbiased for J_r'(K) = (J(K + r) - J(K - r))/(2r) (:func:`smoothed_gradient`); 2m transitions per run.
-    """
-    r = check_positive("radius (smoothing radius r)", radius)
-    n_seeds = getattr(oracle, "n_seeds", None)
-    k = _gain_per_run(K, n_seeds)
-    for side, kk in (("K + r", k + r), ("K - r", k - r)):
-        if np.any(kk == 0.0):
-            raise ValueError(f"{side} = 0 for some run (valid range: perturbed gains must be nonzero); K = {k!r}, r = {r!r}")
-    plus = mean_costs(oracle, k + r, m, chunk)
-    minus = mean_costs(oracle, k - r, m, chunk)
-    return (plus - minus) / (2.0 * r)
-
-
-def smoothed_gradient(rho: "Density", K: Any, radius: float) -> Union[float, np.ndarray]:
-    """J_r'(K) = (J(K + r) - J(K - r))/(2r), the mean of :func:`two_point_gradient` (numerics.cost)."""
-    from numerics.population import cost
-
-    r = check_positive("radius (smoothing radius r)", radius)
-    k = check_gain(K)
-    out = (np.asarray(cost(rho, k + r)) - np.asarray(cost(rho, k - r))) / (2.0 * r)
-    return float(out) if k.ndim == 0 else out
 
 
 # =============================================================================
@@ -421,7 +219,6 @@ def _sup_on(f, lo: float, hi: float, n: int) -> tuple[float, float]:
 
 def zeroth_order_constants(rho: "Density", delta: float, constants: Any = None) -> ZerothOrderConstants:
     """mu0, L0 (numerics.local_constants), L3, sigma_c^2 on N_delta; see :class:`ZerothOrderConstants`."""
-    from numerics.algorithms import _check_L0, nbhd
     from numerics.constants import local_constants
     from numerics.optimum import k_star
     from numerics.population import _check_density
@@ -431,7 +228,7 @@ def zeroth_order_constants(rho: "Density", delta: float, constants: Any = None) 
     c = local_constants(rho, delta) if constants is None else constants
     if abs(float(c.delta) - delta) > 1e-12 * delta:
         raise ValueError(f"constants were computed for delta = {c.delta!r}, but delta = {delta!r}")
-    L0 = _check_L0(c.L0)
+    L0 = check_L0(c.L0)
     ks = k_star(rho)
     lo, hi = nbhd(c.k_star, delta)
     L3, L3_at = _sup_on(lambda x: np.abs(np.asarray(third_derivative(rho, x))), lo, hi, CONSTANT_GRID)
@@ -480,9 +277,6 @@ class ZerothOrderParameters:
     bound_total: float
 
 
-_check_eta = check_eta  # one rule for every algorithm (numerics.validation)
-
-
 def zeroth_order_parameters(eta: float, constants: ZerothOrderConstants, prescription: str = "literature") -> ZerothOrderParameters:
     """r, m, n*, step for ``prescription`` in :data:`PRESCRIPTIONS` (formulas in the module docstring).
 
@@ -491,7 +285,7 @@ def zeroth_order_parameters(eta: float, constants: ZerothOrderConstants, prescri
     >>> round(p.radius, 6) == round((2 * 0.01 / 30.0) ** 0.5, 6), p.m > 0
     (True, True)
     """
-    eta = _check_eta(eta)
+    eta = check_eta(eta)
     if prescription not in PRESCRIPTIONS:
         raise ValueError(f"prescription must be one of {PRESCRIPTIONS}, got {prescription!r}")
     if not isinstance(constants, ZerothOrderConstants):
@@ -562,8 +356,6 @@ def projected_zeroth_order(
 
     N_delta = [k_center - delta, k_center + delta]; every run of the oracle's batch at once.
     """
-    from numerics.algorithms import nbhd
-
     for attr in ("costs", "samples_used"):
         if not hasattr(oracle, attr):
             raise ValueError(f"oracle must be a CostOracle (costs, samples_used, n_seeds), missing .{attr}: {type(oracle).__name__}")
@@ -574,28 +366,19 @@ def projected_zeroth_order(
     lo, hi = nbhd(k_center, delta)
     nbhd(k_center, float(delta) + r)  # the perturbed gains K +- r must avoid K = 0 as well
     n_seeds = getattr(oracle, "n_seeds", None)
-    k = np.atleast_1d(_gain_per_run(check_finite_array("k0", k0), n_seeds)).astype(float)
+    k = np.atleast_1d(gain_per_run(check_finite_array("k0", k0), n_seeds)).astype(float)
     bad = (k < lo) | (k > hi)
     if np.any(bad):
         raise ValueError(f"k0 must lie in N_delta = [{lo!r}, {hi!r}], got {float(k[bad][0])!r}")
     k0_arr = k.copy()
-    its = np.empty((n_iter + 1, k.size)) if record else None
-    if its is not None:
-        its[0] = k
     tail_from = n_iter // 2
-    tail = np.zeros(k.size)
-    used0 = int(oracle.samples_used)
-    for n in range(n_iter):
-        g = np.atleast_1d(two_point_gradient(oracle, k if n_seeds is not None else float(k[0]), r, m, chunk))
-        k = np.clip(k - step * g, lo, hi)
-        if its is not None:
-            its[n + 1] = k
-        if n + 1 > tail_from:
-            tail += k
-    tail_avg = tail / (n_iter - tail_from) if n_iter > 0 else k.copy()
+    run = run_sgd(TwoPointGradient(oracle, r, m, chunk), k, np.full(n_iter, step), Projected(lo, hi), record=record,
+                  tail_from=tail_from, running_tail=True)
+    k = run.k_final
+    tail_avg = run.tail_sum / (n_iter - tail_from) if n_iter > 0 else k.copy()
     return ZerothOrderResult(
-        k_hat=k, k_tail_average=tail_avg, iterates=None if its is None else np.ascontiguousarray(its.T),
-        samples_used=int(oracle.samples_used) - used0, params=params if params is not None else RawSettings(step, r, m, n_iter),
+        k_hat=k, k_tail_average=tail_avg, iterates=run.iterates, samples_used=run.samples_used,
+        params=params if params is not None else RawSettings(step, r, m, n_iter),
         k_center=float(k_center), interval=(lo, hi), k0=k0_arr,
     )
 
