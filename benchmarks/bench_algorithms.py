@@ -1,4 +1,4 @@
-"""Wall time of the section-6 algorithm drivers (numerics.algorithms, numerics.plugin).
+"""Wall time of the section-6 algorithm drivers (numerics.algorithms).
 
     python -m benchmarks.bench_algorithms [--seeds 60] [--iters 120000]
 
@@ -18,9 +18,8 @@ import os
 import time
 
 import numerics
-from numerics.algorithms import paired_estimator, robbins_monro
+from numerics.algorithms import Algorithm2Constants, algorithm2, paired_estimator, robbins_monro
 from numerics.estimators import paired_psi
-from numerics.algorithms import algorithm2
 from numerics.streams import DirectStream
 
 
@@ -45,9 +44,8 @@ def main() -> None:
     rho = numerics.paper_density("D2")
     c = numerics.local_constants(rho, 0.14)
     t0 = time.perf_counter()
-    r = algorithm2(2e-3, DirectStream(rho, 3, n_seeds=a.seeds), s=2, support=rho.support, delta=0.14, k_center=c.k_star,
-                   k0=c.k_star + 0.05, c_R=0.6, c_1=0.5, c_h=1.0, C_sigma=1.0, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_kstar,
-                   tau=c.tau_kstar, record=False)
+    r = algorithm2(2e-3, DirectStream(rho, 3, n_seeds=a.seeds), Algorithm2Constants.section6(c, support=rho.support),
+                   k0=c.k_star + 0.05, record=False)
     print(f"D2 Algorithm 2, eta = 2e-3, {a.seeds} runs: {time.perf_counter() - t0:.2f} s "
           f"(n1 = {r.params.n1}, N = {r.params.N}, n* = {r.params.n_star})")
 

@@ -32,7 +32,16 @@ from numerics.algorithms import (
     robbins_monro,
 )
 from numerics.estimators import estimator_moments, naive_psi, paired_psi, plugin_paired_psi
-from numerics.algorithms import algorithm2, algorithm2_parameters, mle_plugin, plug_and_solve, plugin_pv_gradient, plugin_pv_hessian
+from numerics.algorithms import (
+    SECTION6_ALG2_CONSTANTS,
+    Algorithm2Constants,
+    algorithm2,
+    algorithm2_parameters,
+    mle_plugin,
+    plug_and_solve,
+    plugin_pv_gradient,
+    plugin_pv_hessian,
+)
 from numerics.streams import ClosedLoopStream, DirectStream
 
 D2 = numerics.paper_density("D2")
@@ -219,6 +228,32 @@ def test_algorithm2_bandwidth_and_sample_split():
     assert r.samples_used == p.n1 + p.n_star * p.N
     assert np.array_equal(r.k_hat, r.iterates[:, -1])
     assert np.all(r.iterates >= ks - DELTA) and np.all(r.iterates <= ks + DELTA)
+
+
+def test_algorithm2_constants_object_equals_the_keyword_call():
+    """algorithm2(eta, stream, Algorithm2Constants) runs exactly what the keyword signature runs."""
+    ks = KS2.k_star
+    ac = Algorithm2Constants.section6(C2, support=D2.support, k_center=ks)
+    assert (ac.c_R, ac.c_1, ac.c_h, ac.C_sigma) == SECTION6_ALG2_CONSTANTS
+    assert (ac.cb_bar, ac.tau, ac.delta) == (C2.cb_bar_kstar, C2.tau_kstar, DELTA)
+    a = algorithm2(2e-2, DirectStream(D2, 5, n_seeds=3), ac, k0=ks + 0.05)
+    b = algorithm2(2e-2, DirectStream(D2, 5, n_seeds=3), s=2, support=D2.support, delta=DELTA, k_center=ks, k0=ks + 0.05,
+                   c_R=0.6, c_1=0.5, c_h=1.0, C_sigma=1.0, mu0=C2.mu0, L0=C2.L0, cb_bar=C2.cb_bar_kstar, tau=C2.tau_kstar)
+    assert np.array_equal(a.iterates, b.iterates) and np.array_equal(a.k_tail_average, b.k_tail_average)
+    assert a.params == b.params == ac.parameters(2e-2)
+    with pytest.raises(TypeError, match="not both"):
+        algorithm2(2e-2, DirectStream(D2, 5, n_seeds=3), ac, k0=ks, c_R=0.6)
+    with pytest.raises(TypeError, match="unexpected keyword"):
+        algorithm2(2e-2, DirectStream(D2, 5, n_seeds=3), k0=ks, c_radius=0.6)
+
+
+def test_guarantee_ratios_moved_to_verify_with_a_deprecation_warning():
+    from verify.experiments.guarantee_ratios import guarantee_ratios
+
+    with pytest.warns(DeprecationWarning, match="verify.experiments.guarantee_ratios"):
+        assert numerics.guarantee_ratios is guarantee_ratios
+    with pytest.raises(AttributeError, match="no attribute"):
+        numerics.no_such_name  # noqa: B018
 
 
 # ------------------------------------------------------------------ plug-and-solve

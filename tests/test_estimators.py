@@ -26,6 +26,7 @@ from numerics.estimators import (
     pairing_weight,
     pairing_zone,
     plugin_paired_psi,
+    sup_paired_variance,
     weight_discrepancy,
 )
 from numerics.streams import ClosedLoopStream, DirectStream
@@ -376,6 +377,18 @@ def test_vectorized_over_gains_and_seeds():
         ms = estimator_moments("paired", rho, float(k), 1e-6)
         assert mv.mean[i] == pytest.approx(ms.mean, rel=1e-13, abs=1e-14)
         assert mv.variance[i] == pytest.approx(ms.variance, rel=1e-12, abs=1e-14)
+
+
+@pytest.mark.parametrize("kind", ["paired", "plugin"])
+def test_sup_paired_variance_is_the_grid_max(kind):
+    """The sup helper returns max_K Var over linspace(K* - delta, K* + delta, n) and its argmax, bit for bit."""
+    rho = numerics.paper_density("D2")
+    ks, delta, eps, n = numerics.k_star(rho).k_star, 0.14, 1e-3, 9
+    kw = {} if kind == "paired" else {"rho_hat": rho, "R": 0.1, "tau": 0.4}
+    grid = np.linspace(ks - delta, ks + delta, n)
+    var = np.asarray(estimator_moments(kind, rho, grid, eps, **kw).variance)
+    sv = sup_paired_variance(rho, ks, delta, eps, n, kind=kind, **kw)
+    assert (sv.value, sv.k_argmax, sv.n_grid) == (float(np.max(var)), float(grid[int(np.argmax(var))]), n)
 
 
 # ------------------------------------------------------------------ bad inputs

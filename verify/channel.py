@@ -519,7 +519,7 @@ def _alg_funcs() -> tuple[Any, Any, Any, Any]:
     try:
         return A.algorithm1, A.algorithm2, A.plug_and_solve, A.algorithm2_parameters
     except AttributeError:
-        import numerics.plugin as P
+        import numerics.algorithms as P
 
         return A.algorithm1, P.algorithm2, P.plug_and_solve, P.algorithm2_parameters
 

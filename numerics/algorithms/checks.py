@@ -69,17 +69,19 @@ def n_runs(stream: Any) -> tuple[int, bool]:
     return (1, False) if n is None else (int(n), True)
 
 
-def check_k0(k0: Any, m: int, interval: tuple[float, float], rho: Optional[Density], name: str = "k0") -> np.ndarray:
-    """k0 broadcast to one gain per run, inside N_delta and (when rho is known) inside K_stab = {J < 0}."""
+def check_k0(k0: Any, m: int, interval: Optional[tuple[float, float]], rho: Optional[Density], name: str = "k0") -> np.ndarray:
+    """k0 broadcast to one gain per run, inside N_delta (unless ``interval`` is None) and, when rho is
+    known, inside the stabilizing region K_stab = {J < 0}."""
     k = check_gain(k0, name)
     try:
         k = np.array(np.broadcast_to(k, (m,)), dtype=float)
     except ValueError as exc:
         raise ValueError(f"{name} must be a scalar or have shape ({m},) (one gain per run), got shape {k.shape}") from exc
-    lo, hi = interval
-    bad = (k < lo) | (k > hi)
-    if np.any(bad):
-        raise ValueError(f"{name} must lie in N_delta = [{lo!r}, {hi!r}], got {float(k[bad][0])!r}")
+    if interval is not None:
+        lo, hi = interval
+        bad = (k < lo) | (k > hi)
+        if np.any(bad):
+            raise ValueError(f"{name} must lie in N_delta = [{lo!r}, {hi!r}], got {float(k[bad][0])!r}")
     if rho is not None:
         J = np.atleast_1d(cost(rho, np.unique(k)))
         if np.any(J >= 0.0):

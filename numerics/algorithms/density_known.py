@@ -42,7 +42,7 @@ __all__ = [
 
 
 # =============================================================================
-# 3. Algorithm 1 (alg:density-known-pg)
+# Algorithm 1 (alg:density-known-pg)
 # =============================================================================
 @dataclass(frozen=True)
 class Algorithm1Parameters:
@@ -166,7 +166,7 @@ def algorithm1(
 
 
 # =============================================================================
-# 8. naive-estimator PG (section 6 comparison)
+# naive-estimator PG (section 6 comparison)
 # =============================================================================
 def naive_pg(
     stream: GainStream,
@@ -192,7 +192,7 @@ def naive_pg(
 
 
 # =============================================================================
-# 6a. Newton on the density-known PV equation (section 5.6)
+# Newton on the density-known PV equation (section 5.6)
 # =============================================================================
 def newton_density_known(rho: Density, k_warm: float, *, tol: float = 1e-13, max_iter: int = 50) -> NewtonResult:
     """Newton on PV int b rho(b)/(1 + bK) db = 0 with the closed-form finite-part Hessian (section 5.6

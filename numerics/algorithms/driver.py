@@ -33,7 +33,7 @@ mean of K_k over floor(n (1 - q)) < k <= n (q = 1/2: the last half, (2/n) sum_{k
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Optional, Sequence, Union
+from typing import Any, Optional, Union
 
 import numpy as np
 

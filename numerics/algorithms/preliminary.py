@@ -27,14 +27,14 @@ from typing import Any, Optional
 
 import numpy as np
 
-from numerics.algorithms.checks import n_runs, stream_density
+from numerics.algorithms.checks import check_k0, n_runs, stream_density
 from numerics.algorithms.driver import SampleGradient, run_sgd
 from numerics.density import Density
 from numerics.estimators.checks import support_pair
 from numerics.estimators.naive import naive_estimator
 from numerics.population import cost, hessian
 from numerics.streams import GainStream
-from numerics.validation import check_gain, check_int_at_least, check_positive
+from numerics.validation import check_int_at_least, check_positive
 
 __all__ = ["PrelimConstants", "prelim_constants", "PreliminaryResult", "preliminary_phase"]
 
@@ -166,15 +166,7 @@ def preliminary_phase(
         raise ValueError(f"target must satisfy finite lo < hi, got {target!r}")
     rho = stream_density(stream)
     sup = support_pair(rho_support) if rho_support is not None else (rho.support if rho is not None else None)
-    k = check_gain(k0, "k0")
-    try:
-        k = np.array(np.broadcast_to(k, (m,)), dtype=float)
-    except ValueError as exc:
-        raise ValueError(f"k0 must be a scalar or have shape ({m},), got shape {k.shape}") from exc
-    if rho is not None:
-        J = np.atleast_1d(cost(rho, k))
-        if np.any(J >= 0.0):
-            raise ValueError(f"k0 = {float(k[J >= 0.0][0])!r} is outside K_stab = {{K: J(K) < 0}} (def:stab_reg)")
+    k = check_k0(k0, m, None, rho)  # no projection: any start in K_stab
     entry = _FreezeOnEntry(k, t_lo, t_hi, max_iter)
     oracle = SampleGradient(stream, naive_estimator(1.0), batch, 1, batched, m, sup)
     run = run_sgd(oracle, k, np.full(max_iter, step), entry, record=record, tail_from=max_iter)

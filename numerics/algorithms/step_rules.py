@@ -1,6 +1,6 @@
 r"""The step rules of the projected policy gradient: Robbins--Monro and the constant-step mini-batch PG.
 
-Every algorithm here runs the projected update of :mod:`numerics.algorithms.driver` on the basin
+Both run the projected update of :mod:`numerics.algorithms.driver` on the basin
 N_delta = [k_center - delta, k_center + delta]
 
     K_{n+1} = Pi_{N_delta}[ K_n - alpha_n g_n ],      g_n = (1/N) sum_{i=1}^N est(B_{n,i}; K_n),
@@ -13,7 +13,7 @@ once; an unbatched stream is run as ``n_seeds = 1``).  The step rules are
   K_bar_n = (2/n) sum_{k=n/2+1}^{n} K_k;
 * :func:`projected_pg` -- the constant-step mini-batch update of alg:density-known-pg /
   alg:density-unknown-pg (step 1/L0 there), with the tail average of the last half (section 6
-  reports it for Algorithm 2);
+  reports it for Algorithm 2).
 
 Algorithm 1 (:mod:`numerics.algorithms.density_known`) and Algorithm 2
 (:mod:`numerics.algorithms.density_unknown`) are :func:`projected_pg` with their parameter rules.
@@ -48,7 +48,6 @@ Example
 ((4, 2001), True)
 """
 
-
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -57,7 +56,15 @@ from typing import Any, Optional, Sequence, Union
 import numpy as np
 
 from numerics.algorithms.checks import block_iterations, check_k0, n_runs, nbhd, stream_density
-from numerics.algorithms.driver import Projected, SampleGradient, check_tail, run_sgd, tail_average_path, tail_start
+from numerics.algorithms.driver import (
+    Projected,
+    SampleGradient,
+    SGDRun,
+    check_tail,
+    run_sgd,
+    tail_average_path,
+    tail_start,
+)
 from numerics.estimators.checks import support_pair
 from numerics.estimators.naive import Estimator
 from numerics.streams import GainStream
@@ -67,13 +74,14 @@ __all__ = ["RobbinsMonroResult", "robbins_monro", "ProjectedPGResult", "projecte
 
 
 def _run(stream: Any, estimator: Estimator, k: np.ndarray, steps: np.ndarray, interval: tuple[float, float], batch: int,
-         block: int, record: bool, tail_from: int, support: Optional[tuple[float, float]], batched: bool):
+         block: int, record: bool, tail_from: int, support: Optional[tuple[float, float]], batched: bool) -> SGDRun:
     """The driver with the mini-batch sample oracle and the projection on N_delta."""
     oracle = SampleGradient(stream, estimator, batch, block, batched, k.size, support)
     return run_sgd(oracle, k, steps, Projected(*interval), record=record, tail_from=tail_from)
 
+
 # =============================================================================
-# 1. Robbins--Monro (section 6)
+# Robbins--Monro (section 6)
 # =============================================================================
 @dataclass(frozen=True, eq=False)
 class RobbinsMonroResult:
@@ -167,7 +175,7 @@ def robbins_monro(
 
 
 # =============================================================================
-# 2. constant-step mini-batch projected PG (Algorithms 1/2)
+# constant-step mini-batch projected PG (Algorithms 1/2)
 # =============================================================================
 @dataclass(frozen=True, eq=False)
 class ProjectedPGResult:

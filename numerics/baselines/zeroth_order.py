@@ -98,26 +98,13 @@ if TYPE_CHECKING:  # pragma: no cover
     from numerics.density import Density
 
 __all__ = [
-    "PRESCRIPTIONS",
-    "RADIUS_CAP_FRACTION",
-    "COST_CHUNK",
-    "CostOracle",
-    "DirectCostOracle",
-    "ClosedLoopCostOracle",
-    "mean_costs",
-    "two_point_gradient",
-    "smoothed_gradient",
-    "TwoPointGradient",
-    "cost_variance",
-    "third_derivative",
-    "ZerothOrderConstants",
-    "zeroth_order_constants",
-    "ZerothOrderParameters",
-    "zeroth_order_parameters",
-    "ZerothOrderResult",
-    "RawSettings",
-    "projected_zeroth_order",
-    "zeroth_order_pg",
+    # this module: the learner
+    "PRESCRIPTIONS", "RADIUS_CAP_FRACTION", "cost_variance", "third_derivative", "ZerothOrderConstants",
+    "zeroth_order_constants", "ZerothOrderParameters", "zeroth_order_parameters", "ZerothOrderResult", "RawSettings",
+    "projected_zeroth_order", "zeroth_order_pg",
+    # what it observes (numerics.baselines.cost_oracles, re-exported)
+    "COST_CHUNK", "CostOracle", "DirectCostOracle", "ClosedLoopCostOracle", "mean_costs", "two_point_gradient",
+    "smoothed_gradient", "TwoPointGradient",
 ]
 
 #: the two radius rules (see the module docstring)
