@@ -24,7 +24,7 @@ import sympy as sp
 
 import numerics
 from numerics.kde import sup_errors
-from numerics.plugin import plugin_pv_gradient, plugin_pv_hessian
+from numerics.algorithms import plugin_pv_gradient, plugin_pv_hessian
 from proofs_checks.basin import DELTA, N1_GRID, setup
 from proofs_checks.exponent_algebra import METHOD_EXP, k, s, x
 from proofs_checks.kde_cases import NO_EVENT, kde_case, seeded_kde, skipped

@@ -18,7 +18,7 @@ import numpy as np
 import numerics
 from numerics.estimators import estimator_moments, plugin_paired_psi
 from numerics.kde import sup_errors
-from numerics.plugin import algorithm2_parameters
+from numerics.algorithms import algorithm2_parameters
 from proofs_checks.basin import DELTA, EPS_GRID, N1_GRID, S_ORDER, Setup, k_eps_star, setup
 from proofs_checks.kde_cases import NO_EVENT, KdeCase, bias_gains, event_cases, kde_case, nu_on_pairs, seeded_kde, skipped
 from proofs_checks.plugin_variance import sigma_constant_for

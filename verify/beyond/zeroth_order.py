@@ -54,9 +54,9 @@ import numpy as np
 import numerics
 from numerics.algorithms import algorithm1, algorithm1_parameters
 from numerics.estimators import estimator_moments
-from numerics.plugin import SECTION6_ALG2_CONSTANTS, algorithm2, algorithm2_parameters
+from numerics.algorithms import SECTION6_ALG2_CONSTANTS, algorithm2, algorithm2_parameters
 from numerics.streams import DirectStream
-from numerics.zeroth_order import (
+from numerics.baselines.zeroth_order import (
     DirectCostOracle,
     ZerothOrderConstants,
     zeroth_order_constants,

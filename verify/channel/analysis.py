@@ -177,7 +177,7 @@ def _algorithm1(rho: Any, ks: Any, c: Any, d: float, eta: float, sigma_sq: str) 
 
 def _algorithm2(rho: Any, ks: Any, c: Any, d: float, eta: float, c_sigma: str, alg2_constants: Optional[Sequence[float]]) -> dict:
     """Algorithm 2's parameters (numerics.plugin.algorithm2_parameters) with the ``c_sigma`` choice of C_sigma."""
-    from numerics.plugin import SECTION6_ALG2_CONSTANTS, algorithm2_parameters
+    from numerics.algorithms import SECTION6_ALG2_CONSTANTS, algorithm2_parameters
 
     sec6 = tuple(float(v) for v in SECTION6_ALG2_CONSTANTS)
     cR, c1, ch_ = (tuple(alg2_constants) if alg2_constants is not None else sec6[:3])

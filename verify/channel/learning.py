@@ -65,7 +65,7 @@ def learn(rep: ChannelReport, *, seed: int = 0, seeds: int = 20, k0: Optional[fl
     algorithm's output K^(n*), "tail" the mean of the last half of the iterates (what section 6 reports).
     """
     from numerics.algorithms import algorithm1, nbhd
-    from numerics.plugin import algorithm2, plug_and_solve
+    from numerics.algorithms import algorithm2, plug_and_solve
     from numerics.streams import DirectStream
 
     rho, ks, c, d, eta = rep.channel.density, rep.k_star, rep.constants, rep.delta.delta, rep.eta
