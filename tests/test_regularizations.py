@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import numerics
-from numerics.regularizations import (
+from numerics.baselines.regularizations import (
     moreau_envelope,
     moreau_grad,
     moreau_prox,

@@ -23,7 +23,7 @@ import numpy as np
 import scipy.optimize
 
 import numerics
-from numerics.regularizations import (
+from numerics.baselines.regularizations import (
     moreau_envelope,
     moreau_stochastic_grad,
     risk_sensitive_cost,

@@ -34,7 +34,7 @@ def _mp_beta(rho, K, theta):
 
 def _gradient_formula(name: str):
     def recompute(ctx: AuditContext) -> Recomputed:
-        from numerics.regularizations import risk_sensitive_grad
+        from numerics.baselines.regularizations import risk_sensitive_grad
 
         rho = src.density(ctx, name)
         mrho = src.mp_density(ctx, name)

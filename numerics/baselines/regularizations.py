@@ -14,7 +14,7 @@ r"""The alternative regularizations of section 5.6 "Why this regularization" (an
 Example
 -------
 >>> import numerics
->>> from numerics.regularizations import risk_sensitive_cost
+>>> from numerics.baselines.regularizations import risk_sensitive_cost
 >>> d1 = numerics.paper_density("D1")
 >>> abs(risk_sensitive_cost(d1, -1.0, 1e-6) - numerics.cost(d1, -1.0)) < 1e-5
 True
