@@ -11,7 +11,7 @@ the zeroth-order baseline (:mod:`numerics.zeroth_order`) and the alternative reg
 """
 
 from numerics.algorithms import algorithm1, naive_pg, preliminary_phase, projected_pg, robbins_monro
-from numerics.closed_loop import ClosedLoopResult, observe_gains, simulate_closed_loop
+from numerics.closed_loop import ClosedLoopResult, observe_gains
 from numerics.constants import LocalConstants, bias_coefficient, local_constants, pole_margin, sigma_star_sq_bound
 from numerics.density import (
     PAPER_DENSITY_NAMES,
@@ -30,7 +30,7 @@ from numerics.optimum import KStarResult, NewtonResult, k_star, newton_pv, stati
 from numerics.plugin import algorithm2, guarantee_ratios, mle_plugin, plug_and_solve
 from numerics.population import HessianParts, b_sing, cost, grad, hessian, hessian_parts, pole_position
 from numerics.quadrature import pole_integral
-from numerics.streams import ClosedLoopStream, DirectStream
+from numerics.streams import ClosedLoopStream, DirectStream, simulate_closed_loop
 
 __all__ = [
     # densities

@@ -45,11 +45,16 @@ learner's formula, not in the representation -- ``fl(1 + B K)`` already drops
 the low bits of B when ``|B K| << 1``.  For ``|B K| >= 0.01`` this is below
 1e-13; near the pole (``|1 + BK|`` tiny) it is *smaller*, not larger.
 
+This module is the deterministic plant: given the gains it returns the trajectory.  Drawing the
+gains from rho with the project's seeding is :func:`numerics.streams.simulate_closed_loop`.
+
 Example
 -------
+>>> import numpy as np
 >>> import numerics
->>> from numerics.closed_loop import simulate_closed_loop, observe_gains
->>> res = simulate_closed_loop(numerics.paper_density("D1"), a=1.0, K=-1.0, n_steps=1000, seed=1)
+>>> from numerics.closed_loop import closed_loop_from_gains, observe_gains
+>>> gains = numerics.paper_density("D1").sample(np.random.default_rng(1), 1000)
+>>> res = closed_loop_from_gains(gains, a=1.0, K=-1.0)
 >>> b = observe_gains(res.transitions, a=1.0, K=-1.0)
 >>> bool(abs(b - res.gains_drawn).max() < 1e-14)
 True
@@ -63,7 +68,8 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 
-from numerics.validation import check_finite_array, check_gain, check_int_at_least
+from numerics.population import cost
+from numerics.validation import check_finite_array, check_gain
 
 if TYPE_CHECKING:  # pragma: no cover
     from numerics.density import Density
@@ -74,7 +80,6 @@ __all__ = [
     "check_growth_factor",
     "propagate",
     "closed_loop_from_gains",
-    "simulate_closed_loop",
     "observe_gains",
     "predicted_growth_rate",
 ]
@@ -145,7 +150,8 @@ class ClosedLoopResult:
         converges a.s. to log|a| + J(K) for a constant gain.
     growth_rate_se: its CLT standard error, sd(log|a(1+B_t K)|)/sqrt(T) (sample sd).
     predicted_growth_rate: log|a| + J(K) from ``numerics.cost`` for a constant scalar
-        gain, or ``None`` (varying gain, or numerics.cost not available).
+        gain (filled in by :func:`numerics.streams.simulate_closed_loop`), or ``None``
+        (varying gain, or gains given without their density).
     """
 
     a: float
@@ -262,42 +268,7 @@ def closed_loop_from_gains(gains: Any, a: Any, K: Any, x0: Any = 1.0) -> ClosedL
 
 def predicted_growth_rate(rho: "Density", a: Any, K: Any) -> float:
     """log|a| + J(K), the almost-sure growth rate of section 1.1, with J from ``numerics.cost``."""
-    from numerics.population import cost
-
     return math.log(abs(check_growth_factor(a))) + float(cost(rho, float(check_gain(K)), 0.0))
-
-
-def simulate_closed_loop(
-    rho: "Density",
-    a: Any,
-    K: Any,
-    n_steps: int,
-    seed: Union[int, np.random.SeedSequence],
-    *,
-    x0: Any = 1.0,
-    n_seeds: Optional[int] = None,
-) -> ClosedLoopResult:
-    """Simulate T = ``n_steps`` steps of eq. (sys) with B_t ~ rho drawn from a seeded stream.
-
-    Gains are drawn by :class:`numerics.streams.DirectStream` (same seed -> same bits); with
-    ``n_seeds`` the arrays have shape ``(n_seeds, T[+1])``, one independent run per spawned
-    child seed.  ``predicted_growth_rate`` is filled in for a constant scalar gain.
-
-    >>> import numerics
-    >>> r = simulate_closed_loop(numerics.paper_density("D2"), 2.0, -1.0, 10, seed=0, n_seeds=3)
-    >>> r.log_abs_x.shape, r.growth_rate.shape
-    ((3, 11), (3,))
-    """
-    from numerics.streams import DirectStream  # streams imports this module: import here
-
-    T = check_int_at_least("n_steps", n_steps, 1)
-    stream = DirectStream(rho, seed, n_seeds=n_seeds)
-    res = closed_loop_from_gains(stream.draw(T), a, K, x0)
-    predicted = predicted_growth_rate(rho, a, float(res.K)) if res.K.ndim == 0 else None
-    return ClosedLoopResult(
-        res.a, res.K, res.gains_drawn, res.transitions, res.log_abs_x, res.sign,
-        res.growth_rate, res.growth_rate_se, predicted,
-    )
 
 
 def observe_gains(transitions: Union[Transitions, tuple[Any, Any]], a: Any, K: Any) -> np.ndarray:

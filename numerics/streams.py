@@ -16,6 +16,9 @@ Seeding: a single run uses ``Generator(PCG64(SeedSequence(seed)))``; a batch of
 ``n_seeds`` runs uses one Generator per child of ``SeedSequence(seed).spawn(n_seeds)``
 (run i of a batch is therefore the single run seeded by child i).  Same seed -> same bits.
 
+:func:`simulate_closed_loop` runs the plant of :mod:`numerics.closed_loop` on a
+:class:`DirectStream`'s draws (this module builds on the plant, never the reverse).
+
 Example
 -------
 >>> import numerics
@@ -27,17 +30,26 @@ Example
 
 from __future__ import annotations
 
+import dataclasses
 from typing import TYPE_CHECKING, Any, Callable, Optional, Protocol, Union, runtime_checkable
 
 import numpy as np
 
-from numerics.closed_loop import Transitions, check_growth_factor, observe_gains, propagate
+from numerics.closed_loop import (
+    ClosedLoopResult,
+    Transitions,
+    check_growth_factor,
+    closed_loop_from_gains,
+    observe_gains,
+    predicted_growth_rate,
+    propagate,
+)
 from numerics.validation import check_finite_array, check_gain, check_int_at_least
 
 if TYPE_CHECKING:  # pragma: no cover
     from numerics.density import Density
 
-__all__ = ["GainStream", "DirectStream", "ClosedLoopStream", "make_generators"]
+__all__ = ["GainStream", "DirectStream", "ClosedLoopStream", "make_generators", "simulate_closed_loop"]
 
 Seed = Union[int, np.random.SeedSequence]
 GainSchedule = Union[float, np.ndarray, Callable[[np.ndarray], Any]]
@@ -199,3 +211,32 @@ class ClosedLoopStream:
         err = float(np.max(np.abs(recovered - b) / np.abs(b)))
         self.max_recovery_error = max(self.max_recovery_error, err)
         return recovered
+
+
+def simulate_closed_loop(
+    rho: "Density",
+    a: Any,
+    K: Any,
+    n_steps: int,
+    seed: Union[int, np.random.SeedSequence],
+    *,
+    x0: Any = 1.0,
+    n_seeds: Optional[int] = None,
+) -> ClosedLoopResult:
+    """Simulate T = ``n_steps`` steps of eq. (sys) with B_t ~ rho drawn from a seeded stream.
+
+    Gains are drawn by :class:`DirectStream` (same seed -> same bits), the loop is
+    :func:`numerics.closed_loop.closed_loop_from_gains`; with
+    ``n_seeds`` the arrays have shape ``(n_seeds, T[+1])``, one independent run per spawned
+    child seed.  ``predicted_growth_rate`` is filled in for a constant scalar gain.
+
+    >>> import numerics
+    >>> r = simulate_closed_loop(numerics.paper_density("D2"), 2.0, -1.0, 10, seed=0, n_seeds=3)
+    >>> r.log_abs_x.shape, r.growth_rate.shape
+    ((3, 11), (3,))
+    """
+    T = check_int_at_least("n_steps", n_steps, 1)
+    stream = DirectStream(rho, seed, n_seeds=n_seeds)
+    res = closed_loop_from_gains(stream.draw(T), a, K, x0)
+    predicted = predicted_growth_rate(rho, a, float(res.K)) if res.K.ndim == 0 else None
+    return dataclasses.replace(res, predicted_growth_rate=predicted)

@@ -20,9 +20,8 @@ from numerics.closed_loop import (
     closed_loop_from_gains,
     observe_gains,
     predicted_growth_rate,
-    simulate_closed_loop,
 )
-from numerics.streams import ClosedLoopStream, DirectStream, GainStream, make_generators
+from numerics.streams import ClosedLoopStream, DirectStream, GainStream, make_generators, simulate_closed_loop
 
 #: recovered B_t vs drawn B_t, max relative error (brief: 1e-12; the representation gives ~1e-15).
 RECOVERY_RTOL = 1e-12
