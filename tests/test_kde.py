@@ -1,5 +1,6 @@
 """Tests of numerics.kde: order-s kernels, the KDE of section 4.3, the binned-FFT scheme
-of section 5.6, the bandwidths of Algorithm 2 / lem:uniform-kde-rates, and the rate tooling.
+of section 5.6, the bandwidths of Algorithm 2 / lem:uniform-kde-rates, and the sup-norm errors
+(the rate experiment is tested in tests/test_kde_rates.py).
 
 References are independent of the code under test: kernels are re-derived with sympy,
 moments integrated by sympy and by Gauss-Legendre quadrature of the float evaluator,
@@ -27,10 +28,10 @@ from numerics.kde import (
     algorithm2_bandwidth,
     kde,
     lemma_bandwidth,
-    measure_kde_rates,
     order_s_kernel,
     sup_errors,
 )
+from numerics.kde.binning import BinnedGrid
 
 ORDERS = tuple(range(2, MAX_KERNEL_ORDER + 1, 2))
 D2 = paper_density("D2")
@@ -258,7 +259,7 @@ def test_binned_without_kink_correction_would_fail(rng: np.random.Generator, mon
     est = kde(x, algorithm2_bandwidth(x, 2), 2)
     q = _queries(est, rng, 500, 100)
     de = est.dpdf_exact(q)
-    monkeypatch.setattr(KDE, "_kink_correction", lambda self, qq, k, u, deriv: np.zeros(k.size))
+    monkeypatch.setattr(BinnedGrid, "_kink_correction", lambda self, qq, k, u, deriv: np.zeros(k.size))
     assert np.max(np.abs(est.dpdf(q) - de)) > BINNED_RTOL * np.max(np.abs(de))
 
 
@@ -328,20 +329,6 @@ def test_sup_errors_known_answer(rng: np.random.Generator) -> None:
     assert 0.7 <= e.b_nu <= 1.3
 
 
-def test_measure_kde_rates_reproducible_and_shaped() -> None:
-    r1 = measure_kde_rates(D2, 2, [200, 2000, 20000], seeds=3, seed=7, n_grid=401)
-    r2 = measure_kde_rates(D2, 2, [200, 2000, 20000], seeds=3, seed=7, n_grid=401)
-    assert np.array_equal(r1.nu, r2.nu) and np.array_equal(r1.nu_prime, r2.nu_prime)
-    assert r1.nu.shape == (3, 3) and r1.nu_quantiles.shape == (3, 3)
-    assert r1.predicted_nu == pytest.approx(2 / 5) and r1.predicted_nu_prime == pytest.approx(1 / 5)
-    assert np.all(r1.nu_quantiles[:, 0] <= r1.nu_median) and np.all(r1.nu_median <= r1.nu_quantiles[:, 2])
-    assert math.isfinite(r1.slope_nu) and math.isfinite(r1.slope_nu_prime)
-    r3 = measure_kde_rates(D2, 2, [200, 2000], seeds=[11, 12], n_grid=101, bandwidth="lemma")
-    assert r3.n_seeds == 2 and r3.bandwidth == "lemma"
-    r4 = measure_kde_rates(D2, 2, [200, 2000], seeds=[11, 12], n_grid=101, bandwidth="lemma")
-    assert np.array_equal(r3.nu, r4.nu)
-
-
 # =============================================================================
 # bad inputs
 # =============================================================================
@@ -399,11 +386,3 @@ def test_other_bad_inputs() -> None:
         sup_errors(est, D2, (1.2, 1.0))
     with pytest.raises(ValueError, match="n_grid"):
         sup_errors(est, D2, (0.9, 1.0), n_grid=1)
-    with pytest.raises(ValueError, match="n1_values"):
-        measure_kde_rates(D2, 2, [100], seeds=2)
-    with pytest.raises(ValueError, match="seeds"):
-        measure_kde_rates(D2, 2, [100, 200], seeds=0)
-    with pytest.raises(ValueError, match="interval"):
-        measure_kde_rates(D2, 2, [100, 200], seeds=1, interval=(0.2, 1.0))
-    with pytest.raises(ValueError, match="bandwidth"):
-        measure_kde_rates(D2, 2, [100, 200], seeds=1, bandwidth="silverman")

@@ -1,0 +1,233 @@
+"""The binned-FFT evaluation of the KDE (section 5.6, "Computational complexity vs. sample complexity").
+
+Linear binning of the sample on a grid of spacing Delta = h/M (M an integer, the *points per
+bandwidth*), one FFT convolution per Taylor coefficient, then O(1) evaluation per query.  Because
+h = M Delta, the binned estimate restricted to a grid cell [g_k, g_k + Delta) is *exactly* a
+polynomial of degree s + 2 in the cell offset u, with coefficients
+
+    a_m[k] = 1/(n1 h) * sum_l c[k - l] * kappa^(m)(l/M) / (m! M^m),  l = -M..M-1,
+
+(c = linearly binned counts).  The table a_m[k] is built with ``numpy.fft`` (zero-padded), and a
+query costs one Horner evaluation.  The only approximation left is the linear binning.  Binning
+replaces each sample's contribution B -> kappa((b - B)/h) by its piecewise-linear interpolant on the
+grid; on the two cells that contain the kernel's breakpoints b -+ h that interpolant has an
+O(Delta) error for the derivative (kappa' has a kink there), so those (O(1) expected) samples are
+corrected exactly at query time, found in O(1) from a cell index.  The rest satisfy the
+interpolation bound, which gives the a-posteriori guarantee
+
+    |rho_tilde - rho_hat| <= Delta^2/8 * sup|kappa''|  * N / (n1 h^3),
+    |rho_tilde' - rho_hat'| <= Delta^2/8 * sup|kappa'''| * N / (n1 h^4),
+
+where N = the largest number of samples in a window of length 2(h + Delta)
+(:func:`binning_bounds`).  :func:`choose_points_per_bandwidth` picks M so that both bounds are
+<= rtol times max rho_hat and max |rho_hat'|.
+
+Example
+-------
+>>> import numpy as np
+>>> from numerics.kde.binning import build_grid
+>>> from numerics.kde.kernels import order_s_kernel
+>>> g = build_grid(np.array([0.0, 1.0]), 0.5, order_s_kernel(2), 16, 5)
+>>> g.spacing, g.n_cells, g.table.shape       # Delta = h/M; cells cover [min B - h - Delta, max B + h + 2 Delta]
+(0.03125, 67, (67, 5))
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from numerics.kde.kernels import Kernel
+
+__all__ = ["BinnedGrid", "build_grid", "binning_bounds", "table_cap", "choose_points_per_bandwidth", "MAX_TABLE_ENTRIES"]
+
+#: smallest points-per-bandwidth M (the pilot grid and the floor of the final grid).
+_M_MIN = 16
+
+#: cap on the binned table (cells x Taylor coefficients, float64): 2^23 entries = 64 MiB.
+MAX_TABLE_ENTRIES = 2**23
+
+#: the binned build is retried with a larger M at most this many times when the a-posteriori check fails.
+_MAX_REFINEMENTS = 4
+
+#: query chunk of the binned evaluation (memory bound).
+_QUERY_CHUNK = 2**16
+
+
+def _max_window_count(xs: np.ndarray, width: float) -> int:
+    """max_b #{i: B_i in [b, b + width]} for a sorted sample (attained with b at a sample)."""
+    return int(np.max(np.searchsorted(xs, xs + width, side="right") - np.arange(xs.size)))
+
+
+def _taylor_rows(kernel: Kernel, M: int, nrows: int) -> np.ndarray:
+    """q_m(l) = kappa^(m)(l/M) / (m! M^m) for l = -M..M-1, m = 0..nrows-1 (rows)."""
+    lgrid = np.arange(-M, M, dtype=float) / M
+    rows = np.empty((nrows, 2 * M))
+    for m in range(nrows):
+        rows[m] = np.polynomial.polynomial.polyval(lgrid, kernel.poly_derivative(m)) / (math.factorial(m) * float(M) ** m)
+    return rows
+
+
+def _cell_polynomial(coef: np.ndarray, u: np.ndarray, deriv: bool, spacing: float) -> np.ndarray:
+    """Horner evaluation of the cell polynomials sum_m coef[:, m] u^m (or its b-derivative)."""
+    D = coef.shape[1] - 1
+    if deriv:
+        val = D * coef[:, D]
+        for m in range(D - 1, 0, -1):
+            val = val * u + m * coef[:, m]
+        return val / spacing
+    val = coef[:, D].copy()
+    for m in range(D - 1, -1, -1):
+        val = val * u + coef[:, m]
+    return val
+
+
+@dataclass(frozen=True)
+class BinnedGrid:
+    """The binned table of one KDE: Taylor coefficients per grid cell and the binned sample.
+
+    ``table[k, m]`` = a_m[k] of the module docstring; ``cell_start`` the sorted-sample index where each
+    cell starts (length n_cells + 1); ``xpos`` the sorted sample in index units (B - origin)/spacing.
+    """
+
+    origin: float
+    spacing: float
+    M: int
+    n_cells: int
+    table: np.ndarray
+    cell_start: np.ndarray
+    xpos: np.ndarray
+    h: float
+    kernel: Kernel
+
+    def node_maxima(self) -> tuple[float, float]:
+        """(max_k a_0[k], max_k |a_1[k]| / Delta): rho_hat and |rho_hat'| at the grid nodes."""
+        return float(np.max(self.table[:, 0])), float(np.max(np.abs(self.table[:, 1]))) / self.spacing
+
+    def evaluate(self, q_all: np.ndarray, deriv: bool, estimate_support: tuple[float, float]) -> np.ndarray:
+        """rho_tilde (or rho_tilde') at the flat queries ``q_all``; 0 outside ``estimate_support``."""
+        out = np.zeros(q_all.size)
+        lo_s, hi_s = estimate_support
+        for c0 in range(0, q_all.size, _QUERY_CHUNK):
+            qb = q_all[c0 : c0 + _QUERY_CHUNK]
+            inside = (qb > lo_s) & (qb < hi_s)
+            if not np.any(inside):
+                continue
+            idx_in = np.flatnonzero(inside)
+            qq = (qb[idx_in] - self.origin) / self.spacing
+            k = np.clip(np.floor(qq).astype(np.int64), 0, self.n_cells - 1)
+            u = qq - k
+            val = _cell_polynomial(self.table[k], u, deriv, self.spacing)
+            val = val + self._kink_correction(qq, k, u, deriv)
+            res = np.zeros(qb.size)
+            res[idx_in] = val
+            out[c0 : c0 + qb.size] = res
+        return out
+
+    def _kink_correction(self, qq: np.ndarray, k: np.ndarray, u: np.ndarray, deriv: bool) -> np.ndarray:
+        """exact minus binned contribution of the samples in cells k -+ M (those contain b -+ h)."""
+        M = self.M
+        cells = np.concatenate([k - M, k + M])
+        qid = np.concatenate([np.arange(k.size), np.arange(k.size)])
+        ok = (cells >= 0) & (cells < self.n_cells)
+        cells, qid = cells[ok], qid[ok]
+        start = self.cell_start[cells]
+        cnt = self.cell_start[cells + 1] - start
+        total = int(cnt.sum())
+        if total == 0:
+            return np.zeros(k.size)
+        rep = np.repeat(np.arange(cells.size), cnt)
+        offs = np.arange(total) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        sidx = start[rep] + offs
+        qi = qid[rep]
+        x = self.xpos[sidx]
+        j = np.floor(x)
+        ui = x - j
+        pos = qq[qi]
+        kk = k[qi] + u[qi]  # == pos up to rounding; the table is built in these index units
+        f = self.kernel.derivative if deriv else self.kernel
+        exact = f((pos - x) / M)
+        binned = (1.0 - ui) * f((kk - j) / M) + ui * f((kk - j - 1.0) / M)
+        n1, h = self.xpos.size, self.h
+        scale = 1.0 / (n1 * h * h) if deriv else 1.0 / (n1 * h)
+        return np.bincount(qi, weights=(exact - binned) * scale, minlength=k.size)
+
+
+def build_grid(xs: np.ndarray, h: float, kernel: Kernel, M: int, nrows: int) -> BinnedGrid:
+    """The table of the first ``nrows`` Taylor coefficients for the sorted sample ``xs``, spacing h/M."""
+    n = xs.size
+    delta = h / M
+    origin = float(xs[0]) - h - delta
+    n_cells = int(math.ceil((float(xs[-1]) + h + delta - origin) / delta)) + 1
+    xpos = (xs - origin) / delta
+    j = np.clip(np.floor(xpos).astype(np.int64), 0, n_cells - 1)
+    u = xpos - j
+    counts = np.bincount(j, weights=1.0 - u, minlength=n_cells + 1) + np.bincount(j + 1, weights=u, minlength=n_cells + 1)
+    rows = _taylor_rows(kernel, M, nrows)
+    nfft = int(2 ** math.ceil(math.log2(counts.size + rows.shape[1])))
+    fc = np.fft.rfft(counts, nfft)
+    table = np.empty((n_cells, nrows))
+    scale = 1.0 / (n * h)
+    for m in range(nrows):
+        full = np.fft.irfft(fc * np.fft.rfft(rows[m], nfft), nfft)
+        table[:, m] = full[M : M + n_cells] * scale
+    cell_start = np.concatenate([[0], np.cumsum(np.bincount(j, minlength=n_cells))])
+    table.setflags(write=False)
+    return BinnedGrid(origin, delta, M, n_cells, table, cell_start, xpos, h, kernel)
+
+
+def binning_bounds(xs: np.ndarray, h: float, kernel: Kernel, M: int) -> tuple[float, float]:
+    """Binning error bounds (pdf, dpdf) for points-per-bandwidth M (see the module docstring)."""
+    n = xs.size
+    delta = h / M
+    nmax = _max_window_count(xs, 2.0 * (h + delta))
+    e0 = delta**2 / 8.0 * kernel.sup_abs(2) * nmax / (n * h**3)
+    e1 = delta**2 / 8.0 * kernel.sup_abs(3) * nmax / (n * h**4)
+    return float(e0), float(e1)
+
+
+def table_cap(xs: np.ndarray, h: float, nrows: int) -> int:
+    """The largest M whose table fits MAX_TABLE_ENTRIES (n_cells ~ ((max B - min B)/h + 2) M + 4).
+
+    A ValueError if not even M = 2 fits (h too small for the sample's range).
+    """
+    span = (float(xs[-1]) - float(xs[0])) / h + 2.0
+    m_cap = int((MAX_TABLE_ENTRIES / nrows - 8) / span)
+    if m_cap < 2:
+        raise ValueError(
+            f"h (bandwidth) = {h!r} is too small for the sample range {float(xs[-1]) - float(xs[0])!r}: the binned "
+            f"grid would exceed {MAX_TABLE_ENTRIES} table entries (valid range: h >= "
+            f"{(float(xs[-1]) - float(xs[0])) * 2 * nrows / MAX_TABLE_ENTRIES:.3g})"
+        )
+    return m_cap
+
+
+def choose_points_per_bandwidth(
+    xs: np.ndarray, h: float, kernel: Kernel, rtol: float, nrows: int, m_cap: int
+) -> tuple[int, BinnedGrid]:
+    """The grid of the smallest M (<= m_cap) whose binning bounds are <= rtol times the node maxima.
+
+    A pilot grid with M = 16 gives max rho_hat and max|rho_hat'| (minus their binning bounds); M is
+    then the smallest integer with both bounds <= rtol times those maxima (the bounds scale as
+    1/M^2); after the build the check is repeated with the final grid's maxima and M enlarged (at
+    most ``_MAX_REFINEMENTS`` times) if needed.
+    """
+    m_min = min(_M_MIN, m_cap)
+    pilot = build_grid(xs, h, kernel, m_min, 2)
+    p0, p1 = binning_bounds(xs, h, kernel, m_min)
+    a0, a1 = pilot.node_maxima()
+    a0 = a0 - p0 if a0 - p0 > 0.5 * a0 else 0.5 * a0
+    a1 = a1 - p1 if a1 - p1 > 0.5 * a1 else 0.5 * a1
+    need = max(p0 / (rtol * a0), p1 / (rtol * a1)) * m_min**2
+    M = min(max(m_min, int(math.ceil(math.sqrt(need)))), m_cap)
+    for _ in range(_MAX_REFINEMENTS + 1):
+        grid = build_grid(xs, h, kernel, M, nrows)
+        e0, e1 = binning_bounds(xs, h, kernel, M)
+        m0, m1 = grid.node_maxima()
+        ratio = max(e0 / (rtol * max(m0 - e0, 1e-300)), e1 / (rtol * max(m1 - e1, 1e-300)))
+        if ratio <= 1.0 or M >= m_cap:
+            break
+        M = min(m_cap, int(math.ceil(M * math.sqrt(ratio) * 1.02)))
+    return M, grid
