@@ -78,6 +78,8 @@ __all__ = [
     "Transitions",
     "ClosedLoopResult",
     "check_growth_factor",
+    "check_initial_state",
+    "transition_factors",
     "propagate",
     "closed_loop_from_gains",
     "observe_gains",
@@ -229,8 +231,17 @@ def propagate(x0_mantissa: np.ndarray, x0_exponent: np.ndarray, factors: np.ndar
     return Transitions(mant, ex)
 
 
-def _factors(gains: np.ndarray, a: float, K: np.ndarray) -> np.ndarray:
+def transition_factors(gains: np.ndarray, a: float, K: np.ndarray) -> np.ndarray:
+    """The one-step factors f_t = X_{t+1}/X_t = a (1 + B_t K_t) of eq. (sys)."""
     return a * (1.0 + gains * K)
+
+
+def check_initial_state(x0: Any) -> np.ndarray:
+    """A finite, nonzero initial state X_0 (scalar or array): X_t = 0 would reveal no gain."""
+    x = check_finite_array("x0", x0)
+    if np.any(x == 0.0):
+        raise ValueError("x0 must be nonzero (valid range: finite reals except 0): X_t = 0 reveals no gain")
+    return x
 
 
 def _result(a: float, K: np.ndarray, gains: np.ndarray, tr: Transitions, predicted: Optional[float]) -> ClosedLoopResult:
@@ -238,7 +249,7 @@ def _result(a: float, K: np.ndarray, gains: np.ndarray, tr: Transitions, predict
     log_abs = tr.log_abs_x
     m, e = tr.mantissa, tr.exponent
     growth = (np.log(np.abs(m[..., -1] / m[..., 0])) + (e[..., -1] - e[..., 0]) * _LN2) / T
-    inc = np.log(np.abs(_factors(gains, a, K)))
+    inc = np.log(np.abs(transition_factors(gains, a, K)))
     se = np.std(inc, axis=-1, ddof=1) / math.sqrt(T) if T > 1 else np.full(growth.shape, math.nan)
     return ClosedLoopResult(a, K, gains, tr, log_abs, tr.sign, np.asarray(growth), np.asarray(se), predicted)
 
@@ -258,11 +269,8 @@ def closed_loop_from_gains(gains: Any, a: Any, K: Any, x0: Any = 1.0) -> ClosedL
         np.broadcast_shapes(k.shape, b.shape)
     except ValueError as exc:
         raise ValueError(f"K of shape {k.shape} does not broadcast against gains of shape {b.shape}") from exc
-    x = check_finite_array("x0", x0)
-    if np.any(x == 0.0):
-        raise ValueError("x0 must be nonzero (valid range: finite reals except 0): X_t = 0 reveals no gain")
-    xm, xe = np.frexp(x)
-    tr = propagate(xm, xe.astype(np.int64), _factors(b, a_, k))
+    xm, xe = np.frexp(check_initial_state(x0))
+    tr = propagate(xm, xe.astype(np.int64), transition_factors(b, a_, k))
     return _result(a_, k, b, tr, None)
 
 

@@ -39,12 +39,14 @@ from numerics.closed_loop import (
     ClosedLoopResult,
     Transitions,
     check_growth_factor,
+    check_initial_state,
     closed_loop_from_gains,
     observe_gains,
     predicted_growth_rate,
     propagate,
+    transition_factors,
 )
-from numerics.validation import check_finite_array, check_gain, check_int_at_least
+from numerics.validation import check_gain, check_int_at_least
 
 if TYPE_CHECKING:  # pragma: no cover
     from numerics.density import Density
@@ -145,10 +147,7 @@ class ClosedLoopStream:
         self.rho = rho
         self.n_seeds = self._direct.n_seeds
         shape = () if n_seeds is None else (self.n_seeds,)
-        x = check_finite_array("x0", x0)
-        if np.any(x == 0.0):
-            raise ValueError("x0 must be nonzero (valid range: finite reals except 0)")
-        xm, xe = np.frexp(np.broadcast_to(x, shape))
+        xm, xe = np.frexp(np.broadcast_to(check_initial_state(x0), shape))
         self._mant = np.array(xm, dtype=float)
         self._exp = np.array(xe, dtype=np.int64)
         self._schedule: Optional[Callable[[np.ndarray], Any]] = None
@@ -202,7 +201,7 @@ class ClosedLoopStream:
             return self._direct.draw(0)
         k = self._gains_for(n)
         b = self._direct.draw(n)
-        tr = propagate(self._mant, self._exp, self.a * (1.0 + b * k))
+        tr = propagate(self._mant, self._exp, transition_factors(b, self.a, k))
         recovered = observe_gains(tr, self.a, k)
         self._mant = tr.mantissa[..., -1].copy()
         self._exp = tr.exponent[..., -1].copy()
