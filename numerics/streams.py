@@ -217,7 +217,7 @@ def simulate_closed_loop(
     a: Any,
     K: Any,
     n_steps: int,
-    seed: Union[int, np.random.SeedSequence],
+    seed: Seed,
     *,
     x0: Any = 1.0,
     n_seeds: Optional[int] = None,
@@ -225,9 +225,8 @@ def simulate_closed_loop(
     """Simulate T = ``n_steps`` steps of eq. (sys) with B_t ~ rho drawn from a seeded stream.
 
     Gains are drawn by :class:`DirectStream` (same seed -> same bits), the loop is
-    :func:`numerics.closed_loop.closed_loop_from_gains`; with
-    ``n_seeds`` the arrays have shape ``(n_seeds, T[+1])``, one independent run per spawned
-    child seed.  ``predicted_growth_rate`` is filled in for a constant scalar gain.
+    :func:`numerics.closed_loop.closed_loop_from_gains`; with ``n_seeds`` the arrays have shape
+    ``(n_seeds, T[+1])``, one independent run per spawned child seed.  ``predicted_growth_rate`` is filled in for a constant scalar gain.
 
     >>> import numerics
     >>> r = simulate_closed_loop(numerics.paper_density("D2"), 2.0, -1.0, 10, seed=0, n_seeds=3)

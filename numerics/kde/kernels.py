@@ -72,7 +72,6 @@ def check_kernel_order(s: Any) -> int:
     return int(s)
 
 
-
 def _poly_sup_bound(c: np.ndarray) -> float:
     """A rigorous (up to float rounding) upper bound of sup_{[-1,1]} |p| for monomial coefficients c.
 
