@@ -68,11 +68,11 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 
-from numerics.population import cost
+from numerics.objective import cost
 from numerics.validation import check_finite_array, check_gain
 
 if TYPE_CHECKING:  # pragma: no cover
-    from numerics.density import Density
+    from numerics.channel import Density
 
 __all__ = [
     "Transitions",

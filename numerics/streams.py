@@ -49,7 +49,7 @@ from numerics.closed_loop import (
 from numerics.validation import check_gain, check_int_at_least
 
 if TYPE_CHECKING:  # pragma: no cover
-    from numerics.density import Density
+    from numerics.channel import Density
 
 __all__ = ["GainStream", "DirectStream", "ClosedLoopStream", "make_generators", "simulate_closed_loop"]
 

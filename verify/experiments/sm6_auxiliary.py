@@ -35,7 +35,7 @@ import scipy.integrate
 import scipy.optimize
 
 import numerics
-from numerics.quadrature import pole_integral
+from numerics.pole_quadrature import pole_integral
 
 __all__ = ["CD_STEP", "BASIN_SWEEP", "SM6Result", "run_sm6", "kink_unaware_hessian", "g_one_sided"]
 
@@ -136,7 +136,7 @@ def run_sm6(mode: str = "quick") -> SM6Result:
 # ------------------------------------------------------------------ registry hook
 def hook_kink_unaware_hessian(ctx):
     from verify.experiments import cached_run
-    from verify.registry import Recomputed
+    from verify.model import Recomputed
 
     r = cached_run(ctx, "sm6")
     u = r.hessian_unaware
