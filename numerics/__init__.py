@@ -8,7 +8,7 @@ Stochastic side (sections 4-6): the closed loop (:mod:`numerics.closed_loop`), s
 (:mod:`numerics.streams`), the estimators (:mod:`numerics.estimators`), order-s KDE
 (:mod:`numerics.kde`), the algorithms (:mod:`numerics.algorithms`), the zeroth-order baseline
 (:mod:`numerics.baselines.zeroth_order`) and the alternative regularizations
-(:mod:`numerics.regularizations`).
+(:mod:`numerics.baselines.regularizations`).
 
 ``numerics.guarantee_ratios`` (a seeded Monte Carlo experiment) now lives in
 :mod:`verify.experiments.guarantee_ratios`; the name here still works, with a DeprecationWarning.
@@ -24,7 +24,7 @@ from numerics.algorithms import (
     projected_pg,
     robbins_monro,
 )
-from numerics.closed_loop import ClosedLoopResult, observe_gains, simulate_closed_loop
+from numerics.closed_loop import ClosedLoopResult, observe_gains
 from numerics.basin import LocalConstants, bias_coefficient, local_constants, pole_margin, sigma_star_sq_bound
 from numerics.channel import (
     PAPER_DENSITY_NAMES,
@@ -42,7 +42,7 @@ from numerics.kde import KDE, algorithm2_bandwidth, kde, lemma_bandwidth, order_
 from numerics.optimum import KStarResult, NewtonResult, k_star, newton_pv, stationary_interval
 from numerics.objective import HessianParts, b_sing, cost, grad, hessian, hessian_parts, pole_position
 from numerics.pole_quadrature import pole_integral
-from numerics.streams import ClosedLoopStream, DirectStream
+from numerics.streams import ClosedLoopStream, DirectStream, simulate_closed_loop
 
 __all__ = [
     # densities

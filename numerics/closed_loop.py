@@ -45,11 +45,16 @@ learner's formula, not in the representation -- ``fl(1 + B K)`` already drops
 the low bits of B when ``|B K| << 1``.  For ``|B K| >= 0.01`` this is below
 1e-13; near the pole (``|1 + BK|`` tiny) it is *smaller*, not larger.
 
+This module is the deterministic plant: given the gains it returns the trajectory.  Drawing the
+gains from rho with the project's seeding is :func:`numerics.streams.simulate_closed_loop`.
+
 Example
 -------
+>>> import numpy as np
 >>> import numerics
->>> from numerics.closed_loop import simulate_closed_loop, observe_gains
->>> res = simulate_closed_loop(numerics.paper_density("D1"), a=1.0, K=-1.0, n_steps=1000, seed=1)
+>>> from numerics.closed_loop import closed_loop_from_gains, observe_gains
+>>> gains = numerics.paper_density("D1").sample(np.random.default_rng(1), 1000)
+>>> res = closed_loop_from_gains(gains, a=1.0, K=-1.0)
 >>> b = observe_gains(res.transitions, a=1.0, K=-1.0)
 >>> bool(abs(b - res.gains_drawn).max() < 1e-14)
 True
@@ -63,7 +68,8 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 
-from numerics.validation import check_finite_array, check_gain, check_int_at_least
+from numerics.objective import cost
+from numerics.validation import check_finite_array, check_gain
 
 if TYPE_CHECKING:  # pragma: no cover
     from numerics.channel import Density
@@ -72,9 +78,10 @@ __all__ = [
     "Transitions",
     "ClosedLoopResult",
     "check_growth_factor",
+    "check_initial_state",
+    "transition_factors",
     "propagate",
     "closed_loop_from_gains",
-    "simulate_closed_loop",
     "observe_gains",
     "predicted_growth_rate",
 ]
@@ -145,7 +152,8 @@ class ClosedLoopResult:
         converges a.s. to log|a| + J(K) for a constant gain.
     growth_rate_se: its CLT standard error, sd(log|a(1+B_t K)|)/sqrt(T) (sample sd).
     predicted_growth_rate: log|a| + J(K) from ``numerics.cost`` for a constant scalar
-        gain, or ``None`` (varying gain, or numerics.cost not available).
+        gain (filled in by :func:`numerics.streams.simulate_closed_loop`), or ``None``
+        (varying gain, or gains given without their density).
     """
 
     a: float
@@ -223,8 +231,17 @@ def propagate(x0_mantissa: np.ndarray, x0_exponent: np.ndarray, factors: np.ndar
     return Transitions(mant, ex)
 
 
-def _factors(gains: np.ndarray, a: float, K: np.ndarray) -> np.ndarray:
+def transition_factors(gains: np.ndarray, a: float, K: np.ndarray) -> np.ndarray:
+    """The one-step factors f_t = X_{t+1}/X_t = a (1 + B_t K_t) of eq. (sys)."""
     return a * (1.0 + gains * K)
+
+
+def check_initial_state(x0: Any) -> np.ndarray:
+    """A finite, nonzero initial state X_0 (scalar or array): X_t = 0 would reveal no gain."""
+    x = check_finite_array("x0", x0)
+    if np.any(x == 0.0):
+        raise ValueError("x0 must be nonzero (valid range: finite reals except 0): X_t = 0 reveals no gain")
+    return x
 
 
 def _result(a: float, K: np.ndarray, gains: np.ndarray, tr: Transitions, predicted: Optional[float]) -> ClosedLoopResult:
@@ -232,7 +249,7 @@ def _result(a: float, K: np.ndarray, gains: np.ndarray, tr: Transitions, predict
     log_abs = tr.log_abs_x
     m, e = tr.mantissa, tr.exponent
     growth = (np.log(np.abs(m[..., -1] / m[..., 0])) + (e[..., -1] - e[..., 0]) * _LN2) / T
-    inc = np.log(np.abs(_factors(gains, a, K)))
+    inc = np.log(np.abs(transition_factors(gains, a, K)))
     se = np.std(inc, axis=-1, ddof=1) / math.sqrt(T) if T > 1 else np.full(growth.shape, math.nan)
     return ClosedLoopResult(a, K, gains, tr, log_abs, tr.sign, np.asarray(growth), np.asarray(se), predicted)
 
@@ -252,52 +269,14 @@ def closed_loop_from_gains(gains: Any, a: Any, K: Any, x0: Any = 1.0) -> ClosedL
         np.broadcast_shapes(k.shape, b.shape)
     except ValueError as exc:
         raise ValueError(f"K of shape {k.shape} does not broadcast against gains of shape {b.shape}") from exc
-    x = check_finite_array("x0", x0)
-    if np.any(x == 0.0):
-        raise ValueError("x0 must be nonzero (valid range: finite reals except 0): X_t = 0 reveals no gain")
-    xm, xe = np.frexp(x)
-    tr = propagate(xm, xe.astype(np.int64), _factors(b, a_, k))
+    xm, xe = np.frexp(check_initial_state(x0))
+    tr = propagate(xm, xe.astype(np.int64), transition_factors(b, a_, k))
     return _result(a_, k, b, tr, None)
 
 
 def predicted_growth_rate(rho: "Density", a: Any, K: Any) -> float:
     """log|a| + J(K), the almost-sure growth rate of section 1.1, with J from ``numerics.cost``."""
-    from numerics.objective import cost
-
     return math.log(abs(check_growth_factor(a))) + float(cost(rho, float(check_gain(K)), 0.0))
-
-
-def simulate_closed_loop(
-    rho: "Density",
-    a: Any,
-    K: Any,
-    n_steps: int,
-    seed: Union[int, np.random.SeedSequence],
-    *,
-    x0: Any = 1.0,
-    n_seeds: Optional[int] = None,
-) -> ClosedLoopResult:
-    """Simulate T = ``n_steps`` steps of eq. (sys) with B_t ~ rho drawn from a seeded stream.
-
-    Gains are drawn by :class:`numerics.streams.DirectStream` (same seed -> same bits); with
-    ``n_seeds`` the arrays have shape ``(n_seeds, T[+1])``, one independent run per spawned
-    child seed.  ``predicted_growth_rate`` is filled in for a constant scalar gain.
-
-    >>> import numerics
-    >>> r = simulate_closed_loop(numerics.paper_density("D2"), 2.0, -1.0, 10, seed=0, n_seeds=3)
-    >>> r.log_abs_x.shape, r.growth_rate.shape
-    ((3, 11), (3,))
-    """
-    from numerics.streams import DirectStream  # streams imports this module: import here
-
-    T = check_int_at_least("n_steps", n_steps, 1)
-    stream = DirectStream(rho, seed, n_seeds=n_seeds)
-    res = closed_loop_from_gains(stream.draw(T), a, K, x0)
-    predicted = predicted_growth_rate(rho, a, float(res.K)) if res.K.ndim == 0 else None
-    return ClosedLoopResult(
-        res.a, res.K, res.gains_drawn, res.transitions, res.log_abs_x, res.sign,
-        res.growth_rate, res.growth_rate_se, predicted,
-    )
 
 
 def observe_gains(transitions: Union[Transitions, tuple[Any, Any]], a: Any, K: Any) -> np.ndarray:

@@ -16,6 +16,9 @@ Seeding: a single run uses ``Generator(PCG64(SeedSequence(seed)))``; a batch of
 ``n_seeds`` runs uses one Generator per child of ``SeedSequence(seed).spawn(n_seeds)``
 (run i of a batch is therefore the single run seeded by child i).  Same seed -> same bits.
 
+:func:`simulate_closed_loop` runs the plant of :mod:`numerics.closed_loop` on a
+:class:`DirectStream`'s draws (this module builds on the plant, never the reverse).
+
 Example
 -------
 >>> import numerics
@@ -27,17 +30,28 @@ Example
 
 from __future__ import annotations
 
+import dataclasses
 from typing import TYPE_CHECKING, Any, Callable, Optional, Protocol, Union, runtime_checkable
 
 import numpy as np
 
-from numerics.closed_loop import Transitions, check_growth_factor, observe_gains, propagate
-from numerics.validation import check_finite_array, check_gain, check_int_at_least
+from numerics.closed_loop import (
+    ClosedLoopResult,
+    Transitions,
+    check_growth_factor,
+    check_initial_state,
+    closed_loop_from_gains,
+    observe_gains,
+    predicted_growth_rate,
+    propagate,
+    transition_factors,
+)
+from numerics.validation import check_gain, check_int_at_least
 
 if TYPE_CHECKING:  # pragma: no cover
     from numerics.channel import Density
 
-__all__ = ["GainStream", "DirectStream", "ClosedLoopStream", "make_generators"]
+__all__ = ["GainStream", "DirectStream", "ClosedLoopStream", "make_generators", "simulate_closed_loop"]
 
 Seed = Union[int, np.random.SeedSequence]
 GainSchedule = Union[float, np.ndarray, Callable[[np.ndarray], Any]]
@@ -133,10 +147,7 @@ class ClosedLoopStream:
         self.rho = rho
         self.n_seeds = self._direct.n_seeds
         shape = () if n_seeds is None else (self.n_seeds,)
-        x = check_finite_array("x0", x0)
-        if np.any(x == 0.0):
-            raise ValueError("x0 must be nonzero (valid range: finite reals except 0)")
-        xm, xe = np.frexp(np.broadcast_to(x, shape))
+        xm, xe = np.frexp(np.broadcast_to(check_initial_state(x0), shape))
         self._mant = np.array(xm, dtype=float)
         self._exp = np.array(xe, dtype=np.int64)
         self._schedule: Optional[Callable[[np.ndarray], Any]] = None
@@ -190,7 +201,7 @@ class ClosedLoopStream:
             return self._direct.draw(0)
         k = self._gains_for(n)
         b = self._direct.draw(n)
-        tr = propagate(self._mant, self._exp, self.a * (1.0 + b * k))
+        tr = propagate(self._mant, self._exp, transition_factors(b, self.a, k))
         recovered = observe_gains(tr, self.a, k)
         self._mant = tr.mantissa[..., -1].copy()
         self._exp = tr.exponent[..., -1].copy()
@@ -199,3 +210,31 @@ class ClosedLoopStream:
         err = float(np.max(np.abs(recovered - b) / np.abs(b)))
         self.max_recovery_error = max(self.max_recovery_error, err)
         return recovered
+
+
+def simulate_closed_loop(
+    rho: "Density",
+    a: Any,
+    K: Any,
+    n_steps: int,
+    seed: Seed,
+    *,
+    x0: Any = 1.0,
+    n_seeds: Optional[int] = None,
+) -> ClosedLoopResult:
+    """Simulate T = ``n_steps`` steps of eq. (sys) with B_t ~ rho drawn from a seeded stream.
+
+    Gains are drawn by :class:`DirectStream` (same seed -> same bits), the loop is
+    :func:`numerics.closed_loop.closed_loop_from_gains`; with ``n_seeds`` the arrays have shape
+    ``(n_seeds, T[+1])``, one independent run per spawned child seed.  ``predicted_growth_rate`` is filled in for a constant scalar gain.
+
+    >>> import numerics
+    >>> r = simulate_closed_loop(numerics.paper_density("D2"), 2.0, -1.0, 10, seed=0, n_seeds=3)
+    >>> r.log_abs_x.shape, r.growth_rate.shape
+    ((3, 11), (3,))
+    """
+    T = check_int_at_least("n_steps", n_steps, 1)
+    stream = DirectStream(rho, seed, n_seeds=n_seeds)
+    res = closed_loop_from_gains(stream.draw(T), a, K, x0)
+    predicted = predicted_growth_rate(rho, a, float(res.K)) if res.K.ndim == 0 else None
+    return dataclasses.replace(res, predicted_growth_rate=predicted)
