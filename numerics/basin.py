@@ -28,9 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
-from numerics.channel.density import Density
+from numerics.channel.density import Density, check_density
 from numerics.optimum import k_star
-from numerics.objective import _check_density, hessian
+from numerics.objective import hessian
 from numerics.validation import check_eps, check_positive
 
 __all__ = ["local_constants", "LocalConstants", "pole_margin", "bias_coefficient", "sigma_star_sq_bound"]
@@ -167,7 +167,7 @@ def local_constants(rho: Density, delta: float, eps0: float = 0.0) -> LocalConst
     delta must keep every pole of N_delta strictly inside the support (else ValueError with the
     valid range).  mu0/L0 are the extreme Hessian values over the grid, refined by Brent.
     """
-    rho = _check_density(rho)
+    rho = check_density(rho)
     delta = check_positive("delta", delta)
     eps0 = check_eps(eps0, "eps0")
     K0 = k_star(rho).k_star

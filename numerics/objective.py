@@ -32,34 +32,19 @@ from typing import Optional, Union
 import numpy as np
 import scipy.special
 
-from numerics.channel.density import Density
+from numerics.channel.density import Density, check_density
 from numerics.pole_quadrature import one_plus_cK, pole_distances, pole_integral
-from numerics.validation import check_eps, check_gain
+from numerics.validation import check_eps, flat_gains, reshape_gains
 
 __all__ = ["cost", "grad", "hessian", "hessian_parts", "HessianParts", "b_sing", "pole_position"]
 
 ArrayLike = Union[float, np.ndarray]
 
 
-def _check_density(rho: object) -> Density:
-    if not isinstance(rho, Density):
-        raise ValueError(f"rho must be a numerics.Density (see numerics.uniform, beta, ...), got {type(rho).__name__}")
-    return rho
-
-
-def _gains(K: ArrayLike) -> tuple[np.ndarray, tuple[int, ...], bool]:
-    arr = check_gain(K)
-    return arr.ravel(), arr.shape, arr.ndim == 0
-
-
-def _shape(x: np.ndarray, shape: tuple[int, ...], scalar: bool) -> ArrayLike:
-    return float(x[0]) if scalar else x.reshape(shape)
-
-
 def b_sing(K: ArrayLike) -> ArrayLike:
     """The moving singularity b_sing(K) = -1/K (eq. bsing)."""
-    arr, shape, scalar = _gains(K)
-    return _shape(-1.0 / arr, shape, scalar)
+    arr, shape, scalar = flat_gains(K)
+    return reshape_gains(-1.0 / arr, shape, scalar)
 
 
 def pole_position(rho: Density, K: np.ndarray) -> np.ndarray:
@@ -138,11 +123,11 @@ def cost(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
     >>> round(numerics.cost(numerics.paper_density("D1"), -1.0), 12)   # ∫_{0.5}^{1.5} log|1-b| db
     -1.69314718056
     """
-    rho = _check_density(rho)
+    rho = check_density(rho)
     eps = check_eps(eps)
-    k, shape, scalar = _gains(K)
+    k, shape, scalar = flat_gains(K)
     val = _integral(rho, rho.pdf_inside, k, "log" if eps == 0.0 else "reglog", eps)
-    return _shape(val, shape, scalar)
+    return reshape_gains(val, shape, scalar)
 
 
 def grad(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
@@ -151,9 +136,9 @@ def grad(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
     At eps = 0 with the pole exactly on an endpoint e the derivative exists only
     when rho(e) = 0 (else ∫ |phi_K| diverges logarithmically at the edge): ValueError otherwise.
     """
-    rho = _check_density(rho)
+    rho = check_density(rho)
     eps = check_eps(eps)
-    k, shape, scalar = _gains(K)
+    k, shape, scalar = flat_gains(K)
     if eps == 0.0:
         pos = pole_position(rho, k)
         edge = pos == 2
@@ -167,7 +152,7 @@ def grad(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
                     "dJ/dK diverges there (valid range: poles strictly inside (b_min, b_max), or outside it)"
                 )
     val = _integral(rho, _f_h(rho), k, "pv" if eps == 0.0 else "reg", eps, 1)
-    return _shape(val, shape, scalar)
+    return reshape_gains(val, shape, scalar)
 
 
 @dataclass(frozen=True)
@@ -232,16 +217,16 @@ def _decomposition(rho: Density, k: np.ndarray, eps: float) -> tuple[np.ndarray,
 
 def hessian_parts(rho: Density, K: ArrayLike, eps: float) -> HessianParts:
     """B_eps(K), I_eps(K) of Theorem 3.3 and the raw integral of eq. (hess_raw)."""
-    rho = _check_density(rho)
+    rho = check_density(rho)
     eps = check_eps(eps)
-    k, shape, scalar = _gains(K)
+    k, shape, scalar = flat_gains(K)
     B, I = _decomposition(rho, k, eps)
     raw: Optional[ArrayLike]
     if eps == 0.0 and np.any(np.isin(pole_position(rho, k), (0, 2, 3))):
         raw = None
     else:
-        raw = _shape(_integral(rho, lambda b: b * b * rho.pdf_inside(b), k, "raw", eps), shape, scalar)
-    return HessianParts(_shape(B, shape, scalar), _shape(I, shape, scalar), raw)
+        raw = reshape_gains(_integral(rho, lambda b: b * b * rho.pdf_inside(b), k, "raw", eps), shape, scalar)
+    return HessianParts(reshape_gains(B, shape, scalar), reshape_gains(I, shape, scalar), raw)
 
 
 def hessian(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
@@ -253,8 +238,8 @@ def hessian(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
     >>> abs(h - numerics.hessian(d1, -1.0, eps=1e-9)) < 1e-6     # continuity at eps = 0
     True
     """
-    rho = _check_density(rho)
+    rho = check_density(rho)
     eps = check_eps(eps)
-    k, shape, scalar = _gains(K)
+    k, shape, scalar = flat_gains(K)
     B, I = _decomposition(rho, k, eps)
-    return _shape(B + I, shape, scalar)
+    return reshape_gains(B + I, shape, scalar)

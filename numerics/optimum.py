@@ -27,8 +27,8 @@ from typing import Callable, Optional
 import numpy as np
 import scipy.optimize
 
-from numerics.channel.density import Density
-from numerics.objective import _check_density, cost, grad, hessian
+from numerics.channel.density import Density, check_density
+from numerics.objective import cost, grad, hessian
 from numerics.validation import check_finite_array, check_int_at_least, check_positive
 
 __all__ = ["k_star", "newton_pv", "KStarResult", "NewtonResult", "stationary_interval"]
@@ -103,7 +103,7 @@ def newton_pv(
     guard; pass ``keep_inside=False`` to see the raw iteration).  Stops when the residual is
     below ``tol`` (absolute), or after ``max_iter`` steps.
     """
-    rho = _check_density(rho)
+    rho = check_density(rho)
     k = float(check_finite_array("k0", k0))
     check_positive("tol", tol)
     check_int_at_least("max_iter", max_iter, 1)
@@ -207,7 +207,7 @@ def k_star(rho: Density) -> KStarResult:
     Raises ValueError if the PV gradient has no sign change with the pole inside (which
     lem:strict-cusp-optimum rules out for positive densities).
     """
-    rho = _check_density(rho)
+    rho = check_density(rho)
     roots = _pv_roots(rho)
     if not roots:
         raise ValueError(

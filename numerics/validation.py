@@ -30,6 +30,8 @@ __all__ = [
     "check_int_at_least",
     "check_open_unit",
     "check_eta",
+    "flat_gains",
+    "reshape_gains",
 ]
 
 
@@ -117,3 +119,22 @@ def check_int_at_least(name: str, value: Any, minimum: int = 1) -> int:
 def check_eta(eta: Any) -> float:
     """The target accuracy eta of the algorithms: a float in the open interval (0, 1)."""
     return check_open_unit("eta (target accuracy)", eta)
+
+
+def flat_gains(K: Any) -> tuple[np.ndarray, tuple[int, ...], bool]:
+    """The checked gains flattened, with their shape and whether ``K`` was a scalar.
+
+    >>> flat_gains([[-1.0, -0.5]])
+    (array([-1. , -0.5]), (1, 2), False)
+    """
+    arr = check_gain(K)
+    return arr.ravel(), arr.shape, arr.ndim == 0
+
+
+def reshape_gains(x: np.ndarray, shape: tuple[int, ...], scalar: bool) -> Any:
+    """Undo :func:`flat_gains` on a result: a float for a scalar gain, else ``x`` in the gains' shape.
+
+    >>> reshape_gains(np.array([2.0]), (), True)
+    2.0
+    """
+    return float(x[0]) if scalar else x.reshape(shape)

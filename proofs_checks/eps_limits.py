@@ -9,7 +9,7 @@ predictions pi rho(b*)/|K*| (prop:properties-J-epsilon(c)) and -sgn(K*) pi f'(b*
 (lem:persistence-regularized-minimizer, f = b rho).
 
 A check takes ``density``: a paper name ("D1"...), a :class:`numerics.Density` or an
-:class:`~proofs_checks.mp_reference.MpDensity` (:func:`channel`).
+:class:`~proofs_checks.references.mp.MpDensity` (:func:`channel`).
 
 Example
 -------

@@ -1,6 +1,5 @@
 """Hypothesis strategies for channels and gains, constrained by construction (no filtering)."""
 
-import numpy as np
 from hypothesis import strategies as st
 
 import numerics

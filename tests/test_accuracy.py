@@ -7,7 +7,7 @@ Contract (the issue's), each tolerance stated once below:
 * K*: 1e-13 relative;
 * cost, grad, hessian for eps > 0: 1e-12 relative, eps from 1 to 1e-10.
 
-The reference is :mod:`proofs_checks.mp_reference` (tanh-sinh at 20-30 digits; PV by
+The reference is :mod:`proofs_checks.references.mp` (tanh-sinh at 20-30 digits; PV by
 subtraction of the pole, Hessian by B_0 + I_0 with the PV by subtraction, K* by
 Anderson-Bjorck bracketing) -- none of numerics' parity-shell code.  Both sides are
 built from the *same* floats (``mp_density_from_spec(d.family, d.params, d.lo, d.hi)``),
@@ -20,10 +20,9 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-import mpmath
 import numpy as np
 import pytest
-from hypothesis import Phase, example, given, settings
+from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 import numerics

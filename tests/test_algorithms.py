@@ -1,5 +1,5 @@
 """Algorithms of sections 5-6 and SM2: Robbins--Monro, projected PG, Algorithms 1/2, MLE plug-in,
-plug-and-solve, preliminary phase (numerics.algorithms, numerics.plugin).
+plug-and-solve, preliminary phase (numerics.algorithms, numerics.algorithms).
 
 References: the library estimators numerics.estimators.paired_psi / plugin_paired_psi / naive_psi
 (for the fast estimators), the parameter formulas of the paper re-typed here with math/fractions,

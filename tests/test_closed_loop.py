@@ -115,7 +115,6 @@ def test_recovery_and_states_match_plain_floats(a, frac, outside, x0):
 
 def test_recovery_near_the_pole_and_for_per_step_gains():
     """|1 + BK| ~ 1e-12 (B right at the pole) and a gain that changes every step."""
-    rho = numerics.paper_density("D1")
     K = -1.0 / 0.97
     b = np.array([0.97 * (1 + 1e-12), 0.97 * (1 - 1e-13), 0.6, 1.4, 0.97 * (1 + 3e-15)] * 50)
     res = closed_loop_from_gains(b, 1.0, K)

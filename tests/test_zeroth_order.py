@@ -1,4 +1,4 @@
-"""The zeroth-order two-point PG of section 5.1 (numerics.zeroth_order) and its verify claims.
+"""The zeroth-order two-point PG of section 5.1 (numerics.baselines.zeroth_order) and its verify claims.
 
 References (each independent of the code under test): closed forms for the uniform density
 (E log^2|1 + bK| from the antiderivative u log^2|u| - 2u log|u| + 2u; J''' by sympy from the closed

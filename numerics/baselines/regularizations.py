@@ -28,10 +28,11 @@ from typing import Union
 import numpy as np
 
 from numerics.channel import Density
+from numerics.channel.density import check_density
 from numerics.estimators import paired_psi
-from numerics.objective import _check_density, _gains, _shape, cost, grad, hessian
+from numerics.objective import cost, grad, hessian
 from numerics.pole_quadrature import pole_integral
-from numerics.validation import check_eps, check_int_at_least, check_positive
+from numerics.validation import check_eps, check_int_at_least, check_positive, flat_gains, reshape_gains
 
 __all__ = [
     "risk_sensitive_cost",
@@ -54,22 +55,22 @@ def _moment(rho: Density, f, k: np.ndarray, kernel: str, p: float) -> np.ndarray
 
 def risk_sensitive_cost(rho: Density, K: ArrayLike, theta: float) -> ArrayLike:
     """beta^theta(K) = theta^{-1} log ∫ rho |1+bK|^theta db (section 1.2), theta > 0."""
-    rho = _check_density(rho)
+    rho = check_density(rho)
     th = check_positive("theta", theta)
-    k, shape, scalar = _gains(K)
+    k, shape, scalar = flat_gains(K)
     m = _moment(rho, rho.pdf_inside, k, "abspow", th)
-    return _shape(np.log(m) / th, shape, scalar)
+    return reshape_gains(np.log(m) / th, shape, scalar)
 
 
 def risk_sensitive_grad(rho: Density, K: ArrayLike, theta: float) -> ArrayLike:
     """d beta^theta/dK = E[|v|^theta b/v] / E[|v|^theta] (section 1.2); the numerator's integrand
     sgn(v)|v|^(theta-1) b rho is integrable for every theta > 0 (a Lebesgue integral)."""
-    rho = _check_density(rho)
+    rho = check_density(rho)
     th = check_positive("theta", theta)
-    k, shape, scalar = _gains(K)
+    k, shape, scalar = flat_gains(K)
     num = _moment(rho, lambda b: b * rho.pdf_inside(b), k, "sgnpow", th - 1.0)
     den = _moment(rho, rho.pdf_inside, k, "abspow", th)
-    return _shape(num / den, shape, scalar)
+    return reshape_gains(num / den, shape, scalar)
 
 
 def risk_sensitive_numerator_second_moment(rho: Density, K: ArrayLike, theta: float) -> ArrayLike:
@@ -78,9 +79,9 @@ def risk_sensitive_numerator_second_moment(rho: Density, K: ArrayLike, theta: fl
     For theta <= 1/2 with the pole inside the support this raises ValueError (the integral diverges:
     the single-sample numerator of the ratio estimator has infinite variance).
     """
-    rho = _check_density(rho)
+    rho = check_density(rho)
     th = check_positive("theta", theta)
-    k, shape, scalar = _gains(K)
+    k, shape, scalar = flat_gains(K)
     bs = -1.0 / k
     inside = (bs > rho.lo) & (bs < rho.hi)
     if th <= 0.5 and np.any(inside):
@@ -89,7 +90,7 @@ def risk_sensitive_numerator_second_moment(rho: Density, K: ArrayLike, theta: fl
             "(integrand ~ |b - b_sing|^(2 theta - 2)); valid range: theta > 1/2 or poles outside"
         )
     val = _moment(rho, lambda b: b * b * rho.pdf_inside(b), k, "abspow", 2.0 * th - 2.0)
-    return _shape(val, shape, scalar)
+    return reshape_gains(val, shape, scalar)
 
 
 def risk_sensitive_ratio_estimator(B: np.ndarray, K: ArrayLike, theta: float) -> np.ndarray:
@@ -119,9 +120,9 @@ def moreau_prox(rho: Density, K: ArrayLike, eps: float, *, max_iter: int = 60) -
     steps are halved when they would increase |phi|.  Valid where J + (.)^2/(2 eps) is locally
     convex around K (e.g. on N_delta, where J'' >= mu0 > 0).
     """
-    rho = _check_density(rho)
+    rho = check_density(rho)
     e = check_eps(eps, allow_zero=False)
-    k, shape, scalar = _gains(K)
+    k, shape, scalar = flat_gains(K)
     x = k.copy()
     steps = 0
     for steps in range(1, max_iter + 1):
@@ -172,7 +173,7 @@ def moreau_stochastic_grad(
     * eps/(j + 1) (strongly convex subproblem with modulus >= 1/eps), from K'_0 = K; the estimate is
     (K - K'_n)/eps.  Each row is one independent estimate using n_inner samples.
     """
-    rho = _check_density(rho)
+    rho = check_density(rho)
     e = check_eps(eps, allow_zero=False)
     B = np.asarray(B, dtype=float)
     if B.ndim != 2:

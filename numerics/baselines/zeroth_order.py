@@ -134,10 +134,11 @@ def cost_variance(rho: "Density", K: Any) -> Union[float, np.ndarray]:
     >>> round(cost_variance(numerics.paper_density("D1"), -1.0), 10)   # 2 int_0^{1/2} log^2 s ds - (log 2 + 1)^2
     1.0
     """
-    from numerics.objective import _check_density, cost
+    from numerics.channel.density import check_density
+    from numerics.objective import cost
     from numerics.pole_quadrature import one_plus_cK, pole_integral
 
-    rho = _check_density(rho)
+    rho = check_density(rho)
     k = check_gain(K)
     ks = np.atleast_1d(k).ravel()
     second = np.empty(ks.size)
@@ -208,9 +209,9 @@ def zeroth_order_constants(rho: "Density", delta: float, constants: Any = None) 
     """mu0, L0 (numerics.local_constants), L3, sigma_c^2 on N_delta; see :class:`ZerothOrderConstants`."""
     from numerics.basin import local_constants
     from numerics.optimum import k_star
-    from numerics.objective import _check_density
+    from numerics.channel.density import check_density
 
-    rho = _check_density(rho)
+    rho = check_density(rho)
     delta = check_positive("delta", delta)
     c = local_constants(rho, delta) if constants is None else constants
     if abs(float(c.delta) - delta) > 1e-12 * delta:

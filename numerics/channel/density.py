@@ -32,7 +32,7 @@ import numpy as np
 
 from numerics.validation import check_finite_array
 
-__all__ = ["Density", "AssumptionReport", "SMOOTH", "ArrayFn", "check_support", "piecewise_gauss_legendre"]
+__all__ = ["Density", "AssumptionReport", "SMOOTH", "ArrayFn", "check_support", "check_density", "piecewise_gauss_legendre"]
 
 #: smoothness value meaning "analytic on every closed piece" (C-infinity).
 SMOOTH = math.inf
@@ -216,3 +216,16 @@ def check_support(lo: float, hi: float) -> tuple[float, float]:
     if not hi_f > lo_f:
         raise ValueError(f"support must satisfy b_min < b_max (Assumption 1); got [{lo_f!r}, {hi_f!r}] (reversed or empty)")
     return lo_f, hi_f
+
+
+def check_density(rho: object) -> Density:
+    """``rho`` itself when it is a :class:`Density`, else a ValueError naming what was passed.
+
+    >>> check_density(3.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: rho must be a numerics.Density (see numerics.uniform, beta, ...), got float
+    """
+    if not isinstance(rho, Density):
+        raise ValueError(f"rho must be a numerics.Density (see numerics.uniform, beta, ...), got {type(rho).__name__}")
+    return rho

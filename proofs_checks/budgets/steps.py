@@ -18,7 +18,7 @@ import numpy as np
 import numerics
 from numerics.estimators import estimator_moments, plugin_paired_psi
 from numerics.kde import sup_errors
-from numerics.algorithms import algorithm2_parameters
+from numerics.algorithms import SECTION6_ALGORITHM2, algorithm2_parameters
 from proofs_checks.basin import DELTA, EPS_GRID, N1_GRID, S_ORDER, Setup, k_eps_star, setup
 from proofs_checks.kde_cases import NO_EVENT, KdeCase, bias_gains, event_cases, kde_case, nu_on_pairs, seeded_kde, skipped
 from proofs_checks.plugin_variance import sigma_constant_for
@@ -44,9 +44,8 @@ __all__ = [
 
 #: eta values of the budget (Step 5) checks
 ETA_GRID = (1e-2, 1e-3)
-#: section-6 Algorithm 2 constants (c_R, c_1, c_h) used for the Step 5 budget (numerics.plugin.SECTION6_ALG2_CONSTANTS)
-# INTEGRATE: import the section-6 Algorithm 2 constants from numerics
-C_R, C_1, C_H = 0.6, 0.5, 1.0
+#: section-6 Algorithm 2 constants (c_R, c_1, c_h) used for the Step 5 budget: numerics' one instance
+C_R, C_1, C_H = SECTION6_ALGORITHM2.c_R, SECTION6_ALGORITHM2.c_1, SECTION6_ALGORITHM2.c_h
 _TT = "thm:total-sample-complexity-pl-basin"
 
 

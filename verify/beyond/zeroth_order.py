@@ -13,12 +13,12 @@ report K_hat = K^{(n*)}, the algorithms' output):
 * ``first_order`` -- Algorithm 1 (numerics.algorithms.algorithm1): constants mu0, L0, C_b_bar of
   numerics.local_constants(rho, 0.14); sigma^2 = sup over a 57-point grid of N_delta of Var[psi~]
   at eps = eta/(3 C_b_bar) (numerics.estimators.estimator_moments) -- the literal sigma_star^2 bound
-  makes N astronomically large on D2 (7e6 / eta), the same choice as numerics.plugin.guarantee_ratios;
-* ``algorithm2`` -- Algorithm 2 (numerics.plugin.algorithm2) with the section-6 constants
-  (c_R, c_1, c_h, C_sigma) = numerics.plugin.SECTION6_ALG2_CONSTANTS, s = 2, C_b_bar and tau at K*;
-* ``zeroth_order_literature`` / ``zeroth_order_c3`` -- numerics.zeroth_order.zeroth_order_pg with the
+  makes N astronomically large on D2 (7e6 / eta), the same choice as verify.experiments.guarantee_ratios.guarantee_ratios;
+* ``algorithm2`` -- Algorithm 2 (numerics.algorithms.algorithm2) with the section-6 constants
+  (c_R, c_1, c_h, C_sigma) = numerics.algorithms.SECTION6_ALG2_CONSTANTS, s = 2, C_b_bar and tau at K*;
+* ``zeroth_order_literature`` / ``zeroth_order_c3`` -- numerics.baselines.zeroth_order.zeroth_order_pg with the
   radius rule r ~ eta^{1/2} (L-smoothness only, as the literature prescribes) or r ~ eta^{1/4}
-  (J's local C^3 smoothness), fed by a cost-only oracle (numerics.zeroth_order.DirectCostOracle).
+  (J's local C^3 smoothness), fed by a cost-only oracle (numerics.baselines.zeroth_order.DirectCostOracle).
 
 Slopes.  N is set by each method's parameter rule, so N against the *target* eta is deterministic
 (``prescribed`` slope, reported).  The measured slope is that of log10 N against log10 of the
@@ -52,9 +52,9 @@ from typing import Any
 import numpy as np
 
 import numerics
-from numerics.algorithms import algorithm1, algorithm1_parameters
-from numerics.estimators import estimator_moments
-from numerics.algorithms import SECTION6_ALG2_CONSTANTS, algorithm2, algorithm2_parameters
+from numerics.algorithms import (SECTION6_ALG2_CONSTANTS, Algorithm2Constants, algorithm1, algorithm1_parameters, algorithm2,
+                                 algorithm2_parameters)
+from numerics.estimators import sup_paired_variance
 from numerics.streams import DirectStream
 from numerics.baselines.zeroth_order import (
     DirectCostOracle,
@@ -92,7 +92,7 @@ EXPERIMENT_KEY = 51  # SeedSequence spawn key of this experiment (the section-6 
 DELTA = 0.14  # N_delta of section 6
 WARM_START = 0.05  # K_0 = K* + 0.05 (section 6)
 S_SMOOTHNESS = 2  # Algorithm 2's s for D1-D3 (rho in C^2; section 6 uses s = 2)
-VARIANCE_GRID = 57  # gains over N_delta for Algorithm 1's sigma^2 (as numerics.plugin.guarantee_ratios)
+VARIANCE_GRID = 57  # gains over N_delta for Algorithm 1's sigma^2 (as verify.experiments.guarantee_ratios.guarantee_ratios)
 FIRST_ORDER_MAX_SAMPLES = 10**8
 #: relative time per transition of DirectCostOracle's exact samplers (measured: uniform ~6 ns, Beta(2,2)
 #: inverse cdf ~30 ns, truncated-normal rejection ~35 ns per draw on the CI machine)
@@ -234,14 +234,14 @@ def _gap(rho: Any, K: np.ndarray, j_star: float) -> np.ndarray:
     return np.asarray(numerics.cost(rho, np.asarray(K, dtype=float)), dtype=float) - j_star
 
 
-def _plan(method: str, rho: Any, etas: tuple[float, ...], st: ComparisonSettings, c: Any, zc: ZerothOrderConstants,
-          Kgrid: np.ndarray) -> tuple[list[Any], list[float], float]:
+def _plan(method: str, rho: Any, etas: tuple[float, ...], st: ComparisonSettings, c: Any,
+          zc: ZerothOrderConstants) -> tuple[list[Any], list[float], float]:
     """Parameter records (and Algorithm 1's sigma^2) for every eta, and the run cost in the budget's unit."""
     params, sig = [], []
     for eta in etas:
         if method == "first_order":
             eps1 = eta / (3.0 * c.cb_bar_sup)
-            v = float(np.max(np.asarray(estimator_moments("paired", rho, Kgrid, eps1).variance)))
+            v = sup_paired_variance(rho, zc.k_star, st.delta, eps1, VARIANCE_GRID).value
             sig.append(v)
             params.append(algorithm1_parameters(eta, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_sup, sigma_sq=v, delta=st.delta))
         elif method == "algorithm2":
@@ -262,8 +262,7 @@ def _run_method(method: str, name: str, di: int, mi: int, st: ComparisonSettings
                 zc: ZerothOrderConstants) -> MethodRun:
     rho = numerics.paper_density(name)
     etas = st.etas[(method, name)]
-    Kgrid = np.linspace(zc.k_star - st.delta, zc.k_star + st.delta, VARIANCE_GRID)
-    plan, sig, cost = _plan(method, rho, etas, st, c, zc, Kgrid)
+    plan, sig, cost = _plan(method, rho, etas, st, c, zc)
     ns = st.budgets[method].seeds(cost, name)
     k0 = zc.k_star + st.warm_start
     n_eta = len(etas)
@@ -280,9 +279,9 @@ def _run_method(method: str, name: str, di: int, mi: int, st: ComparisonSettings
             nstar[i] = r.params.n_star
         elif method == "algorithm2":
             cR, c1, ch, Cs = st.alg2_constants
-            r = algorithm2(eta, DirectStream(rho, ss, n_seeds=ns), s=st.s, support=rho.support, delta=st.delta,
-                           k_center=zc.k_star, k0=k0, c_R=cR, c_1=c1, c_h=ch, C_sigma=Cs, mu0=c.mu0, L0=c.L0,
-                           cb_bar=c.cb_bar_kstar, tau=c.tau_kstar, record=False)
+            setup = Algorithm2Constants(s=st.s, support=rho.support, delta=st.delta, k_center=zc.k_star, c_R=cR, c_1=c1,
+                                        c_h=ch, C_sigma=Cs, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_kstar, tau=c.tau_kstar)
+            r = algorithm2(eta, DirectStream(rho, ss, n_seeds=ns), setup, k0=k0, record=False)
             nstar[i], setup[i] = r.params.n_star, r.params.n1
         else:
             pres = "literature" if method == "zeroth_order_literature" else "c3"

@@ -4,7 +4,7 @@ Given a gain density rho on [b_min, b_max] (section 2.1), report
 
 * which of the standing assumptions hold (:meth:`numerics.Density.assumptions`; A3 = H(K*) > 0);
 * K* (eq. pv_foc), J* and the Hadamard Hessian H(K*) (eq. hess_Kstar) from :func:`numerics.k_star`,
-  with a certified Arb enclosure (:func:`proofs_checks.arb_enclosures.enclosures_for`) when rho is
+  with a certified Arb enclosure (:func:`proofs_checks.references.arb.enclosures_for`) when rho is
   analytic on its pieces with exact rational parameters (uniform, integer-shape Beta, triangular,
   truncated normal, D1-D4, SM5);
 * a recommended basin N_delta = [K* - delta, K* + delta] (rule :data:`DELTA_RULE`) and its local

@@ -2,7 +2,7 @@
 constants, and the parameters of Algorithms 1 and 2 for a target accuracy eta.
 
 * K* (eq. pv_foc), J* and the Hadamard Hessian H(K*) (eq. hess_Kstar) from :func:`numerics.k_star`,
-  with a certified Arb enclosure (:func:`proofs_checks.arb_enclosures.enclosures_for`) when the
+  with a certified Arb enclosure (:func:`proofs_checks.references.arb.enclosures_for`) when the
   channel has an Arb twin; A3 = H(K*) > 0;
 * a recommended basin N_delta = [K* - delta, K* + delta] (rule :data:`DELTA_RULE`) and its local
   constants mu0, L0, tau, C_b, sigma_star^2 (:func:`numerics.local_constants`, sections 3.3, 4.2, 5.2);
@@ -44,7 +44,7 @@ DELTA_RULE = (
     "(no pole of N_delta on a kink of rho)"
 )
 DEFAULT_ETA = 1e-2
-#: K-grid points over N_delta for the sup of Var[psi~] (as numerics.plugin.guarantee_ratios)
+#: K-grid points over N_delta for the sup of Var[psi~] (as verify.experiments.guarantee_ratios)
 VARIANCE_GRID = 33
 
 
@@ -134,23 +134,19 @@ def _enclosure(ch: Channel, ks: Any) -> dict:
 
 
 def _sigma_sq_variance(rho: Any, k0: float, delta: float, eps: float) -> tuple[float, str]:
-    from numerics.estimators import estimator_moments
+    from numerics.estimators import sup_paired_variance
 
-    Kg = np.linspace(k0 - delta, k0 + delta, VARIANCE_GRID)
-    var = np.asarray(estimator_moments("paired", rho, Kg, eps).variance)
-    i = int(np.argmax(var))
-    return float(var[i]), (f"sup over a {VARIANCE_GRID}-point grid of N_delta of Var[psi~] at eps = eta/(3 C_b) "
-                           f"(estimator_moments quadrature), attained at K = {Kg[i]:.6g}")
+    sv = sup_paired_variance(rho, k0, delta, eps, VARIANCE_GRID)
+    return sv.value, (f"sup over a {VARIANCE_GRID}-point grid of N_delta of Var[psi~] at eps = eta/(3 C_b) "
+                      f"(estimator_moments quadrature), attained at K = {sv.k_argmax:.6g}")
 
 
 def _c_sigma_variance(rho: Any, k0: float, delta: float, eps: float, R: float, tau: float) -> tuple[float, str]:
-    from numerics.estimators import estimator_moments
+    from numerics.estimators import sup_paired_variance
 
-    Kg = np.linspace(k0 - delta, k0 + delta, VARIANCE_GRID)
-    var = np.asarray(estimator_moments("plugin", rho, Kg, eps, rho_hat=rho, R=R, tau=tau).variance)
-    i = int(np.argmax(var))
-    return float(R * var[i]), (f"sup over a {VARIANCE_GRID}-point grid of N_delta of R Var[psi~_(rho,R)] at Algorithm 2's "
-                               f"eps and R with the true rho as weight (prop:uniform-variance-bound), at K = {Kg[i]:.6g}")
+    sv = sup_paired_variance(rho, k0, delta, eps, VARIANCE_GRID, kind="plugin", rho_hat=rho, R=R, tau=tau)
+    return float(R * sv.value), (f"sup over a {VARIANCE_GRID}-point grid of N_delta of R Var[psi~_(rho,R)] at Algorithm 2's "
+                                 f"eps and R with the true rho as weight (prop:uniform-variance-bound), at K = {sv.k_argmax:.6g}")
 
 
 def _params_dict(p: Any) -> dict:
@@ -176,7 +172,7 @@ def _algorithm1(rho: Any, ks: Any, c: Any, d: float, eta: float, sigma_sq: str) 
 
 
 def _algorithm2(rho: Any, ks: Any, c: Any, d: float, eta: float, c_sigma: str, alg2_constants: Optional[Sequence[float]]) -> dict:
-    """Algorithm 2's parameters (numerics.plugin.algorithm2_parameters) with the ``c_sigma`` choice of C_sigma."""
+    """Algorithm 2's parameters (numerics.algorithms.algorithm2_parameters) with the ``c_sigma`` choice of C_sigma."""
     from numerics.algorithms import SECTION6_ALG2_CONSTANTS, algorithm2_parameters
 
     sec6 = tuple(float(v) for v in SECTION6_ALG2_CONSTANTS)

@@ -2,7 +2,7 @@
 
 :func:`build_channel` turns what the user typed into a :class:`Channel`: a named family with its
 parameters exactly as typed (and, when rho is analytic on its pieces with exact rational
-parameters, its Arb density for :func:`proofs_checks.arb_enclosures.enclosures_for`), a paper
+parameters, its Arb density for :func:`proofs_checks.references.arb.enclosures_for`), a paper
 density, a ``MODULE:FUNCTION`` (a Density factory, or a pdf validated by
 :func:`numerics.from_callable`), or the KDE of section 4.3 (s = 2, Algorithm 2's bandwidth) of a
 file of observed gains.  Every bad input is a one-line :class:`~verify.channel.spec.SpecError`.

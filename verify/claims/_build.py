@@ -23,8 +23,8 @@ def kstar_value(name: str) -> Callable[[AuditContext], Recomputed]:
     def recompute(ctx: AuditContext) -> Recomputed:
         k, how = numerics_kstar(ctx, name)
         methods = {how: k,
-                   "proofs_checks.mp_reference.k_star (mpmath, subtracted PV)": src.fnum(src.mp_kstar(ctx, name).k_star),
-                   "proofs_checks.arb_enclosures (certified Arb ball)": float(src.arb(ctx, name).k_star_mid)}
+                   "proofs_checks.references.mp.k_star (mpmath, subtracted PV)": src.fnum(src.mp_kstar(ctx, name).k_star),
+                   "proofs_checks.references.arb (certified Arb ball)": float(src.arb(ctx, name).k_star_mid)}
         return Recomputed(value=k, methods=methods, settings={"mp_dps": ctx.mp_dps})
 
     return recompute
@@ -43,8 +43,8 @@ def hessian_value(name: str) -> Callable[[AuditContext], Recomputed]:
         cd = float((grad(rho, k + step) - grad(rho, k - step)) / (2 * step))
         methods = {"numerics.hessian (eq. hess_Kstar)": h,
                    "central difference of numerics.grad (step 1e-5)": cd,
-                   "proofs_checks.mp_reference.k_star.hessian (mpmath)": src.fnum(src.mp_kstar(ctx, name).hessian),
-                   "proofs_checks.arb_enclosures (certified Arb ball)": float(src.arb(ctx, name).hessian_mid)}
+                   "proofs_checks.references.mp.k_star.hessian (mpmath)": src.fnum(src.mp_kstar(ctx, name).hessian),
+                   "proofs_checks.references.arb (certified Arb ball)": float(src.arb(ctx, name).hessian_mid)}
         return Recomputed(value=h, methods=methods, settings={"K*": how, "central difference step": step})
 
     return recompute

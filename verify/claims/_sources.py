@@ -1,5 +1,5 @@
 """Cached access to the code under test (numerics) and the independent references
-(proofs_checks.mp_reference, proofs_checks.arb_enclosures, the suites of proofs_checks.suites).
+(proofs_checks.references.mp, proofs_checks.references.arb, the suites of proofs_checks.suites).
 
 Every accessor caches in the :class:`~verify.model.AuditContext`, so a quantity shared by
 several claims (K* of D2, the Arb balls, a suite's results) is computed once per audit.
@@ -58,12 +58,12 @@ def kstar(ctx: AuditContext, name: str) -> Any:
 
 
 def mp_kstar(ctx: AuditContext, name: str) -> Any:
-    """proofs_checks.mp_reference.k_star at ctx.mp_dps (subtraction PV quadrature + Anderson-Bjorck)."""
+    """proofs_checks.references.mp.k_star at ctx.mp_dps (subtraction PV quadrature + Anderson-Bjorck)."""
     return ctx.cached(("mp_kstar", name, ctx.mp_dps), lambda: need("proofs_checks.references.mp", "k_star")(mp_density(ctx, name), dps=ctx.mp_dps))
 
 
 def arb(ctx: AuditContext, name: str) -> Any:
-    """proofs_checks.arb_enclosures.enclosures(name): certified Arb balls of K*, H*, J*."""
+    """proofs_checks.references.arb.enclosures(name): certified Arb balls of K*, H*, J*."""
     return ctx.cached(("arb", name), lambda: need("proofs_checks.references.arb", "enclosures")(name))
 
 
@@ -109,7 +109,7 @@ def wrap_checks(module: str, names: tuple[str, ...] = (), refs: tuple[str, ...] 
     def recompute(ctx: AuditContext) -> Recomputed:
         res = [r for r in check_results(ctx, module) if _matches(r, names, refs)]
         if not res:
-            raise NotImplementedError(f"no check in proofs_checks.{module} matches names={list(names)} refs={list(refs)}")
+            raise NotImplementedError(f"no check in proofs_checks.suites[{module}] matches names={list(names)} refs={list(refs)}")
         failed = [r for r in res if not r.passed]
         methods = {f"{r.name}": (float(r.error) if isinstance(r.error, (int, float)) else str(r.passed)) for r in res[:8]}
         if failed:
@@ -118,6 +118,6 @@ def wrap_checks(module: str, names: tuple[str, ...] = (), refs: tuple[str, ...] 
         worst = max((float(r.error) for r in res if isinstance(r.error, (int, float))), default=None)
         how = sorted({str(r.method) for r in res})[:3]
         return Recomputed(value=True, methods=methods, passed=True,
-                          detail=f"{len(res)} check(s) of proofs_checks.{module} passed" + (f" (largest error {worst:.2g})" if worst is not None else "") + f"; methods: {'; '.join(how)}.")
+                          detail=f"{len(res)} check(s) of proofs_checks.suites[{module}] passed" + (f" (largest error {worst:.2g})" if worst is not None else "") + f"; methods: {'; '.join(how)}.")
 
     return recompute

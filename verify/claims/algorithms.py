@@ -158,7 +158,7 @@ def claims() -> list[Claim]:
         ("prop:uniform-variance-bound.checks", "proof_steps", (), ("prop:uniform-variance-bound",), "sec4", "Var of the plug-in estimator <= C_sigma/R (checks citing prop:uniform-variance-bound)."),
     ]
     for cid, mod, names, refs, sec, st in wrapped:
-        out.append(Claim(id=cid, ref=f"proofs_checks.{mod}" + (f"; {', '.join(refs)}" if refs else ""), statement=st, kind="identity", section=sec,
+        out.append(Claim(id=cid, ref=f"proofs_checks.suites[{mod}]" + (f"; {', '.join(refs)}" if refs else ""), statement=st, kind="identity", section=sec,
                          recompute=src.wrap_checks(mod, names, refs), prefetch=(mod,)))
     for which in ("paired", "plugin"):
         out.append(Claim(id=f"{'def:symmetric-pairing-estimator' if which == 'paired' else 'def:plug-in-symmetric-pairing-estimator'}.literal",

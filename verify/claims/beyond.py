@@ -47,8 +47,8 @@ SLOPE_CLAIMS: tuple[tuple[str, float, str, str], ...] = (
 GUARANTEE_REFS = {
     "first_order": "thm:sample-complexity-density-known",
     "algorithm2": "thm:total-sample-complexity-pl-basin",
-    "zeroth_order_literature": "sec5.1 (zeroth-order rule of numerics.zeroth_order, literature prescription)",
-    "zeroth_order_c3": "sec5.1 (zeroth-order rule of numerics.zeroth_order, C^3 prescription)",
+    "zeroth_order_literature": "sec5.1 (zeroth-order rule of numerics.baselines.zeroth_order, literature prescription)",
+    "zeroth_order_c3": "sec5.1 (zeroth-order rule of numerics.baselines.zeroth_order, C^3 prescription)",
 }
 DENSITIES = ("D1", "D2", "D3")
 

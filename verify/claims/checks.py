@@ -42,6 +42,6 @@ def claims() -> list[Claim]:
             name = fn.__name__.removeprefix("check_")
             doc = (fn.__doc__ or "").strip().splitlines()
             ref = f"{fn.__module__}.{fn.__name__}" + (f": {doc[0].strip()}" if doc else "")
-            out.append(Claim(id=f"checks.{mod}.{name}", ref=ref, statement=(doc[0].strip() if doc else f"proofs_checks.{mod} check {name} passes."),
+            out.append(Claim(id=f"checks.{mod}.{name}", ref=ref, statement=(doc[0].strip() if doc else f"proofs_checks.suites[{mod}] check {name} passes."),
                              kind="identity", section="checks", recompute=_one(mod, i), prefetch=(mod,)))
     return out

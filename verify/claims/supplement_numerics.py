@@ -40,7 +40,7 @@ def _g_at_kink(side: str):
         md = src.mp_density(ctx, "D4")
         bm = 1 - 1e-12 if side == "left" else 1 + 1e-12
         mpv = float(2 * bm * md.pdf(bm) + bm * bm * md.dpdf(bm))
-        return Recomputed(value=float(gs), methods={"numerics.density pdf/dpdf": num, "sympy exact": float(gs), "mp_reference density": mpv},
+        return Recomputed(value=float(gs), methods={"numerics.channel pdf/dpdf": num, "sympy exact": float(gs), "mp_reference density": mpv},
                           detail=f"rho(1) = 2 and rho'(1{'-' if side == 'left' else '+'}) = {'+4' if side == 'left' else '-4'}, so "
                                  f"g(1{'-' if side == 'left' else '+'}) = 2*1*2 {'+' if side == 'left' else '-'} 4 = {gs}.")
 

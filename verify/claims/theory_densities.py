@@ -1,6 +1,6 @@
 """The identities and inequalities of J, J_eps, their derivatives and the estimators for the test
 densities D1-D4, behind the claims of :mod:`verify.claims.theory`: numerics (the code under test)
-against proofs_checks.mp_reference (mpmath) or a second numerics method.
+against proofs_checks.references.mp (mpmath) or a second numerics method.
 
 Example
 -------

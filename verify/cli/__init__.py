@@ -19,7 +19,6 @@ True
 
 from __future__ import annotations
 
-import argparse
 import sys
 from typing import Optional
 

@@ -6,7 +6,7 @@ eq. sigma2_bound is recorded beside it with its feasibility), and Algorithm 2
 (alg:density-unknown-pg) with section 6's (c_R, c_1, c_h, C_sigma) (numerics.algorithms.SECTION6_ALGORITHM2);
 the guarantee of thm:sample-complexity-density-known / thm:total-sample-complexity-pl-basin says
 the ratio is <= 1.  Each row carries a 95% BCa bootstrap interval of the mean over runs.
-Formerly ``numerics.plugin.guarantee_ratios`` (``numerics.guarantee_ratios`` still resolves here).
+Formerly ``verify.experiments.guarantee_ratios.guarantee_ratios`` (``numerics.guarantee_ratios`` still resolves here).
 """
 
 from __future__ import annotations
@@ -16,7 +16,6 @@ from dataclasses import dataclass
 from typing import Any, Optional, Sequence
 
 import numpy as np
-import scipy.stats
 
 from numerics.algorithms import (
     SECTION6_ALG2_CONSTANTS,
@@ -33,6 +32,7 @@ from numerics.estimators import sup_paired_variance
 from numerics.optimum import k_star
 from numerics.objective import cost
 from numerics.streams import DirectStream
+from verify.experiments.stats import mean_interval
 
 __all__ = ["VARIANCE_GRID", "GuaranteeRow", "GuaranteeRatios", "guarantee_ratios"]
 
@@ -46,7 +46,7 @@ class GuaranteeRow:
 
     ``ratio_*``: mean over runs of (J(K) - J*)/eta with J from numerics.cost (exact quadrature),
     for K = K^{(n*)} (``final``, the algorithm's output) and the tail average (``tail``, what
-    section 6 reports); ``*_ci``: 95% BCa bootstrap interval of the mean (scipy.stats.bootstrap,
+    section 6 reports); ``*_ci``: 95% BCa bootstrap interval of the mean (verify.experiments.stats.mean_interval,
     seeded); ``ratio_quad_*``: the same with the paper's (H/2)(K - K*)^2 approximation.
     ``params``: the parameter record; ``samples_per_run``; ``seconds``: wall time of the runs.
     """
@@ -94,9 +94,9 @@ class GuaranteeRatios:
 
 
 def _ci(x: np.ndarray, seed: int) -> tuple[float, float]:
-    r = scipy.stats.bootstrap((x,), np.mean, confidence_level=0.95, n_resamples=4000, method="BCa",
-                              random_state=np.random.default_rng(seed))
-    return float(r.confidence_interval.low), float(r.confidence_interval.high)
+    """The 95% interval of the mean of ``x`` (:func:`verify.experiments.stats.mean_interval`)."""
+    _, lo, hi = mean_interval(x, seed)
+    return lo, hi
 
 
 def _row(name: str, rho: Density, eta: float, kf: np.ndarray, kt: np.ndarray, ks: float, js: float, H: float, n_seeds: int,

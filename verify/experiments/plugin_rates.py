@@ -2,10 +2,10 @@ r"""fig:plugin: density-unknown rates on D2 (s = 2) on one sample-budget axis (s
 
 Four schemes, each run on ``n_seeds`` independent seeds per target accuracy eta (or sample size):
 
-* ``alg2`` -- Algorithm 2 exactly as section 6 instantiates it (numerics.plugin.algorithm2):
+* ``alg2`` -- Algorithm 2 exactly as section 6 instantiates it (numerics.algorithms.algorithm2):
   R = min(c_R eta^(1/4), tau/2), eps = eta/(4 C_b), n1 = ceil(c_1 eta^(-5/4)), h = c_h sd (log n1/n1)^(1/5),
   N = ceil(2 C_sigma/(mu0 R eta)), n* = ceil((L0/mu0) log(4 Delta_bar/eta)), Delta_bar = L0 delta^2/2,
-  (c_R, c_1, c_h, C_sigma) = (0.6, 0.5, 1.0, 1.0) (numerics.plugin.SECTION6_ALG2_CONSTANTS), output:
+  (c_R, c_1, c_h, C_sigma) = (0.6, 0.5, 1.0, 1.0) (numerics.algorithms.SECTION6_ALG2_CONSTANTS), output:
   the tail average of the last half of the iterates; budget n1 + n* N.
 * ``oracle`` -- the density-known paired psi~ PG (numerics.algorithms.algorithm1: eps = eta/(3 C_b_sup),
   N = ceil(3 sigma^2/(2 mu0 eta)), n* = ceil((L0/mu0) log(3 L0 delta^2/(2 eta))), step 1/L0), with
@@ -13,7 +13,7 @@ Four schemes, each run on ``n_seeds`` independent seeds per target accuracy eta 
   (estimator_moments) -- the literal sigma_star^2 bound (eq. sigma2_bound, ~7e6 on D2) would need
   ~1e9 samples per iteration; budget n* N; output: tail average.
 * ``naive`` -- the same PG, same eps, N, n*, with the naive psi (numerics.algorithms.naive_pg).
-* ``plug_and_solve`` -- numerics.plugin.plug_and_solve on n1 samples (the KDE of Algorithm 2's
+* ``plug_and_solve`` -- numerics.algorithms.plug_and_solve on n1 samples (the KDE of Algorithm 2's
   bandwidth rule, c_h = 1), for n1 on a geometric grid spanning Algorithm 2's budgets; budget n1.
 
 The paper does not define the oracle's schedule, the seeds, the plug-and-solve sample sizes or how
@@ -39,9 +39,8 @@ from typing import Any, Optional
 import numpy as np
 
 import numerics
-from numerics.algorithms import algorithm1, naive_pg
-from numerics.estimators import estimator_moments
-from numerics.algorithms import SECTION6_ALG2_CONSTANTS, algorithm2, plug_and_solve
+from numerics.algorithms import SECTION6_ALG2_CONSTANTS, Algorithm2Constants, algorithm1, algorithm2, naive_pg, plug_and_solve
+from numerics.estimators import sup_paired_variance
 from numerics.streams import DirectStream
 from verify.experiments.stats import ScalarEstimate, SlopeEstimate, _bootstrap_ci, loglog_slope, seed_sequence
 
@@ -126,7 +125,8 @@ def run_plugin(mode: str = "quick", seed: int = 0, *, n_seeds: Optional[int] = N
     params: dict[str, tuple[dict[str, Any], ...]] = {}
     secs: dict[str, float] = {}
     cR, c1, ch, Cs = st.alg2_constants
-    Kgrid = np.linspace(ks - DELTA, ks + DELTA, SIGMA_GRID)
+    alg2_setup = Algorithm2Constants(s=S, support=rho.support, delta=DELTA, k_center=ks, c_R=cR, c_1=c1, c_h=ch, C_sigma=Cs,
+                                     mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_kstar, tau=c.tau_kstar)
 
     def runs(q: int, j: int, fn):
         """fn(stream) -> K (n_seeds,); all seeds at once or one at a time."""
@@ -150,8 +150,7 @@ def run_plugin(mode: str = "quick", seed: int = 0, *, n_seeds: Optional[int] = N
                     box: dict[str, Any] = {}
 
                     def fn(stream, eta=eta, box=box):
-                        r = algorithm2(float(eta), stream, s=S, support=rho.support, delta=DELTA, k_center=ks, k0=k0, c_R=cR, c_1=c1,
-                                       c_h=ch, C_sigma=Cs, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_kstar, tau=c.tau_kstar, record=False)
+                        r = algorithm2(float(eta), stream, alg2_setup, k0=k0, record=False)
                         box["p"], box["used"] = r.params, r.samples_used
                         return r.k_tail_average
 
@@ -161,7 +160,7 @@ def run_plugin(mode: str = "quick", seed: int = 0, *, n_seeds: Optional[int] = N
                     p_list.append({"eta": float(eta), "R": p.R, "eps": p.eps, "n1": p.n1, "N": p.N, "n_star": p.n_star})
                 else:
                     eps1 = float(eta) / (3.0 * c.cb_bar_sup)
-                    sig = float(np.max(estimator_moments("paired", rho, Kgrid, eps1).variance))
+                    sig = sup_paired_variance(rho, ks, DELTA, eps1, SIGMA_GRID).value
                     box = {}
 
                     def fn(stream, eta=eta, sig=sig, name=name, box=box):

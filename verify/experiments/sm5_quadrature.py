@@ -11,7 +11,7 @@ mid-support (b_s = 1) toward b_max = 1.5 (distance to b_max geometric from 0.5 d
 * ``cauchy``: QUADPACK's own Cauchy-weight rule (quad(..., weight="cauchy", wvar=b_s)),
   which the paper does not try: PV int f/(1+bK) = (1/K) PV int f/(b - b_s).
 
-Errors are absolute, against two independent mpmath references: proofs_checks.mp_reference.grad
+Errors are absolute, against two independent mpmath references: proofs_checks.references.mp.grad
 (PV by subtraction of the pole, tanh-sinh) and an mpmath parity shell written here
 (:func:`mp_parity_shell_grad`: int_0^r [f(b_s+s) - f(b_s-s)]/s ds plus the unpaired remainder).
 
