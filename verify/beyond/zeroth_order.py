@@ -279,9 +279,9 @@ def _run_method(method: str, name: str, di: int, mi: int, st: ComparisonSettings
             nstar[i] = r.params.n_star
         elif method == "algorithm2":
             cR, c1, ch, Cs = st.alg2_constants
-            setup = Algorithm2Constants(s=st.s, support=rho.support, delta=st.delta, k_center=zc.k_star, c_R=cR, c_1=c1,
-                                        c_h=ch, C_sigma=Cs, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_kstar, tau=c.tau_kstar)
-            r = algorithm2(eta, DirectStream(rho, ss, n_seeds=ns), setup, k0=k0, record=False)
+            alg2_setup = Algorithm2Constants(s=st.s, support=rho.support, delta=st.delta, k_center=zc.k_star, c_R=cR, c_1=c1,
+                                             c_h=ch, C_sigma=Cs, mu0=c.mu0, L0=c.L0, cb_bar=c.cb_bar_kstar, tau=c.tau_kstar)
+            r = algorithm2(eta, DirectStream(rho, ss, n_seeds=ns), alg2_setup, k0=k0, record=False)
             nstar[i], setup[i] = r.params.n_star, r.params.n1
         else:
             pres = "literature" if method == "zeroth_order_literature" else "c3"

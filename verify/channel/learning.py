@@ -93,9 +93,9 @@ def learn(rep: ChannelReport, *, seed: int = 0, seeds: int = 20, k0: Optional[fl
         t = time.perf_counter()
         try:
             st = DirectStream(rho, np.random.SeedSequence([seed, 2]), n_seeds=seeds)
-            setup = Algorithm2Constants(s=KDE_S, support=rho.support, delta=d, k_center=ks.k_star, c_R=a2["c_R"], c_1=a2["c_1"],
-                                        c_h=a2["c_h"], C_sigma=a2["C_sigma"], mu0=c.mu0, L0=c.L0, cb_bar=a2["cb_bar"], tau=a2["tau"])
-            r2 = algorithm2(eta, st, setup, k0=K0, max_samples=max_samples, record=False)
+            alg2_setup = Algorithm2Constants(s=KDE_S, support=rho.support, delta=d, k_center=ks.k_star, c_R=a2["c_R"], c_1=a2["c_1"],
+                                             c_h=a2["c_h"], C_sigma=a2["C_sigma"], mu0=c.mu0, L0=c.L0, cb_bar=a2["cb_bar"], tau=a2["tau"])
+            r2 = algorithm2(eta, st, alg2_setup, k0=K0, max_samples=max_samples, record=False)
             out["algorithm2"] = {"final": _gap_row(rho, eta, r2.k_hat, js, seed + 21), "tail": _gap_row(rho, eta, r2.k_tail_average, js, seed + 22),
                                  "samples_per_run": int(r2.samples_used), "h_mean": float(np.mean(r2.h)), "seconds": time.perf_counter() - t}
             out["algorithm2"]["verdict"] = _verdict(out["algorithm2"]["final"], True)
