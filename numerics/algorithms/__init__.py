@@ -21,6 +21,7 @@ live in :mod:`numerics.estimators` and are re-exported here.
 Algorithm2Tuning(c_R=0.6, c_1=0.5, c_h=1.0, C_sigma=1.0)
 """
 
+from numerics.algorithms import density_known, density_unknown, driver, plugin, preliminary, step_rules
 from numerics.algorithms.checks import DEFAULT_BLOCK_SAMPLES, DEFAULT_MAX_SAMPLES, nbhd
 from numerics.algorithms.density_known import (
     Algorithm1Parameters,
@@ -39,8 +40,10 @@ from numerics.algorithms.density_unknown import (
     Algorithm2Tuning,
     algorithm2,
     algorithm2_parameters,
+    nonnegative,
 )
 from numerics.algorithms.driver import GradientOracle, Projected, SampleGradient, SGDRun, run_sgd
+from numerics.algorithms.driver import check_tail, tail_average_path, tail_start
 from numerics.algorithms.plugin import (
     MLEPluginResult,
     PlugAndSolveResult,
@@ -54,51 +57,20 @@ from numerics.algorithms.step_rules import ProjectedPGResult, RobbinsMonroResult
 from numerics.estimators.naive import Estimator, naive_estimator
 from numerics.estimators.pairing import paired_estimator, plugin_estimator
 
+# each submodule's public names, as it lists them; only the three shared checks and the in-loop
+# estimators are picked one by one
 __all__ = [
-    # driver
-    "GradientOracle",
-    "SampleGradient",
-    "Projected",
-    "SGDRun",
-    "run_sgd",
+    *driver.__all__,
     "nbhd",
     "DEFAULT_MAX_SAMPLES",
     "DEFAULT_BLOCK_SAMPLES",
-    # estimators evaluated in the loop (from numerics.estimators)
     "Estimator",
     "paired_estimator",
     "naive_estimator",
     "plugin_estimator",
-    # step rules
-    "RobbinsMonroResult",
-    "robbins_monro",
-    "ProjectedPGResult",
-    "projected_pg",
-    # density known
-    "Algorithm1Parameters",
-    "algorithm1_parameters",
-    "Algorithm1Result",
-    "algorithm1",
-    "naive_pg",
-    "newton_density_known",
-    # density unknown
-    "Algorithm2Tuning",
-    "SECTION6_ALGORITHM2",
-    "SECTION6_ALG2_CONSTANTS",
-    "Algorithm2Constants",
-    "Algorithm2Parameters",
-    "algorithm2_parameters",
-    "Algorithm2Result",
-    "algorithm2",
-    "MLEPluginResult",
-    "mle_plugin",
-    "PlugAndSolveResult",
-    "plug_and_solve",
-    "plugin_pv_gradient",
-    "plugin_pv_hessian",
-    # preliminary phase
-    "PrelimConstants",
-    "prelim_constants",
-    "PreliminaryResult",
-    "preliminary_phase",
+    *step_rules.__all__,
+    *density_known.__all__,
+    *density_unknown.__all__,
+    *plugin.__all__,
+    *preliminary.__all__,
 ]
