@@ -30,6 +30,7 @@ __all__ = [
     "check_int_at_least",
     "check_open_unit",
     "check_eta",
+    "check_interval",
     "flat_gains",
     "reshape_gains",
 ]
@@ -119,6 +120,17 @@ def check_int_at_least(name: str, value: Any, minimum: int = 1) -> int:
 def check_eta(eta: Any) -> float:
     """The target accuracy eta of the algorithms: a float in the open interval (0, 1)."""
     return check_open_unit("eta (target accuracy)", eta)
+
+
+def check_interval(interval: Any, name: str = "interval") -> tuple[float, float]:
+    """A pair (lo, hi) of finite reals with lo < hi, as floats."""
+    try:
+        a, b = (float(v) for v in interval)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a pair (lo, hi) of reals, got {interval!r}") from exc
+    if not (math.isfinite(a) and math.isfinite(b) and a < b):
+        raise ValueError(f"{name} must satisfy finite lo < hi, got {interval!r}")
+    return (a, b)
 
 
 def flat_gains(K: Any) -> tuple[np.ndarray, tuple[int, ...], bool]:

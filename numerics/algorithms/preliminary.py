@@ -21,7 +21,6 @@ Example
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any, Optional
 
@@ -34,7 +33,7 @@ from numerics.estimators.checks import support_pair
 from numerics.estimators.naive import naive_estimator
 from numerics.objective import cost, hessian
 from numerics.streams import GainStream
-from numerics.validation import check_int_at_least, check_positive
+from numerics.validation import check_int_at_least, check_interval, check_positive
 
 __all__ = ["PrelimConstants", "prelim_constants", "PreliminaryResult", "preliminary_phase"]
 
@@ -90,9 +89,7 @@ def prelim_constants(rho: Density, K0_interval: tuple[float, float], n_grid: int
 
     if not isinstance(rho, Density):
         raise ValueError(f"rho must be a numerics.Density, got {type(rho).__name__}")
-    a, b = (float(v) for v in K0_interval)
-    if not (math.isfinite(a) and math.isfinite(b) and a < b):
-        raise ValueError(f"K0_interval must be a pair lo < hi of finite gains, got {K0_interval!r}")
+    a, b = check_interval(K0_interval, "K0_interval")
     if a <= 0.0 <= b:
         raise ValueError(f"K0_interval must not contain K = 0, got {K0_interval!r}")
     n = check_int_at_least("n_grid", n_grid, 3)
@@ -158,12 +155,7 @@ def preliminary_phase(
     step = check_positive("step", step)
     batch = check_int_at_least("batch (N0)", batch, 1)
     max_iter = check_int_at_least("max_iter", max_iter, 1)
-    try:
-        t_lo, t_hi = (float(v) for v in target)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"target must be an interval (lo, hi), got {target!r}") from exc
-    if not (math.isfinite(t_lo) and math.isfinite(t_hi) and t_lo < t_hi):
-        raise ValueError(f"target must satisfy finite lo < hi, got {target!r}")
+    t_lo, t_hi = check_interval(target, "target")
     rho = stream_density(stream)
     sup = support_pair(rho_support) if rho_support is not None else (rho.support if rho is not None else None)
     k = check_k0(k0, m, None, rho)  # no projection: any start in K_stab

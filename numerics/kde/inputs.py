@@ -1,5 +1,8 @@
 """Validation of the KDE's inputs: the sample B_1..B_n1, a support and an interval (section 4.3).
 
+:func:`check_interval` lives in :mod:`numerics.validation` (the preliminary phase checks its target
+with it too) and is re-exported here.
+
 Each check returns the validated value or raises a ValueError that names the argument, its value and
 the valid range.
 
@@ -14,12 +17,11 @@ ValueError: support must satisfy finite lo < hi, got (1.0, 0.5)
 
 from __future__ import annotations
 
-import math
 from typing import Any, Optional
 
 import numpy as np
 
-from numerics.validation import check_finite_array
+from numerics.validation import check_finite_array, check_interval
 
 __all__ = ["check_sample", "check_interval", "check_support"]
 
@@ -32,17 +34,6 @@ def check_sample(sample: Any) -> np.ndarray:
     if x.size < 1:
         raise ValueError("sample must be non-empty: n1 = 0 (valid range: n1 >= 1)")
     return x
-
-
-def check_interval(interval: Any, name: str = "interval") -> tuple[float, float]:
-    """A pair (lo, hi) of finite reals with lo < hi, as floats."""
-    try:
-        a, b = (float(v) for v in interval)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a pair (lo, hi) of reals, got {interval!r}") from exc
-    if not (math.isfinite(a) and math.isfinite(b) and a < b):
-        raise ValueError(f"{name} must satisfy finite lo < hi, got {interval!r}")
-    return (a, b)
 
 
 def check_support(support: Any) -> Optional[tuple[float, float]]:
