@@ -18,7 +18,7 @@ from typing import Any, Optional
 import numpy as np
 
 from numerics.channel import Density
-from numerics.estimators.checks import check_in_support
+from numerics.estimators.checks import check_in_support, support_pair
 from numerics.objective import cost
 from numerics.streams import DirectStream
 from numerics.validation import check_gain, check_int_at_least, check_positive
@@ -28,6 +28,7 @@ __all__ = [
     "DEFAULT_MAX_SAMPLES",
     "nbhd",
     "stream_density",
+    "sample_support",
     "n_runs",
     "check_k0",
     "check_L0",
@@ -59,6 +60,11 @@ def stream_density(stream: Any) -> Optional[Density]:
     if rho is None:  # ClosedLoopStream keeps its DirectStream privately
         rho = getattr(getattr(stream, "_direct", None), "rho", None)
     return rho if isinstance(rho, Density) else None
+
+
+def sample_support(support: Any, rho: Optional[Density]) -> Optional[tuple[float, float]]:
+    """The support the samples are validated against: ``support`` (checked) if given, else rho's (None if unknown)."""
+    return support_pair(support) if support is not None else (rho.support if rho is not None else None)
 
 
 def n_runs(stream: Any) -> tuple[int, bool]:

@@ -26,10 +26,9 @@ from typing import Any, Optional
 
 import numpy as np
 
-from numerics.algorithms.checks import check_k0, n_runs, stream_density
+from numerics.algorithms.checks import check_k0, n_runs, sample_support, stream_density
 from numerics.algorithms.driver import SampleGradient, run_sgd
 from numerics.channel import Density
-from numerics.estimators.checks import support_pair
 from numerics.estimators.naive import naive_estimator
 from numerics.objective import cost, hessian
 from numerics.streams import GainStream
@@ -157,7 +156,7 @@ def preliminary_phase(
     max_iter = check_int_at_least("max_iter", max_iter, 1)
     t_lo, t_hi = check_interval(target, "target")
     rho = stream_density(stream)
-    sup = support_pair(rho_support) if rho_support is not None else (rho.support if rho is not None else None)
+    sup = sample_support(rho_support, rho)
     k = check_k0(k0, m, None, rho)  # no projection: any start in K_stab
     entry = _FreezeOnEntry(k, t_lo, t_hi, max_iter)
     oracle = SampleGradient(stream, naive_estimator(1.0), batch, 1, batched, m, sup)

@@ -55,7 +55,7 @@ from typing import Any, Optional, Sequence, Union
 
 import numpy as np
 
-from numerics.algorithms.checks import block_iterations, check_k0, n_runs, nbhd, stream_density
+from numerics.algorithms.checks import block_iterations, check_k0, n_runs, nbhd, sample_support, stream_density
 from numerics.algorithms.driver import (
     Projected,
     SampleGradient,
@@ -65,7 +65,6 @@ from numerics.algorithms.driver import (
     tail_average_path,
     tail_start,
 )
-from numerics.estimators.checks import support_pair
 from numerics.estimators.naive import Estimator
 from numerics.streams import GainStream
 from numerics.validation import check_int_at_least, check_positive
@@ -159,7 +158,7 @@ def robbins_monro(
     off = check_positive("step_offset", step_offset)
     interval = nbhd(k_center, delta)
     rho = stream_density(stream)
-    sup = support_pair(support) if support is not None else (rho.support if rho is not None else None)
+    sup = sample_support(support, rho)
     k = check_k0(k0, m, interval, rho)
     q = check_tail(tail)
     blk = block_iterations(stream, block, batch)
@@ -235,7 +234,7 @@ def projected_pg(
     step = check_positive("step", step)
     interval = nbhd(k_center, delta)
     rho = stream_density(stream)
-    sup = support_pair(support) if support is not None else (rho.support if rho is not None else None)
+    sup = sample_support(support, rho)
     k = check_k0(k0, m, interval, rho)
     blk = block_iterations(stream, block, batch)
     tail_from = n_iter // 2
