@@ -386,3 +386,17 @@ def test_other_bad_inputs() -> None:
         sup_errors(est, D2, (1.2, 1.0))
     with pytest.raises(ValueError, match="n_grid"):
         sup_errors(est, D2, (0.9, 1.0), n_grid=1)
+
+
+@pytest.mark.parametrize("refinements", [0, 1])
+def test_grid_choice_reports_the_grid_it_built(monkeypatch: pytest.MonkeyPatch, refinements: int) -> None:
+    """When the refinement rounds run out before the binning bounds meet rtol, the M returned is the
+    M of the grid that was built (it used to be the next, larger M, with the smaller M's table).
+    The bounds are pinned at 0.5 whatever M is, so no round can meet rtol."""
+    from numerics.kde import binning
+
+    monkeypatch.setattr(binning, "_MAX_REFINEMENTS", refinements)
+    monkeypatch.setattr(binning, "binning_bounds", lambda xs, h, kernel, M: (0.5, 0.5))
+    xs = np.sort(np.random.default_rng(5).uniform(0.5, 1.5, 400))
+    M, grid = binning.choose_points_per_bandwidth(xs, 0.05, order_s_kernel(2), 1e-2, 2, 4096)
+    assert M == grid.M < 4096

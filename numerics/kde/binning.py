@@ -222,12 +222,12 @@ def choose_points_per_bandwidth(
     a1 = a1 - p1 if a1 - p1 > 0.5 * a1 else 0.5 * a1
     need = max(p0 / (rtol * a0), p1 / (rtol * a1)) * m_min**2
     M = min(max(m_min, int(math.ceil(math.sqrt(need)))), m_cap)
-    for _ in range(_MAX_REFINEMENTS + 1):
+    for attempt in range(_MAX_REFINEMENTS + 1):
         grid = build_grid(xs, h, kernel, M, nrows)
         e0, e1 = binning_bounds(xs, h, kernel, M)
         m0, m1 = grid.node_maxima()
         ratio = max(e0 / (rtol * max(m0 - e0, 1e-300)), e1 / (rtol * max(m1 - e1, 1e-300)))
-        if ratio <= 1.0 or M >= m_cap:
-            break
+        if ratio <= 1.0 or M >= m_cap or attempt == _MAX_REFINEMENTS:
+            break  # the last attempt keeps its M: the M returned is always the grid's
         M = min(m_cap, int(math.ceil(M * math.sqrt(ratio) * 1.02)))
     return M, grid
