@@ -21,9 +21,8 @@ from proofs_checks.references.mp.densities import MpDensity
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to, to_mpf
 from proofs_checks.references.mp.quadrature import (
     SPLIT_RATIO,
-    eps_guard,
+    eps_inputs,
     eps_split_points,
-    eps_value,
     gain,
     pv_gain,
     quad,
@@ -54,9 +53,8 @@ def grad_eps_at(rho: MpDensity, k: mpf, e: mpf) -> mpf:
 def grad(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mpf:
     """dJ/dK as the principal value (eq. pv_foc, by subtraction) at ``eps = 0``;
     dJ_eps/dK = int rho b (1+bK)/((1+bK)^2+eps^2) db (Prop 3.2(a)) for ``eps > 0``."""
-    with mpmath.workdps(working_dps(rho, dps)):
-        k, e = gain(K), eps_value(eps)
-    with mpmath.workdps(working_dps(rho, dps) + eps_guard(e)):
+    k, e, wdps = eps_inputs(rho, K, eps, dps)
+    with mpmath.workdps(wdps):
         val = grad_at(rho, k) if e == 0 else grad_eps_at(rho, k, e)
     return round_to(val, dps)
 

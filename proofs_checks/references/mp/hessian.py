@@ -28,7 +28,7 @@ from proofs_checks.references.mp.densities import MpDensity
 from proofs_checks.references.mp.gradient import grad_at
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
 from proofs_checks.references.mp.quadrature import (
-    eps_guard,
+    eps_inputs,
     eps_split_points,
     eps_value,
     gain,
@@ -119,20 +119,16 @@ def boundary_term(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_D
 
 def integral_term(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mpf:
     """I_eps(K) = -(1/K) int g v/(v^2+eps^2) db, eq. (hess_I); at ``eps = 0`` the PV I_0 (by subtraction)."""
-    with mpmath.workdps(working_dps(rho, dps)):
-        k, e = gain(K), eps_value(eps)
-    with mpmath.workdps(working_dps(rho, dps) + eps_guard(e)):
+    k, e, wdps = eps_inputs(rho, K, eps, dps)
+    with mpmath.workdps(wdps):
         val = _integral0(rho, k) if e == 0 else _integral_eps(rho, k, e)
     return round_to(val, dps)
 
 
 def hessian_eps_raw(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> mpf:
     """d^2J_eps/dK^2 = int rho b^2 (eps^2 - v^2)/(v^2+eps^2)^2 db, eq. (hess_raw); ``eps > 0``."""
-    with mpmath.workdps(working_dps(rho, dps)):
-        k, e = gain(K), eps_value(eps)
-        if not e > 0:
-            raise ValueError(f"eps must lie in (0, inf) for the raw Hessian, got {eps!r}")
-    with mpmath.workdps(working_dps(rho, dps) + 2 * eps_guard(e)):
+    k, e, wdps = eps_inputs(rho, K, eps, dps, positive=True, where=" for the raw Hessian", peak_factor=2)
+    with mpmath.workdps(wdps):
         val = _hess_raw(rho, k, e)
     return round_to(val, dps)
 

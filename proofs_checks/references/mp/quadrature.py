@@ -47,6 +47,7 @@ __all__ = [
     "quad",
     "working_dps",
     "eps_guard",
+    "eps_inputs",
     "pv_over_pole",
     "pv_gain",
 ]
@@ -143,6 +144,29 @@ def eps_guard(eps: mpf) -> int:
     if eps == 0:
         return 0
     return max(0, int(-mpmath.log10(eps))) if eps < 1 else 0
+
+
+def eps_inputs(rho: MpDensity, K: Exact, eps: Exact, dps: int, *, positive: bool = False, where: str = "",
+               peak_factor: int = 1) -> tuple[mpf, mpf, int]:
+    """(k, e, working digits) for an eps-integrand: K and eps read at :func:`working_dps`, then
+    ``peak_factor`` times :func:`eps_guard` more digits for the eps-peak (2 for a squared peak).
+
+    ``positive`` requires eps > 0 (``where`` names the caller in the message).
+
+    >>> from proofs_checks.references.mp.densities import mp_density
+    >>> k, e, wdps = eps_inputs(mp_density("D1"), -1, "1e-3", 20, peak_factor=2)
+    >>> wdps - working_dps(mp_density("D1"), 20)      # 2 x log10(1/eps) guard digits
+    6
+    >>> eps_inputs(mp_density("D1"), -1, 0, 20, positive=True, where=" for the raw Hessian")
+    Traceback (most recent call last):
+    ...
+    ValueError: eps must lie in (0, inf) for the raw Hessian, got 0
+    """
+    with mpmath.workdps(working_dps(rho, dps)):
+        k, e = gain(K), eps_value(eps)
+        if positive and not e > 0:
+            raise ValueError(f"eps must lie in (0, inf){where}, got {eps!r}")
+    return k, e, working_dps(rho, dps) + peak_factor * eps_guard(e)
 
 
 def pv_over_pole(rho: MpDensity, f: Callable[[mpf], mpf], c: mpf) -> mpf:

@@ -21,18 +21,15 @@ from mpmath import mpf
 from proofs_checks.references.mp.densities import MpDensity
 from proofs_checks.references.mp.gradient import grad_eps_at
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
-from proofs_checks.references.mp.quadrature import eps_guard, eps_split_points, eps_value, gain, quad, working_dps
+from proofs_checks.references.mp.quadrature import eps_inputs, eps_split_points, quad
 
 __all__ = ["psi_moments", "variance_psi"]
 
 
 def psi_moments(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> tuple[mpf, mpf]:
     """(E[psi], E[psi^2]) for psi = B(1+BK)/((1+BK)^2+eps^2) (section 4.1), by quadrature."""
-    with mpmath.workdps(working_dps(rho, dps)):
-        k, e = gain(K), eps_value(eps)
-        if not e > 0:
-            raise ValueError(f"eps must lie in (0, inf), got {eps!r}")
-    with mpmath.workdps(working_dps(rho, dps) + 2 * eps_guard(e)):
+    k, e, wdps = eps_inputs(rho, K, eps, dps, positive=True, peak_factor=2)
+    with mpmath.workdps(wdps):
         pts = eps_split_points(rho, k, e)
         e2 = e * e
 
