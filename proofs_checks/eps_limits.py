@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 from functools import lru_cache
-from typing import Optional, Sequence, Union
+from typing import Callable, Optional, Sequence, Union
 
 import mpmath
 from mpmath import mpf
@@ -52,6 +52,7 @@ __all__ = [
     "kstar",
     "f_prime",
     "richardson",
+    "eps_scaled_seq",
     "bias_seq",
     "keps_seq",
     "pers_seq",
@@ -130,15 +131,21 @@ def richardson(values: Sequence[mpf], powers: Optional[list[int]] = None) -> tup
     return lim, err
 
 
-@lru_cache(maxsize=None)
-def bias_seq(md: mpr.MpDensity) -> tuple:
+def eps_scaled_seq(md: mpr.MpDensity, quantity: Callable[..., mpf], offset: Optional[mpf] = None) -> tuple:
+    """(quantity(md, K*, eps) - offset)/eps for eps in :func:`eps_list` (no subtraction when ``offset`` is
+    None), at ASYM_DPS + 5 digits; ``quantity`` is an mpmath reference taking (density, K, eps, dps)."""
     ks = kstar(md)
     out = []
     for e in eps_list():
-        je = mpr.cost(md, ks.k_star, e, ASYM_DPS + 5)
+        q = quantity(md, ks.k_star, e, ASYM_DPS + 5)
         with mpmath.workdps(ASYM_DPS + 5):
-            out.append((je - ks.j_star) / mpf(e.numerator) * e.denominator)
+            out.append((q if offset is None else q - offset) * e.denominator / e.numerator)
     return tuple(out)
+
+
+@lru_cache(maxsize=None)
+def bias_seq(md: mpr.MpDensity) -> tuple:
+    return eps_scaled_seq(md, mpr.cost, kstar(md).j_star)
 
 
 @lru_cache(maxsize=None)
@@ -148,13 +155,7 @@ def keps_seq(md: mpr.MpDensity) -> tuple:
 
 @lru_cache(maxsize=None)
 def pers_seq(md: mpr.MpDensity) -> tuple:
-    ks = kstar(md)
-    out = []
-    for e in eps_list():
-        g = mpr.grad(md, ks.k_star, e, ASYM_DPS + 5)
-        with mpmath.workdps(ASYM_DPS + 5):
-            out.append(g * e.denominator / e.numerator)
-    return tuple(out)
+    return eps_scaled_seq(md, mpr.grad)
 
 
 def prediction_bias(md: mpr.MpDensity) -> mpf:

@@ -26,7 +26,7 @@ from mpmath import mpf
 import numerics
 from proofs_checks.references import mp as mpr
 from proofs_checks.eps_limits import (ASYM_DPS, COEFF_RTOL, IDENTITY_DPS, IDENTITY_RTOL, NUM_EPS_RTOL, Channel, channel,
-                                      eps_list, fmt, kstar, rel_err, richardson)
+                                      eps_scaled_seq, fmt, kstar, rel_err, richardson)
 from proofs_checks.result import CheckResult
 from proofs_checks.symbolic import (METHOD_SIMPLIFY, R, Kneg, Kreal, b, b_max, b_min, both_signs, cauchy_integral_in_b,
                                     definite, eps, exact_check, is_identically_zero, make_result, pole_factor, rho, s)
@@ -130,13 +130,7 @@ def check_hessian_identity(density: Channel) -> CheckResult:
 
 @lru_cache(maxsize=None)
 def _hess_seq(md: mpr.MpDensity) -> tuple:
-    ks = kstar(md)
-    out = []
-    for e in eps_list():
-        h = mpr.hessian(md, ks.k_star, e, ASYM_DPS + 5)
-        with mpmath.workdps(ASYM_DPS + 5):
-            out.append((h - ks.hessian) * e.denominator / e.numerator)
-    return tuple(out)
+    return eps_scaled_seq(md, mpr.hessian, kstar(md).hessian)
 
 
 def check_hessian_eps_rate(density: Channel) -> CheckResult:
