@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 from fractions import Fraction
 
 import pytest
@@ -16,8 +15,8 @@ from proofs_checks.budgets.rates import (
 )
 from proofs_checks.exponent_algebra import c_R, eta, log_slope, mu0, s
 from proofs_checks.naive_variance.exact import check_sm4_quadratic_order
-from proofs_checks.result import CheckResult
 from proofs_checks.suites import SUITES
+from suite_helpers import assert_holds_or_finding, assert_registry_consistent
 
 ALL_CHECKS = SUITES["exponents"]
 
@@ -44,20 +43,11 @@ FINDINGS: dict[str, str] = {
 
 @pytest.mark.parametrize("check", ALL_CHECKS, ids=[f.__name__ for f in ALL_CHECKS])
 def test_exponent(check) -> None:
-    r = check()
-    assert isinstance(r, CheckResult)
-    assert r.name.startswith("exponent.") and r.ref
-    if r.name in FINDINGS:
-        assert not r.passed, f"{r.name} was expected to be a finding"
-        assert FINDINGS[r.name] in r.detail, r.detail
-    else:
-        assert r.passed, f"{r.name}: reference={r.reference} value={r.value} detail={r.detail}"
+    assert_holds_or_finding(check(), "exponent", FINDINGS)
 
 
 def test_registry_is_consistent() -> None:
-    names = [fn.__name__ for fn in ALL_CHECKS]
-    assert len(names) == len(set(names)) and all(fn.__name__ in sys.modules[fn.__module__].__all__ for fn in ALL_CHECKS)
-    assert set(FINDINGS) <= {"exponent." + n.removeprefix("check_") for n in names}
+    assert_registry_consistent(ALL_CHECKS, "exponent", FINDINGS)
 
 
 # --- wrong values fail, corrected statements pass ----------------------------------------

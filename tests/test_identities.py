@@ -7,7 +7,6 @@ deliberately wrong claims show that the machinery fails on a wrong value.
 
 from __future__ import annotations
 
-import sys
 
 import mpmath
 import pytest
@@ -19,8 +18,8 @@ from proofs_checks import symbolic
 from proofs_checks.naive_variance.exact import check_cauchy_square_tail, check_variance_linear_term_sign
 from proofs_checks.regularized_objective import check_frullani_integral
 from proofs_checks.symbolic import Kneg, T, exact_check, is_identically_zero, t, verified_antiderivative
-from proofs_checks.result import CheckResult
 from proofs_checks.suites import SUITES
+from suite_helpers import assert_holds_or_finding, assert_registry_consistent
 
 ALL_CHECKS = SUITES["identities"]
 
@@ -55,21 +54,11 @@ def _params():
 
 @pytest.mark.parametrize("check", list(_params()))
 def test_identity(check) -> None:
-    r = check()
-    assert isinstance(r, CheckResult)
-    assert r.name.startswith("identity.") and r.ref
-    if r.name in FINDINGS:
-        assert not r.passed, f"{r.name} was expected to be a finding"
-        assert FINDINGS[r.name] in r.detail, r.detail
-    else:
-        assert r.passed, f"{r.name}: reference={r.reference} value={r.value} detail={r.detail}"
+    assert_holds_or_finding(check(), "identity", FINDINGS)
 
 
 def test_registry_is_consistent() -> None:
-    names = [fn.__name__ for fn in ALL_CHECKS]
-    assert len(names) == len(set(names))
-    assert all(fn.__name__ in sys.modules[fn.__module__].__all__ for fn in ALL_CHECKS)
-    assert set(FINDINGS) <= {"identity." + n.removeprefix("check_") for n in names}
+    assert_registry_consistent(ALL_CHECKS, "identity", FINDINGS)
 
 
 # --- the machinery fails on wrong values -------------------------------------------------

@@ -7,7 +7,6 @@ finding named (FINDINGS below); everything else must pass.  Two checks are shown
 from __future__ import annotations
 
 import math
-import sys
 
 import pytest
 
@@ -16,6 +15,7 @@ from proofs_checks.pl_constant import _C_B, _C_lin, check_pl_boundary_bound, che
 from proofs_checks.pointwise_delta import check_delta_conclusion, check_kde_event, delta_constant
 from proofs_checks.result import CheckResult
 from proofs_checks.suites import SUITES, run_suite
+from suite_helpers import assert_registry_consistent
 
 ALL_CHECKS = SUITES["proof_steps"]
 
@@ -75,8 +75,7 @@ def test_step(check, density):
 
 
 def test_all_checks_listed_in_all():
-    assert all(fn.__name__ in sys.modules[fn.__module__].__all__ for fn in ALL_CHECKS)
-    assert len({c.__name__ for c in ALL_CHECKS}) == len(ALL_CHECKS)
+    assert_registry_consistent(ALL_CHECKS)
 
 
 def test_halved_boundary_constant_fails():
