@@ -52,6 +52,7 @@ __all__ = [
     "kstar",
     "f_prime",
     "richardson",
+    "over_eps",
     "eps_scaled_seq",
     "bias_seq",
     "keps_seq",
@@ -131,16 +132,18 @@ def richardson(values: Sequence[mpf], powers: Optional[list[int]] = None) -> tup
     return lim, err
 
 
+def over_eps(values: Sequence[mpf], offset: Optional[mpf] = None, dps: int = ASYM_DPS + 5) -> list[mpf]:
+    """(v_k - offset)/eps_k for the values v_k at eps_k of :func:`eps_list` (no subtraction when
+    ``offset`` is None), at ``dps`` digits."""
+    with mpmath.workdps(dps):
+        return [(v if offset is None else v - offset) * e.denominator / e.numerator for v, e in zip(values, eps_list())]
+
+
 def eps_scaled_seq(md: mpr.MpDensity, quantity: Callable[..., mpf], offset: Optional[mpf] = None) -> tuple:
-    """(quantity(md, K*, eps) - offset)/eps for eps in :func:`eps_list` (no subtraction when ``offset`` is
-    None), at ASYM_DPS + 5 digits; ``quantity`` is an mpmath reference taking (density, K, eps, dps)."""
-    ks = kstar(md)
-    out = []
-    for e in eps_list():
-        q = quantity(md, ks.k_star, e, ASYM_DPS + 5)
-        with mpmath.workdps(ASYM_DPS + 5):
-            out.append((q if offset is None else q - offset) * e.denominator / e.numerator)
-    return tuple(out)
+    """(quantity(md, K*, eps) - offset)/eps for eps in :func:`eps_list` (:func:`over_eps`), with
+    ``quantity`` an mpmath reference taking (density, K, eps, dps) evaluated at ASYM_DPS + 5 digits."""
+    k = kstar(md).k_star
+    return tuple(over_eps([quantity(md, k, e, ASYM_DPS + 5) for e in eps_list()], offset))
 
 
 @lru_cache(maxsize=None)

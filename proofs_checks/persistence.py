@@ -30,7 +30,7 @@ from proofs_checks.references import mp as mpr
 from proofs_checks.basin import (BOUND_RTOL, DELTA, EPS_GRID, INTEGRAL_RTOL, POINT_RTOL, QUAD_ABS, Setup, k_eps_star,
                                  rho_dd, setup)
 from proofs_checks.eps_limits import (ASYM_DPS, COEFF_RTOL, LIMIT_RTOL, NUM_ABS, NUM_EPS, Channel, channel, digits,
-                                      eps_list, f_prime, fmt, keps_seq, kstar, pers_seq, prediction_persistence, rel_err,
+                                      eps_list, f_prime, fmt, keps_seq, kstar, over_eps, pers_seq, prediction_persistence, rel_err,
                                       richardson)
 from proofs_checks.references.graded_gl import sym_integral
 from proofs_checks.result import CheckResult
@@ -160,8 +160,7 @@ def check_persistence_k_shift(density: Channel) -> CheckResult:
     """(K_eps* - K*)/eps -> -limit/H (H = finite-part Hessian at K*)."""
     md, _, label = channel(density)
     ks = kstar(md)
-    with mpmath.workdps(ASYM_DPS + 5):
-        seq = [(r.k_eps_star - ks.k_star) * e.denominator / e.numerator for r, e in zip(keps_seq(md), eps_list())]
+    seq = over_eps([r.k_eps_star for r in keps_seq(md)], ks.k_star)
     lim, est = richardson(seq)
     pers, _ = richardson(pers_seq(md))
     with mpmath.workdps(ASYM_DPS):

@@ -25,7 +25,7 @@ from mpmath import mpf
 import numerics
 from proofs_checks.references import mp as mpr
 from proofs_checks.eps_limits import (ASYM_DPS, LEVELS, LIMIT_RTOL, NUM_ABS, NUM_EPS, Channel, bias_seq, channel, digits,
-                                      eps_list, fmt, keps_seq, kstar, prediction_bias, prediction_persistence, rel_err,
+                                      eps_list, fmt, keps_seq, kstar, over_eps, prediction_bias, prediction_persistence, rel_err,
                                       richardson)
 from proofs_checks.exponent_algebra import METHOD_EXP, log_slope
 from proofs_checks.result import CheckResult
@@ -173,14 +173,10 @@ def check_bias_at_optimum(density: Channel) -> CheckResult:
     """(J_eps* - J*)/eps -> pi rho(b*)/|K*| with J_eps* = J_eps(K_eps*) (Prop 3.2(c), eq. Jeps_bias)."""
     md, _, label = channel(density)
     ks = kstar(md)
-    seq = []
-    for r, e in zip(keps_seq(md), eps_list()):
-        with mpmath.workdps(ASYM_DPS + 5):
-            seq.append((r.j_eps_star - ks.j_star) * e.denominator / e.numerator)
+    seq = over_eps([r.j_eps_star for r in keps_seq(md)], ks.j_star)
     lim, est = richardson(seq)
     pred = prediction_bias(md)
-    with mpmath.workdps(ASYM_DPS):
-        corr = [(a - lim) * e.denominator / e.numerator for a, e in zip(seq, eps_list())]
+    corr = over_eps(seq, lim, dps=ASYM_DPS)
     c2, _ = richardson(corr[:-1])
     lp, _ = prediction_persistence(md)
     c2_k, _ = richardson([(a - lim) * e.denominator / e.numerator for a, e in zip(bias_seq(md), eps_list())][:-1])
