@@ -11,7 +11,7 @@ import sympy
 from verify.model import AuditContext, Recomputed
 from verify.claims import _sources as src
 
-__all__ = ["kstar_value", "hessian_value", "exponent", "numerics_kstar", "grid"]
+__all__ = ["kstar_value", "hessian_value", "exponent", "numerics_kstar", "grid", "grid_hessians"]
 
 
 def numerics_kstar(ctx: AuditContext, name: str) -> tuple[float, str]:
@@ -66,3 +66,16 @@ def exponent(expr_fn: Callable[[], Any], fraction_fn: Callable[[], Fraction], de
 
 def grid(k: float, delta: float, n: int = 401) -> np.ndarray:
     return np.linspace(k - delta, k + delta, n)
+
+
+def grid_hessians(ctx: AuditContext, name: str, delta: float, n: int) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+    """(K*, Ks, H, Hc) on the n-point grid of [K* - delta, K* + delta]: H = numerics.hessian, Hc = the
+    central difference (step 1e-5) of numerics.grad."""
+    k, _ = numerics_kstar(ctx, name)
+    rho = src.density(ctx, name)
+    Ks = grid(k, delta, n)
+    H = np.asarray(src.need("numerics", "hessian")(rho, Ks), dtype=float)
+    grad = src.need("numerics", "grad")
+    step = 1e-5
+    Hc = (np.asarray(grad(rho, Ks + step)) - np.asarray(grad(rho, Ks - step))) / (2 * step)
+    return k, Ks, H, Hc

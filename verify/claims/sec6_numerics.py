@@ -14,7 +14,7 @@ from functools import partial
 import numpy as np
 
 from verify.claims import _sources as src
-from verify.claims._build import grid, hessian_value, kstar_value, numerics_kstar
+from verify.claims._build import grid, grid_hessians, hessian_value, kstar_value, numerics_kstar
 from verify.experiments import plugin_rates, sgd_rate_claims, variance
 from verify.model import AuditContext, Claim, Recomputed
 
@@ -140,13 +140,7 @@ def _kstar_claims() -> list[Claim]:
 # ------------------------------------------------------------------ D2 local constants
 def _d2_extremes(ctx: AuditContext, delta: float) -> dict[str, float]:
     def compute() -> dict[str, float]:
-        k, _ = numerics_kstar(ctx, "D2")
-        rho = src.density(ctx, "D2")
-        Ks = grid(k, delta, GRID_POINTS)
-        H = np.asarray(src.need("numerics", "hessian")(rho, Ks), dtype=float)
-        grad = src.need("numerics", "grad")
-        step = 1e-5
-        Hc = (np.asarray(grad(rho, Ks + step)) - np.asarray(grad(rho, Ks - step))) / (2 * step)
+        _, Ks, H, Hc = grid_hessians(ctx, "D2", delta, GRID_POINTS)
         out = {"mu0": float(H.min()), "L0": float(H.max()), "mu0_cd": float(Hc.min()), "L0_cd": float(Hc.max()),
                "k_mu": float(Ks[H.argmin()]), "k_L": float(Ks[H.argmax()])}
         lc = src.local_constants(ctx, "D2", delta)

@@ -9,11 +9,10 @@ from __future__ import annotations
 
 from functools import partial
 
-import numpy as np
 import sympy
 
 from verify.claims import _sources as src
-from verify.claims._build import grid, hessian_value, kstar_value, numerics_kstar
+from verify.claims._build import grid_hessians, hessian_value, kstar_value, numerics_kstar
 from verify.experiments import sgd_rate_claims, sm5_quadrature, sm6_auxiliary, variance
 from verify.model import AuditContext, Claim, Recomputed
 
@@ -69,13 +68,7 @@ def _central_difference_agreement(ctx: AuditContext) -> Recomputed:
 
 def _basin(delta: float, what: str):
     def recompute(ctx: AuditContext) -> Recomputed:
-        k, _ = numerics_kstar(ctx, "D2")
-        rho = src.density(ctx, "D2")
-        Ks = grid(k, delta, BASIN_GRID)
-        H = np.asarray(src.need("numerics", "hessian")(rho, Ks), dtype=float)
-        grad = src.need("numerics", "grad")
-        step = 1e-5
-        Hc = (np.asarray(grad(rho, Ks + step)) - np.asarray(grad(rho, Ks - step))) / (2 * step)
+        k, Ks, H, Hc = grid_hessians(ctx, "D2", delta, BASIN_GRID)
         if what == "ratio":
             r, rc = float(H.max() / H.min()), float(Hc.max() / Hc.min())
             return Recomputed(value=r, methods={"numerics.hessian grid": r, "central difference of numerics.grad": rc},
