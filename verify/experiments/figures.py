@@ -31,6 +31,22 @@ def _ref_line(ax: Any, x: np.ndarray, x0: float, y0: float, slope: float, label:
     ax.plot(xs, y0 * (xs / x0) ** slope, "k--", lw=1, alpha=0.7, label=label)
 
 
+def _finish(fig: Any, path: Path, axes: tuple[Any, ...], suptitle: str | None = None, loglog: bool = True) -> Path:
+    """Log-log axes (unless ``loglog`` is False) with a grid and a legend, the suptitle; save at DPI and close."""
+    for ax in axes:
+        if loglog:
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    if suptitle is not None:
+        fig.suptitle(suptitle, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
 def plot_variance(r: Any, path: Path) -> Path:
     """fig:variance: (a) Var[psi] vs eps with the 1/eps theory line, (b) Var[psi~] vs eps."""
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.3))
@@ -48,18 +64,10 @@ def plot_variance(r: Any, path: Path) -> Path:
     a.plot([], [], "k-", lw=1, label="quadrature (exact)")
     b.plot([], [], "k-", lw=1, label="quadrature (exact)")
     for ax, t in ((a, r"(a) naive $\psi$: Var $=\Theta(1/\varepsilon)$"), (b, r"(b) paired $\tilde\psi$: Var $=O(1)$ (band: IQR)")):
-        ax.set_xscale("log")
-        ax.set_yscale("log")
         ax.set_xlabel(r"$\varepsilon$")
         ax.set_ylabel(r"Var at $K^*$")
         ax.set_title(t, fontsize=10)
-        ax.grid(True, which="major", alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.suptitle(f"fig:variance ({r.settings.mode}: M = {r.settings.M:.0e} per seed, {r.n_seeds} seeds)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+    return _finish(fig, path, (a, b), f"fig:variance ({r.settings.mode}: M = {r.settings.M:.0e} per seed, {r.n_seeds} seeds)")
 
 
 def plot_sgd_rate(r: Any, path: Path) -> Path:
@@ -90,16 +98,7 @@ def plot_sgd_rate(r: Any, path: Path) -> Path:
     b.set_xlabel(r"tolerance $\eta$")
     b.set_ylabel(r"$N(\eta)$ (running envelope of the median gap)")
     b.set_title(r"(b) sample complexity $N(\eta)=\Theta(1/\eta)$", fontsize=10)
-    for ax in (a, b):
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.suptitle(f"fig:sgd-rate ({r.settings.mode}: {r.n_seeds} seeds, n <= {r.settings.n_iter:.1e}, eps = {r.settings.eps:g})", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+    return _finish(fig, path, (a, b), f"fig:sgd-rate ({r.settings.mode}: {r.n_seeds} seeds, n <= {r.settings.n_iter:.1e}, eps = {r.settings.eps:g})")
 
 
 def plot_plugin(r: Any, path: Path) -> Path:
@@ -121,17 +120,10 @@ def plot_plugin(r: Any, path: Path) -> Path:
             ax.plot([x[0], x[-1]], G.mean(axis=1)[-1] * (np.array([x[0], x[-1]]) / x[-1]) ** THEORY_SLOPES[s], color=c, lw=0.8, alpha=0.6,
                     ls=(0, (1, 3)))
     ax.plot([], [], color="grey", lw=0.8, ls=(0, (1, 3)), label="theory slopes (-1 oracle, -0.8 Alg. 2 / plug-and-solve)")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
     ax.set_xlabel("samples per run (budget)")
     ax.set_ylabel(r"$E[J(\hat K) - J^*]$")
     ax.set_title(f"fig:plugin: density-unknown rates on D2, s = 2 ({r.settings.mode}, {r.n_seeds} seeds)", fontsize=10)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+    return _finish(fig, path, (ax,))
 
 
 def plot_sm_quadrature(r: Any, path: Path) -> Path:
@@ -161,14 +153,7 @@ def plot_sm_quadrature(r: Any, path: Path) -> Path:
     b.set_xlabel("Newton iteration")
     b.set_ylabel(r"residual $|dJ/dK(K_n)|$")
     b.set_title("(b) Newton on the PV condition, uniform[0.92, 1.08]", fontsize=10)
-    for ax in (a, b):
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.suptitle(f"fig:SM-quadrature ({r.mode})", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+    return _finish(fig, path, (a, b), f"fig:SM-quadrature ({r.mode})", loglog=False)
 
 
 def write_all(ctx: Any, outdir: Path) -> list[Path]:
