@@ -161,6 +161,21 @@ def test_exception_becomes_error():
     assert o.verdict == "error" and "RuntimeError" in o.detail
 
 
+def test_misspelled_check_name_is_an_error_naming_it(monkeypatch):
+    """A claim whose wrap_checks names no existing check: verdict error, the message names it, no traceback."""
+    from types import SimpleNamespace
+
+    from verify.claims import _sources as src
+
+    fake = SimpleNamespace(name="identity.frullani", ref="SM3", passed=True, error=0.0, method="sympy")
+    monkeypatch.setattr(src, "suite_results", lambda ctx, module: [fake])
+    c = Claim(id="t.typo", ref="r", statement="s", kind="identity", recompute=src.wrap_checks("identities", names=("identity.frulani",)))
+    o = run_claim(c, AuditContext(parallel=False))
+    assert o.verdict == "error" and "identity.frulani" in o.detail and o.traceback == "", o.detail
+    ok = dataclasses.replace(c, recompute=src.wrap_checks("identities", names=("identity.frullani",)))
+    assert run_claim(ok, AuditContext(parallel=False)).verdict == "confirmed"
+
+
 def _experiment_function(c: Claim):
     """The verify.experiments function a claim's recompute calls directly (None for other claims)."""
     fn = c.recompute.func if isinstance(c.recompute, functools.partial) else c.recompute

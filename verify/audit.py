@@ -1,9 +1,10 @@
 """The audit: run claims, judge each against its tolerance rule, time it.
 
 ``run_claim`` recomputes one claim and judges it (:func:`verify.judges.judge`), catching every
-exception (-> verdict "error"); ``run_audit`` runs a list of claims with one
-:class:`~verify.model.AuditContext` (its cache shared across claims, the proofs_checks suites the
-claims read started in a background worker first), with a progress callback.
+exception (-> verdict "error"; a :class:`~verify.model.CheckNotFound` without a traceback);
+``run_audit`` runs a list of claims with one :class:`~verify.model.AuditContext` (its cache shared
+across claims, the proofs_checks suites the claims read started in a background worker first),
+with a progress callback.
 
 Example
 -------
@@ -22,7 +23,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Optional, Sequence
 
 from verify.judges import judge
-from verify.model import VERDICTS, AuditContext, Claim, Outcome
+from verify.model import VERDICTS, AuditContext, CheckNotFound, Claim, Outcome
 
 __all__ = ["run_claim", "run_audit", "AuditResult"]
 
@@ -57,7 +58,7 @@ def run_claim(claim: Claim, ctx: AuditContext) -> Outcome:
         rec = claim.recompute(ctx)
         o = judge(claim, rec)
         tb = ""
-    except NotImplementedError as exc:
+    except CheckNotFound as exc:  # a claim names a check that does not exist: the message says which
         o = Outcome(claim, "error", f"Check could not run: {exc}", None)
         tb = ""
     except Exception as exc:  # a check that could not run

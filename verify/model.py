@@ -35,6 +35,7 @@ __all__ = [
     "AuditContext",
     "Claim",
     "Outcome",
+    "CheckNotFound",
     "RecomputeFn",
     "SECTION_ORDER",
 ]
@@ -49,6 +50,13 @@ SECTION_ORDER: tuple[str, ...] = (
     "sec1", "tab", "sec2", "sec3", "sec4", "sec5", "sec6", "appA", "appB",
     "SM1", "SM2", "SM3", "SM4", "SM5", "SM6", "checks",
 )
+
+
+
+class CheckNotFound(LookupError):
+    """A claim names a check that does not exist (a misspelled proofs_checks check name or ref):
+    :func:`verify.audit.run_claim` gives verdict "error" with this message, which names it, and no traceback."""
+
 
 PaperValue = Union[float, str, None]
 MethodValue = Union[float, str]

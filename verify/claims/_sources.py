@@ -12,7 +12,7 @@ import importlib
 from typing import Any, Callable, Optional
 
 from proofs_checks.suites import run_suite
-from verify.model import AuditContext, Recomputed
+from verify.model import AuditContext, CheckNotFound, Recomputed
 
 __all__ = [
     "DENSITIES",
@@ -104,12 +104,13 @@ def _matches(r: Any, names: tuple[str, ...], refs: tuple[str, ...]) -> bool:
 
 def wrap_checks(module: str, names: tuple[str, ...] = (), refs: tuple[str, ...] = ()) -> Callable[[AuditContext], Recomputed]:
     """A recompute that passes when every CheckResult of proofs_checks.<module> whose name matches
-    one of the fnmatch ``names`` (or whose ref contains one of ``refs``) passed; error if none match."""
+    one of the fnmatch ``names`` (or whose ref contains one of ``refs``) passed; :class:`~verify.model.CheckNotFound`
+    (verdict "error", naming them) if none match."""
 
     def recompute(ctx: AuditContext) -> Recomputed:
         res = [r for r in check_results(ctx, module) if _matches(r, names, refs)]
         if not res:
-            raise NotImplementedError(f"no check in proofs_checks.suites[{module}] matches names={list(names)} refs={list(refs)}")
+            raise CheckNotFound(f"no check in proofs_checks.suites[{module}] matches names={list(names)} refs={list(refs)}")
         failed = [r for r in res if not r.passed]
         methods = {f"{r.name}": (float(r.error) if isinstance(r.error, (int, float)) else str(r.passed)) for r in res[:8]}
         if failed:
