@@ -11,7 +11,10 @@ import sympy
 from verify.model import AuditContext, Recomputed
 from verify.claims import _sources as src
 
-__all__ = ["kstar_value", "hessian_value", "exponent", "numerics_kstar", "grid", "grid_hessians"]
+__all__ = ["kstar_value", "hessian_value", "exponent", "numerics_kstar", "grid", "grid_hessians", "grad_central_difference"]
+
+#: central-difference step on numerics.grad: grad is accurate to ~1e-13, so the difference error is ~1e-8 + O(step^2 J'''')
+CD_STEP = 1e-5
 
 
 def numerics_kstar(ctx: AuditContext, name: str) -> tuple[float, str]:
@@ -37,10 +40,9 @@ def hessian_value(name: str) -> Callable[[AuditContext], Recomputed]:
         k, how = numerics_kstar(ctx, name)
         rho = src.density(ctx, name)
         hess = src.need("numerics", "hessian")
-        grad = src.need("numerics", "grad")
         h = float(hess(rho, k))
-        step = 1e-5  # grad is accurate to ~1e-13, so the difference error is ~1e-8 + O(step^2 J'''')
-        cd = float((grad(rho, k + step) - grad(rho, k - step)) / (2 * step))
+        step = CD_STEP
+        cd = float(grad_central_difference(rho, k, step))
         methods = {"numerics.hessian (eq. hess_Kstar)": h,
                    "central difference of numerics.grad (step 1e-5)": cd,
                    "proofs_checks.references.mp.k_star.hessian (mpmath)": src.fnum(src.mp_kstar(ctx, name).hessian),
@@ -70,12 +72,15 @@ def grid(k: float, delta: float, n: int = 401) -> np.ndarray:
 
 def grid_hessians(ctx: AuditContext, name: str, delta: float, n: int) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
     """(K*, Ks, H, Hc) on the n-point grid of [K* - delta, K* + delta]: H = numerics.hessian, Hc = the
-    central difference (step 1e-5) of numerics.grad."""
+    central difference (step CD_STEP) of numerics.grad."""
     k, _ = numerics_kstar(ctx, name)
     rho = src.density(ctx, name)
     Ks = grid(k, delta, n)
     H = np.asarray(src.need("numerics", "hessian")(rho, Ks), dtype=float)
+    return k, Ks, H, grad_central_difference(rho, Ks, CD_STEP)
+
+
+def grad_central_difference(rho: Any, K: Any, step: float) -> Any:
+    """(numerics.grad(K + step) - numerics.grad(K - step)) / (2 step): d2J/dK2 without the Hessian code."""
     grad = src.need("numerics", "grad")
-    step = 1e-5
-    Hc = (np.asarray(grad(rho, Ks + step)) - np.asarray(grad(rho, Ks - step))) / (2 * step)
-    return k, Ks, H, Hc
+    return (np.asarray(grad(rho, K + step)) - np.asarray(grad(rho, K - step))) / (2 * step)
