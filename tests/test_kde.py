@@ -390,9 +390,7 @@ def test_other_bad_inputs() -> None:
 
 @pytest.mark.parametrize("refinements", [0, 1])
 def test_grid_choice_reports_the_grid_it_built(monkeypatch: pytest.MonkeyPatch, refinements: int) -> None:
-    """When the refinement rounds run out before the binning bounds meet rtol, the M returned is the
-    M of the grid that was built (it used to be the next, larger M, with the smaller M's table).
-    The bounds are pinned at 0.5 whatever M is, so no round can meet rtol."""
+    """Refinements exhausted (bounds pinned at 0.5, rtol out of reach): M is the built grid's M."""
     from numerics.kde import binning
 
     monkeypatch.setattr(binning, "_MAX_REFINEMENTS", refinements)
