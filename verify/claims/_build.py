@@ -8,6 +8,7 @@ from typing import Any, Callable, Optional
 import numpy as np
 import sympy
 
+import numerics
 from verify.model import AuditContext, Recomputed
 from verify.claims import _sources as src
 
@@ -39,7 +40,7 @@ def hessian_value(name: str) -> Callable[[AuditContext], Recomputed]:
     def recompute(ctx: AuditContext) -> Recomputed:
         k, how = numerics_kstar(ctx, name)
         rho = src.density(ctx, name)
-        hess = src.need("numerics", "hessian")
+        hess = numerics.hessian
         h = float(hess(rho, k))
         step = CD_STEP
         cd = float(grad_central_difference(rho, k, step))
@@ -76,11 +77,11 @@ def grid_hessians(ctx: AuditContext, name: str, delta: float, n: int) -> tuple[f
     k, _ = numerics_kstar(ctx, name)
     rho = src.density(ctx, name)
     Ks = grid(k, delta, n)
-    H = np.asarray(src.need("numerics", "hessian")(rho, Ks), dtype=float)
+    H = np.asarray(numerics.hessian(rho, Ks), dtype=float)
     return k, Ks, H, grad_central_difference(rho, Ks, CD_STEP)
 
 
 def grad_central_difference(rho: Any, K: Any, step: float) -> Any:
     """(numerics.grad(K + step) - numerics.grad(K - step)) / (2 step): d2J/dK2 without the Hessian code."""
-    grad = src.need("numerics", "grad")
+    grad = numerics.grad
     return (np.asarray(grad(rho, K + step)) - np.asarray(grad(rho, K - step))) / (2 * step)

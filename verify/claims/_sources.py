@@ -8,15 +8,15 @@ several claims (K* of D2, the Arb balls, a suite's results) is computed once per
 from __future__ import annotations
 
 import fnmatch
-import importlib
-from typing import Any, Callable, Optional
+from typing import Any, Callable
 
+import numerics
+from proofs_checks.references import mp as mpr
 from proofs_checks.suites import run_suite
 from verify.model import AuditContext, CheckNotFound, Recomputed
 
 __all__ = [
     "DENSITIES",
-    "need",
     "density",
     "mp_density",
     "kstar",
@@ -33,10 +33,10 @@ __all__ = [
 DENSITIES = ("D1", "D2", "D3", "D4")
 
 
-def need(module: str, attr: Optional[str] = None) -> Any:
-    """Import ``module`` and return it, or its attribute ``attr``."""
-    mod = importlib.import_module(module)
-    return mod if attr is None else getattr(mod, attr)
+def _arb_enclosures(name: str) -> Any:
+    from proofs_checks.references.arb import enclosures  # python-flint loads only when a claim needs a ball
+
+    return enclosures(name)
 
 
 def fnum(x: Any) -> float:
@@ -45,30 +45,30 @@ def fnum(x: Any) -> float:
 
 
 def density(ctx: AuditContext, name: str) -> Any:
-    return ctx.cached(("density", name), lambda: need("numerics", "paper_density")(name))
+    return ctx.cached(("density", name), lambda: numerics.paper_density(name))
 
 
 def mp_density(ctx: AuditContext, name: str) -> Any:
-    return ctx.cached(("mp_density", name), lambda: need("proofs_checks.references.mp", "mp_density")(name))
+    return ctx.cached(("mp_density", name), lambda: mpr.mp_density(name))
 
 
 def kstar(ctx: AuditContext, name: str) -> Any:
     """numerics.k_star(rho) (the code under test)."""
-    return ctx.cached(("kstar", name), lambda: need("numerics", "k_star")(density(ctx, name)))
+    return ctx.cached(("kstar", name), lambda: numerics.k_star(density(ctx, name)))
 
 
 def mp_kstar(ctx: AuditContext, name: str) -> Any:
     """proofs_checks.references.mp.k_star at ctx.mp_dps (subtraction PV quadrature + Anderson-Bjorck)."""
-    return ctx.cached(("mp_kstar", name, ctx.mp_dps), lambda: need("proofs_checks.references.mp", "k_star")(mp_density(ctx, name), dps=ctx.mp_dps))
+    return ctx.cached(("mp_kstar", name, ctx.mp_dps), lambda: mpr.k_star(mp_density(ctx, name), dps=ctx.mp_dps))
 
 
 def arb(ctx: AuditContext, name: str) -> Any:
     """proofs_checks.references.arb.enclosures(name): certified Arb balls of K*, H*, J*."""
-    return ctx.cached(("arb", name), lambda: need("proofs_checks.references.arb", "enclosures")(name))
+    return ctx.cached(("arb", name), lambda: _arb_enclosures(name))
 
 
 def local_constants(ctx: AuditContext, name: str, delta: float, eps0: float = 0.0) -> Any:
-    fn = need("numerics", "local_constants")
+    fn = numerics.local_constants
     return ctx.cached(("local_constants", name, delta, eps0), lambda: fn(density(ctx, name), delta, eps0=eps0))
 
 

@@ -15,6 +15,7 @@ from fractions import Fraction
 import numpy as np
 import sympy
 
+import numerics
 from verify.claims import _sources as src
 from verify.claims._build import grid, numerics_kstar
 from verify.model import AuditContext, Claim, Recomputed
@@ -81,9 +82,9 @@ def _delta_init(ctx: AuditContext) -> Recomputed:
     rho = src.density(ctx, "D2")
     delta = 0.14
     Ks = grid(k, delta, 281)
-    H = np.asarray(src.need("numerics", "hessian")(rho, Ks))
+    H = np.asarray(numerics.hessian(rho, Ks))
     L0 = float(H.max())
-    J = np.asarray(src.need("numerics", "cost")(rho, Ks))
+    J = np.asarray(numerics.cost(rho, Ks))
     gap = float(J.max() - J.min())
     return Recomputed(value=gap - L0 * delta ** 2 / 2, methods={"numerics": gap - L0 * delta ** 2 / 2},
                       detail=f"D2, N_0.14: max Delta_init = {gap:.4g} <= L0 delta^2/2 = {L0 * delta ** 2 / 2:.4g}.")
@@ -96,7 +97,7 @@ def _literal_paired(which: str):
     def recompute(ctx: AuditContext) -> Recomputed:
         import mpmath
 
-        est = src.need("numerics.estimators")
+        est = numerics.estimators
         rho = src.density(ctx, "D2")
         md = src.mp_density(ctx, "D2")
         k, _ = numerics_kstar(ctx, "D2")

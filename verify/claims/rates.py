@@ -10,6 +10,7 @@ from fractions import Fraction
 
 import sympy
 
+import numerics
 from verify.claims._build import exponent
 from verify.model import AuditContext, Claim, Recomputed
 
@@ -54,8 +55,8 @@ def _newton_iterations(ctx: AuditContext) -> Recomputed:
     from verify.claims._build import numerics_kstar
 
     rho = src.density(ctx, "D2")
-    grad = src.need("numerics", "grad")
-    hess = src.need("numerics", "hessian")
+    grad = numerics.grad
+    hess = numerics.hessian
     kstar, _ = numerics_kstar(ctx, "D2")
     k = kstar + 0.05
     errs = []

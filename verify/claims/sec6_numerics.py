@@ -13,6 +13,8 @@ from functools import partial
 
 import numpy as np
 
+import numerics
+from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims._build import grid, grid_hessians, hessian_value, kstar_value, numerics_kstar
 from verify.experiments import plugin_rates, sgd_rate_claims, variance
@@ -47,7 +49,7 @@ def _assumption(name: str, which: str):
                               detail=f"min rho on [b_min, b_max] = {rep.min_pdf:.3g} at b = {rep.argmin_pdf:.6g} ({rep.detail}).")
         if which == "A3":
             k, how = numerics_kstar(ctx, name)
-            h = float(src.need("numerics", "hessian")(rho, k))
+            h = float(numerics.hessian(rho, k))
             ball = src.arb(ctx, name)
             arb_pos = bool(ball.hessian > 0)
             return Recomputed(value=bool(h > 0 and arb_pos), methods={"numerics.hessian": h, "arb certified H > 0": str(arb_pos)},
@@ -97,7 +99,7 @@ def _unique_root(name: str):
 def _stab(name: str):
     def recompute(ctx: AuditContext) -> Recomputed:
         k, _ = numerics_kstar(ctx, name)
-        j = float(src.need("numerics", "cost")(src.density(ctx, name), k))
+        j = float(numerics.cost(src.density(ctx, name), k))
         jm = src.fnum(src.mp_kstar(ctx, name).j_star)
         ja = float(src.arb(ctx, name).j_star_mid)
         return Recomputed(value=j, methods={"numerics.cost": j, "mp_reference": jm, "arb": ja},
@@ -161,7 +163,7 @@ def _d2_const(which: str):
             methods["numerics.local_constants"] = e[key + "_lc"]
         if not ctx.quick:
             methods["mp_reference.hessian at the extremal grid point"] = src.fnum(
-                src.need("proofs_checks.references.mp", "hessian")(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
+                mpr.hessian(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
         return Recomputed(value=e[key], methods=methods, settings={"eps range": "eps = 0 (SM6 defines mu0(delta), L0(delta) from eq. hess_Kstar)", "grid": GRID_POINTS},
                           detail=f"Attained at K - K* = {at - numerics_kstar(ctx, 'D2')[0]:+.3g}.")
 
@@ -218,8 +220,8 @@ def _cbar(kind: str):
 def _gap_approx(ctx: AuditContext) -> Recomputed:
     k, _ = numerics_kstar(ctx, "D2")
     rho = src.density(ctx, "D2")
-    cost = src.need("numerics", "cost")
-    H = float(src.need("numerics", "hessian")(rho, k))
+    cost = numerics.cost
+    H = float(numerics.hessian(rho, k))
     J = float(cost(rho, k))
     offs = np.geomspace(1e-4, WARM_START_OFFSET, 60)
     errs = []
@@ -233,7 +235,6 @@ def _gap_approx(ctx: AuditContext) -> Recomputed:
     ok = offs[errs_a <= GAP_TOLERANCE_PAPER]
     thr = float(ok.max()) if ok.size else 0.0
     # second method: mpmath gaps at the threshold and at the warm start
-    mpr = src.need("proofs_checks.references.mp")
     md = src.mp_density(ctx, "D2")
     km = src.mp_kstar(ctx, "D2")
     gw = src.fnum(mpr.cost(md, km.k_star + WARM_START_OFFSET, dps=ctx.mp_dps)) - src.fnum(km.j_star)

@@ -11,6 +11,8 @@ from functools import partial
 
 import sympy
 
+import numerics
+from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims._build import grid_hessians, hessian_value, kstar_value, numerics_kstar
 from verify.experiments import sgd_rate_claims, sm5_quadrature, sm6_auxiliary, variance
@@ -49,13 +51,12 @@ def _g_at_kink(side: str):
 def _central_difference_agreement(ctx: AuditContext) -> Recomputed:
     k, _ = numerics_kstar(ctx, "D4")
     rho = src.density(ctx, "D4")
-    cost = src.need("numerics", "cost")
+    cost = numerics.cost
     cd = float((cost(rho, k + CD_STEP) - 2 * cost(rho, k) + cost(rho, k - CD_STEP)) / CD_STEP ** 2)
-    mpr = src.need("proofs_checks.references.mp")
     md = src.mp_density(ctx, "D4")
     km = src.mp_kstar(ctx, "D4")
     cdm = src.fnum((mpr.cost(md, km.k_star + CD_STEP, dps=ctx.mp_dps) - 2 * km.j_star + mpr.cost(md, km.k_star - CD_STEP, dps=ctx.mp_dps)) / CD_STEP ** 2)
-    h = float(src.need("numerics", "hessian")(rho, k))
+    h = float(numerics.hessian(rho, k))
     hm = src.fnum(km.hessian)
     rel = abs(cd - h) / h
     relm = abs(cdm - hm) / hm
@@ -85,7 +86,7 @@ def _ratio_kink(ctx: AuditContext) -> Recomputed:
     """SM6: the kink-unaware value over-estimates the kink-aware H_4 'by a factor close to two'."""
     un = sm6_auxiliary.hook_kink_unaware_hessian(ctx)
     k, _ = numerics_kstar(ctx, "D4")
-    h = float(src.need("numerics", "hessian")(src.density(ctx, "D4"), k))
+    h = float(numerics.hessian(src.density(ctx, "D4"), k))
     ha = float(src.arb(ctx, "D4").hessian_mid)
     return Recomputed(value=float(un.value) / h, methods={"numerics H_4": float(un.value) / h, "arb H_4": float(un.value) / ha},
                       detail=f"kink-unaware {float(un.value):.5g} / kink-aware {h:.5g}.")

@@ -17,6 +17,8 @@ import math
 import mpmath
 import numpy as np
 
+import numerics
+from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims._build import grid, numerics_kstar
 from verify.model import AuditContext, Recomputed
@@ -32,8 +34,7 @@ def hess_decomp(name: str):
     def fn(ctx):
         k, _ = numerics_kstar(ctx, name)
         rho = src.density(ctx, name)
-        parts = src.need("numerics", "hessian_parts")(rho, k, 1e-2)
-        mpr = src.need("proofs_checks.references.mp")
+        parts = numerics.hessian_parts(rho, k, 1e-2)
         raw = mpr.hessian_eps_raw(src.mp_density(ctx, name), k, mpmath.mpf("0.01"), dps=ctx.mp_dps)
         return float(parts.boundary + parts.integral), src.fnum(raw), f"{name}, K = K*, eps = 1e-2: numerics B_eps + I_eps vs mpmath eq. hess_raw;"
 
@@ -42,12 +43,11 @@ def hess_decomp(name: str):
 
 def pv_equals_derivative(name: str):
     def fn(ctx):
-        mpr = src.need("proofs_checks.references.mp")
         md = src.mp_density(ctx, name)
         K = mpmath.mpf("-1.05")
         h = mpmath.mpf("1e-7")
         cd = (mpr.cost(md, K + h, dps=ctx.mp_dps) - mpr.cost(md, K - h, dps=ctx.mp_dps)) / (2 * h)
-        g = src.need("numerics", "grad")(src.density(ctx, name), -1.05)
+        g = numerics.grad(src.density(ctx, name), -1.05)
         return float(cd), float(g), f"{name}, K = -1.05 (pole interior): mpmath central difference of J (h = 1e-7) vs numerics PV gradient;"
 
     return fn
@@ -55,7 +55,6 @@ def pv_equals_derivative(name: str):
 
 def one_sided(name: str, side: int):
     def fn(ctx):
-        mpr = src.need("proofs_checks.references.mp")
         md = src.mp_density(ctx, name)
         K = mpmath.mpf("-1.05")
         h = side * mpmath.mpf("1e-7")
@@ -77,7 +76,6 @@ def phi_signs(ctx):
 
 def log_divergence(name: str):
     def fn(ctx):
-        mpr = src.need("proofs_checks.references.mp")
         md = src.mp_density(ctx, name)
         K = mpmath.mpf("-1.05")
         h1, h2 = mpmath.mpf("1e-4"), mpmath.mpf("1e-6")
@@ -93,7 +91,6 @@ def log_divergence(name: str):
 
 def variance_leading(name: str):
     def fn(ctx):
-        mpr = src.need("proofs_checks.references.mp")
         md = src.mp_density(ctx, name)
         k = src.mp_kstar(ctx, name).k_star
         e = mpmath.mpf("1e-5")
@@ -120,7 +117,6 @@ def asymmetry_sign(name: str):
         md = src.mp_density(ctx, name)
         km = src.fnum(src.mp_kstar(ctx, name).k_star)
         tm = term(km, lambda b: float(md.pdf(mpmath.mpf(b))), lambda b: float(md.dpdf(mpmath.mpf(b))))
-        mpr = src.need("proofs_checks.references.mp")
         with mpmath.workdps(ctx.mp_dps):
             e = mpmath.mpf("1e-5")
             kk = src.mp_kstar(ctx, name).k_star
@@ -134,7 +130,7 @@ def asymmetry_sign(name: str):
 
 
 def j_le_jeps(ctx: AuditContext) -> Recomputed:
-    cost = src.need("numerics", "cost")
+    cost = numerics.cost
     worst = math.inf
     for d in src.DENSITIES:
         rho = src.density(ctx, d)
@@ -150,10 +146,10 @@ def pl_inequality(eps: float):
         k, _ = numerics_kstar(ctx, "D2")
         rho = src.density(ctx, "D2")
         Ks = grid(k, DELTA, 281)
-        H = np.asarray(src.need("numerics", "hessian")(rho, Ks, eps=eps))
+        H = np.asarray(numerics.hessian(rho, Ks, eps=eps))
         mu0 = float(H.min())
-        J = np.asarray(src.need("numerics", "cost")(rho, Ks, eps=eps))
-        g = np.asarray(src.need("numerics", "grad")(rho, Ks, eps=eps))
+        J = np.asarray(numerics.cost(rho, Ks, eps=eps))
+        g = np.asarray(numerics.grad(rho, Ks, eps=eps))
         jstar = float(J.min())
         margin = 0.5 * g ** 2 - mu0 * (J - jstar)
         return Recomputed(value=float(margin.min()), methods={"numerics": float(margin.min())},
@@ -171,7 +167,7 @@ def boundary_bound(ctx: AuditContext) -> Recomputed:
     rmax = float(rho.pdf(xs).max())
     CB = rmax * (rho.hi ** 2 + rho.lo ** 2) / (tau * (abs(k) - DELTA) ** 2)
     worst = 0.0
-    hp = src.need("numerics", "hessian_parts")
+    hp = numerics.hessian_parts
     for e in (0.0, 1e-3, 1.0):
         worst = max(worst, float(np.max(np.abs(np.asarray(hp(rho, Ks, e).boundary)))))
     return Recomputed(value=worst - CB, methods={"numerics": worst - CB},
@@ -180,7 +176,6 @@ def boundary_bound(ctx: AuditContext) -> Recomputed:
 
 def persistence(part: str):
     def recompute(ctx: AuditContext) -> Recomputed:
-        mpr = src.need("proofs_checks.references.mp")
         md = src.mp_density(ctx, "D2")
         ks = src.mp_kstar(ctx, "D2")
         e = mpmath.mpf("1e-3")
@@ -190,8 +185,8 @@ def persistence(part: str):
         rho, drho = md.pdf(b), md.dpdf(b)
         rho_n = src.density(ctx, "D2")
         Ks = grid(float(k), DELTA, 281)
-        mu0 = float(np.min(np.asarray(src.need("numerics", "hessian")(rho_n, Ks))))
-        L0 = float(np.max(np.asarray(src.need("numerics", "hessian")(rho_n, Ks))))
+        mu0 = float(np.min(np.asarray(numerics.hessian(rho_n, Ks))))
+        L0 = float(np.max(np.asarray(numerics.hessian(rho_n, Ks))))
         CK = float(2 * mpmath.pi * abs(drho * b + rho) / (mu0 * k ** 2))
         if part == "b":
             d = float(abs(ke.k_eps_star - k) / e)
@@ -205,7 +200,6 @@ def persistence(part: str):
 
 
 def bias_rate(ctx: AuditContext) -> Recomputed:
-    mpr = src.need("proofs_checks.references.mp")
     md = src.mp_density(ctx, "D2")
     ks = src.mp_kstar(ctx, "D2")
     k = ks.k_star
@@ -241,7 +235,7 @@ def variance_bound(ctx: AuditContext) -> Recomputed:
         PS = mpmath.quad(md.pdf, S)
         supA = max(abs(b / (1 + b * k)) for b in mpmath.linspace(A[0], A[1], 201))
         bound = M ** 2 * PS + supA ** 2
-        gj = src.fnum(src.need("proofs_checks.references.mp").grad_eps(md, k, e, dps=15))
+        gj = src.fnum(mpr.grad_eps(md, k, e, dps=15))
     return Recomputed(value=float(var - bound), methods={"mpmath": float(var - bound)},
                       detail=f"D2, K*, eps = 1e-3: Var[psi~] = {float(var):.4g} <= M_S^2 Pr(S) + sup_A|b/(1+bK)|^2 = {float(bound):.4g}; "
                              f"E[psi~] = {float(m1):.6g} vs dJ_eps/dK = {gj:.6g} (unbiasedness).")

@@ -93,19 +93,15 @@ class GuaranteeRatios:
     alg2_constants: tuple[float, float, float, float]
 
 
-def _ci(x: np.ndarray, seed: int) -> tuple[float, float]:
-    """The 95% interval of the mean of ``x`` (:func:`verify.experiments.stats.mean_interval`)."""
-    _, lo, hi = mean_interval(x, seed)
-    return lo, hi
-
-
 def _row(name: str, rho: Density, eta: float, kf: np.ndarray, kt: np.ndarray, ks: float, js: float, H: float, n_seeds: int,
          seed: int, samples: int, sig: Optional[float], src: Optional[str], params: Any, secs: float) -> GuaranteeRow:
     gf = (np.asarray(cost(rho, kf)) - js) / eta
     gt = (np.asarray(cost(rho, kt)) - js) / eta
     qf = 0.5 * H * (kf - ks) ** 2 / eta
     qt = 0.5 * H * (kt - ks) ** 2 / eta
-    return GuaranteeRow(name, eta, n_seeds, seed, float(gf.mean()), _ci(gf, seed), float(gt.mean()), _ci(gt, seed + 1),
+    mf, *ci_f = mean_interval(gf, seed)
+    mt, *ci_t = mean_interval(gt, seed + 1)
+    return GuaranteeRow(name, eta, n_seeds, seed, mf, tuple(ci_f), mt, tuple(ci_t),
                         float(qf.mean()), float(qt.mean()), samples, sig, src, params, secs)
 
 
