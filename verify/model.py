@@ -182,6 +182,10 @@ class Claim:
     rule: key into :data:`TOLERANCES` (default: the kind).
     prefetch: proofs_checks suites this claim reads (started in a background process by the audit).
     section: the paper section group ("sec2", ..., "sec6", "appA", "appB", "SM1", ..., "tab").
+    quote: a verbatim (whitespace-normalized) substring of the paper's source, unique in it, holding
+        the printed value or the stated property this claim judges (see :mod:`verify.paper`).
+    quote_pick: which number of the quote is the printed value (0 = the first).
+    quote_note: set when the quote is the nearest sentence rather than the claim's own words.
     """
 
     id: str
@@ -195,6 +199,9 @@ class Claim:
     relation: Optional[str] = None
     rule: str = ""
     prefetch: tuple[str, ...] = ()
+    quote: Optional[str] = None
+    quote_pick: int = 0
+    quote_note: str = ""
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -230,7 +237,12 @@ class Claim:
 class Outcome:
     """The verdict on one claim: ``verdict`` in :data:`VERDICTS`, a referee-ready ``detail``, the
     :class:`Recomputed` it was judged from (None when the check could not run), the ``difference``
-    recomputed - paper, the wall time and, for a check that raised, its traceback."""
+    recomputed - paper, the wall time and, for a check that raised, its traceback.
+
+    For a discrepancy, :mod:`verify.findings` sets ``severity`` (one of
+    :data:`verify.findings.SEVERITIES`), ``correction`` (what a referee can paste) and ``cause`` (an id
+    shared by every claim that follows from the same error of the paper); ``certified`` and
+    ``enclosure`` carry a rigorous Arb enclosure of the recomputed value where one exists."""
 
     claim: Claim
     verdict: str
@@ -239,3 +251,8 @@ class Outcome:
     difference: Optional[float] = None
     seconds: float = 0.0
     traceback: str = ""
+    severity: Optional[str] = None
+    correction: Optional[str] = None
+    cause: Optional[str] = None
+    certified: Optional[bool] = None
+    enclosure: Optional[tuple[float, float]] = None
