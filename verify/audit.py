@@ -2,6 +2,7 @@
 
 ``run_claim`` recomputes one claim and judges it (:func:`verify.judges.judge`), catching every
 exception (-> verdict "error"; a :class:`~verify.model.CheckNotFound` without a traceback);
+every discrepancy gets its severity, correction and cause (:func:`verify.findings.classify`);
 ``run_audit`` runs a list of claims with one :class:`~verify.model.AuditContext` (its cache shared
 across claims, the proofs_checks suites the claims read started in a background worker first),
 with a progress callback.
@@ -17,11 +18,13 @@ Example
 
 from __future__ import annotations
 
+import dataclasses
 import time
 import traceback
 from dataclasses import dataclass
 from typing import Any, Callable, Optional, Sequence
 
+from verify.findings import SEVERITIES, classify
 from verify.judges import judge
 from verify.model import VERDICTS, AuditContext, CheckNotFound, Claim, Outcome
 
@@ -40,6 +43,14 @@ class AuditResult:
         out = {v: 0 for v in VERDICTS}
         for o in self.outcomes:
             out[o.verdict] += 1
+        return out
+
+    def severity_counts(self) -> dict[str, int]:
+        """Discrepancies per severity (:data:`verify.findings.SEVERITIES`), most serious first."""
+        out = {s: 0 for s in SEVERITIES}
+        for o in self.outcomes:
+            if o.verdict == "discrepancy" and o.severity in out:
+                out[o.severity] += 1
         return out
 
     def exit_code(self) -> int:
@@ -65,7 +76,7 @@ def run_claim(claim: Claim, ctx: AuditContext) -> Outcome:
         o = Outcome(claim, "error", f"Check could not run: {type(exc).__name__}: {exc}", None)
         tb = traceback.format_exc(limit=6)
     dt = time.perf_counter() - t0
-    return Outcome(o.claim, o.verdict, o.detail, o.recomputed, o.difference, dt, tb)
+    return classify(dataclasses.replace(o, seconds=dt, traceback=tb))
 
 
 def run_audit(

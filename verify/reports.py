@@ -19,10 +19,13 @@ from typing import Any
 
 from verify import serialize
 from verify.audit import AuditResult
-from verify.model import SECTION_ORDER, VERDICTS, Outcome
+from verify.errata import group_causes
+from verify.markdown_report import write_markdown
+from verify.text import paper_text, recomputed_text
+from verify.model import Outcome
 from verify.serialize import json_scalar, package_versions
 
-__all__ = ["summary_text", "to_json_dict", "write_json", "write_markdown", "write_junit", "load_schema", "validate"]
+__all__ = ["summary_text", "paper_text", "recomputed_text", "to_json_dict", "write_json", "write_markdown", "write_junit", "load_schema", "validate"]
 
 
 def _outcome_dict(o: Outcome) -> dict[str, Any]:
@@ -43,6 +46,11 @@ def _outcome_dict(o: Outcome) -> dict[str, Any]:
         "detail": o.detail,
         "difference": json_scalar(o.difference),
         "seconds": round(o.seconds, 4),
+        "severity": o.severity,
+        "correction": o.correction,
+        "cause": o.cause,
+        "certified": o.certified,
+        "enclosure": None if o.enclosure is None else [json_scalar(o.enclosure[0]), json_scalar(o.enclosure[1])],
         "recomputed": None if r is None else {
             "value": json_scalar(r.value),
             "methods": {str(k): json_scalar(v) for k, v in r.methods.items()},
@@ -64,6 +72,9 @@ def to_json_dict(res: AuditResult) -> dict[str, Any]:
         "versions": package_versions(),
         "seconds": round(res.seconds, 3),
         "counts": res.counts(),
+        "severity_counts": res.severity_counts(),
+        "causes": [{"id": g.cause, "severity": g.severity, "title": g.title, "where": g.where,
+                    "correction": g.correction, "claims": list(g.claim_ids)} for g in group_causes(res.outcomes)],
         "exit_code": res.exit_code(),
         "claims": [_outcome_dict(o) for o in res.outcomes],
     }
@@ -122,54 +133,39 @@ def write_json(res: AuditResult, path: str | Path) -> None:
     serialize.write_json(d, path)
 
 
-def _short(x: Any) -> str:
-    if x is None:
-        return "-"
-    if isinstance(x, float):
-        return f"{x:.6g}"
-    try:
-        return f"{float(x):.6g}"
-    except (TypeError, ValueError):
-        return str(x)
-
-
 def summary_text(res: AuditResult, show_all: bool = False) -> str:
+    """The terminal summary: counts per verdict and per severity, each cause once (severity,
+    correction, the claims it explains), then the inconclusive and failed claims."""
     c = res.counts()
     lines = [f"verify: {len(res.outcomes)} claims in {res.seconds:.1f} s (mode {res.settings.get('mode')})"]
-    lines.append("  " + "  ".join(f"{v}: {c[v]}" for v in VERDICTS))
-    for v in ("discrepancy", "inconclusive", "error"):
+    lines.append("  " + "  ".join(f"{v}: {c[v]}" for v in c))
+    groups = group_causes(res.outcomes)
+    if groups:
+        sc = res.severity_counts()
+        lines.append("  discrepancies by severity: " + "  ".join(f"{k}: {v}" for k, v in sc.items()))
+        lines.append("")
+        n = sum(len(g.outcomes) for g in groups)
+        lines.append(f"DISCREPANCY ({n} claims) -- CAUSES ({len(groups)}, most serious first):")
+        for i, g in enumerate(groups, 1):
+            lines.append(f" {i:2d}. [{g.severity}] {g.title}  ({g.cause}; {g.where})")
+            lines.append(f"     correction: {g.correction}")
+            for o in g.outcomes:
+                lines.append(f"     - {o.claim.id}: paper {paper_text(o)}, recomputed {recomputed_text(o)}")
+    for v in ("inconclusive", "stale", "error"):
         sel = [o for o in res.outcomes if o.verdict == v]
         if not sel:
             continue
         lines.append("")
         lines.append(f"{v.upper()} ({len(sel)}):")
         for o in sel:
-            rv = _short(o.recomputed.value) if o.recomputed is not None else "-"
             lines.append(f"  {o.claim.id}  [{o.claim.ref}]")
-            lines.append(f"    paper: {o.claim.printed or _short(o.claim.paper_value)}   recomputed: {rv}")
+            lines.append(f"    paper: {paper_text(o)}   recomputed: {recomputed_text(o)}")
             lines.append(f"    {o.detail}")
     if show_all:
         lines.append("")
         for o in res.outcomes:
             lines.append(f"  {o.verdict:<12} {o.claim.id} ({o.seconds:.2f}s)")
     return "\n".join(lines)
-
-
-def write_markdown(res: AuditResult, path: str | Path) -> None:
-    c = res.counts()
-    out = ["# Audit of the paper's claims", "", f"Mode `{res.settings.get('mode')}`, seed {res.settings.get('seed')}, "
-           f"{len(res.outcomes)} claims, {res.seconds:.1f} s.", "",
-           "| verdict | count |", "|---|---|"] + [f"| {v} | {c[v]} |" for v in VERDICTS] + [""]
-    order = {v: i for i, v in enumerate(("discrepancy", "inconclusive", "error", "confirmed"))}
-    secs = sorted({o.claim.section for o in res.outcomes}, key=lambda s: SECTION_ORDER.index(s) if s in SECTION_ORDER else 99)
-    for s in secs:
-        out += [f"## {s}", "", "| verdict | id | paper | recomputed | detail |", "|---|---|---|---|---|"]
-        for o in sorted((o for o in res.outcomes if o.claim.section == s), key=lambda o: order[o.verdict]):
-            rv = _short(o.recomputed.value) if o.recomputed is not None else "-"
-            det = o.detail.replace("|", "\\|").replace("\n", " ")
-            out.append(f"| {o.verdict} | `{o.claim.id}` | {o.claim.printed or _short(o.claim.paper_value)} | {rv} | {det} |")
-        out.append("")
-    Path(path).write_text("\n".join(out) + "\n")
 
 
 def write_junit(res: AuditResult, path: str | Path) -> None:

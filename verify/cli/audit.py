@@ -53,6 +53,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", metavar="PATH", help="write the JSON report (schema verify/report_schema.json)")
     p.add_argument("--markdown", metavar="PATH", help="write a Markdown report grouped by paper section")
     p.add_argument("--junit", metavar="PATH", help="write a JUnit XML report (one testcase per claim)")
+    p.add_argument("--errata", metavar="PATH", help="write the errata list (Markdown): every discrepancy by cause, most serious first")
     p.add_argument("--figures", metavar="DIR", help="write the figures of verify.figures.FIGURES into DIR")
     p.add_argument("--quiet", action="store_true", help="no progress bar, summary counts only")
 
@@ -99,6 +100,10 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             reports.write_markdown(res, args.markdown)
         if args.junit:
             reports.write_junit(res, args.junit)
+        if args.errata:
+            from verify.errata import write_errata
+
+            write_errata(res, args.errata)
         code = res.exit_code()
         if args.figures:
             code = max(code, _write_figures(ctx, args.figures))

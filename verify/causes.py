@@ -1,0 +1,233 @@
+"""The causes table: every error of the paper the audit finds, once, with its severity and correction.
+
+Data for :mod:`verify.findings` (which attaches them to the discrepancies of an audit).  Each entry
+was graded from the evidence of the claims it explains and, for the proof-level ones, from an
+independent re-derivation; where the evidence supports less than a claim's verdict suggests, the
+correction says so (e.g. "no consequence for D1-D3").  A claim id may match one cause only (the
+first); a test checks that every pattern matches a registered claim.
+
+Example
+-------
+>>> [c.id for c in CAUSES][:2]
+['d4-kink', 'sec6-constants-at-kstar']
+>>> CAUSES[0].explains("sec6.setup.hessian.D4")
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fnmatch import fnmatchcase
+from typing import Mapping
+
+__all__ = ["SEVERITIES", "UNCLASSIFIED", "Cause", "CAUSES"]
+
+#: most serious first; the errata and the summary are ordered by it
+SEVERITIES: tuple[str, ...] = ("value", "statement", "proof", "interpretation", "typo")
+UNCLASSIFIED = "unclassified"
+
+
+@dataclass(frozen=True)
+class Cause:
+    """One error of the paper and every claim it explains.
+
+    id: short stable id ("d4-kink"); severity: one of :data:`SEVERITIES` (the default of its claims);
+    title: one line; where: the paper's location; correction: the corrected value or statement;
+    claims: fnmatch patterns on claim ids; severity_of / correction_of: per-pattern overrides.
+    """
+
+    id: str
+    severity: str
+    title: str
+    where: str
+    correction: str
+    claims: tuple[str, ...]
+    severity_of: Mapping[str, str] = field(default_factory=dict)
+    correction_of: Mapping[str, str] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for s in (self.severity, *self.severity_of.values()):
+            if s not in SEVERITIES:
+                raise ValueError(f"cause {self.id}: severity must be one of {SEVERITIES}; got {s!r}")
+        for p in (*self.severity_of, *self.correction_of):
+            if not any(fnmatchcase(p, q) for q in self.claims):
+                raise ValueError(f"cause {self.id}: override pattern {p!r} is not within its claims {self.claims}")
+
+    def explains(self, claim_id: str) -> bool:
+        return any(fnmatchcase(claim_id, p) for p in self.claims)
+
+    def _override(self, table: Mapping[str, str], claim_id: str, default: str) -> str:
+        for p, v in table.items():
+            if fnmatchcase(claim_id, p):
+                return v
+        return default
+
+    def severity_for(self, claim_id: str) -> str:
+        return self._override(self.severity_of, claim_id, self.severity)
+
+    def correction_for(self, claim_id: str) -> str:
+        return self._override(self.correction_of, claim_id, self.correction)
+
+
+
+def _c(id: str, severity: str, title: str, where: str, correction: str, claims: tuple[str, ...],
+       severity_of: Mapping[str, str] | None = None, correction_of: Mapping[str, str] | None = None) -> Cause:
+    return Cause(id, severity, title, where, correction, claims, dict(severity_of or {}), dict(correction_of or {}))
+
+
+CAUSES: tuple[Cause, ...] = (
+    _c("d4-kink", "value", "D4's kink term g(1-) and its Hessian H_4 are wrong; the value SM6 calls aliased is the correct one",
+       "sec. 6 Setup; rem:A3-generic; SM6 'Kink handling for D4'",
+       "H_4 = d2J/dK2(K*) = {value} for D4 (an Arb enclosure, mpmath, a central difference of the gradient and the "
+       "parity shell agree). The kink term is g(1-) = 2 b rho(b) + b^2 rho'(b-) at b = 1, i.e. 2 rho(1) + rho'(1-); "
+       "what SM6 attributes to a kink-unaware integrator is the correct H_4.",
+       ("sec6.setup.hessian.D4", "rem:A3-generic.hessian.D4", "sm6.kink.H4", "sm6.kink.g_left", "sm6.kink.factor_two"),
+       severity_of={"sm6.kink.factor_two": "interpretation"},
+       correction_of={"sm6.kink.factor_two": "A kink-unaware integrator over-estimates the correct H_4 by a factor {value}, "
+                      "not by a factor close to two; the factor two is between the paper's H_4 and the correct one.",
+                      "sm6.kink.g_left": "g(1-) = 2 rho(1) + rho'(1-) = {value} for the triangular D4 (g(1+) = 0)."}),
+    _c("sec6-constants-at-kstar", "value", "Section 6 evaluates tau and C_b at K*, not over N_delta as section 5.2 defines them",
+       "sec. 6 Setup (D2 constants); lem:uniform-PL-constant(a); tab:notation",
+       "Evaluate the constants over N_delta = [K* - 0.14, K* + 0.14] for D2, as section 5.2 defines them: the "
+       "pole-to-edge margin over the basin (not tau(K*)) and C_b as the sup over the basin (not its value at K*).",
+       ("sec6.setup.tau_basin.D2", "sec6.setup.cbar_sup.D2"),
+       correction_of={"sec6.setup.tau_basin.D2": "tau = {value} on N_0.14 = [K*-0.14, K*+0.14] for D2 (the pole-to-edge "
+                      "margin at the basin's worst end); the printed value is tau(K*), which does not bound it over the basin.",
+                      "sec6.setup.cbar_sup.D2": "C_b = sup over N_0.14 of pi rho(b_sing(K))/|K| = {value} for D2; the printed "
+                      "value is C_b(K*), the notation-table definition, not the sup that Alg. 1 and Thm 5.1 use."}),
+    _c("sm6-basin", "value", "SM6's basin sweep: the condition numbers are misprinted and mu0 changes sign inside the swept range",
+       "SM6 'Basin geometry'",
+       "Recompute L0/mu0 from the Hessian on each basin and stop the sweep before the pole reaches the support edge.",
+       ("sm6.basin.ratio.delta*", "sm6.basin.mu0_positive"),
+       severity_of={"sm6.basin.mu0_positive": "statement"},
+       correction_of={"sm6.basin.ratio.delta*": "L0/mu0 = {value} at this delta for D2.",
+                      "sm6.basin.mu0_positive": "mu0(delta) is not bounded away from zero on the swept range: min d2J/dK2 = "
+                      "{value} at the largest delta, where the pole comes within reach of b_max; the sweep must stop before that."}),
+    _c("remainder-sign", "statement", "The sgn(K) factor of R(K)'s log term is spurious: the log term has the opposite sign for K < 0",
+       "thm:variance-scaling-naive-estimator eq. (R-form); App. B.2 (ii); SM4 'Linear-in-t term'",
+       "R(K) = (f_1(K)/K^2) log|s_+/s_-| + O(1), without sgn(K): SM4's substitution t = K s/eps reverses the "
+       "orientation of the limits for K < 0, so for every gain of interest the printed term has the wrong sign.",
+       ("checks.identities.variance_linear_term_sign", "checks.asymptotics.variance_named_term",
+        "sec6.variance.asymmetry_explains_slope.*"),
+       severity_of={"sec6.variance.asymmetry_explains_slope.*": "interpretation"},
+       correction_of={"sec6.variance.asymmetry_explains_slope.*": "As printed (with sgn(K)) the asymmetry term is "
+                      "positive at K* and would make the slope shallower than -1; the steeper slopes come from the "
+                      "corrected term (negative) together with the rest of the O(1) remainder, of which the log term "
+                      "is only a part."}),
+    _c("remainder-quadratic-order", "proof", "The quadratic remainder of E[psi^2] is O(1), not O(eps)",
+       "App. B.2 (iii); SM4 quadratic remainder",
+       "eps^2 * O(1/eps) / (eps |K|) is O(1), not O(eps): the quadratic Taylor term contributes "
+       "(f''/2)(s_+ - s_-)/K^2 (1 + o(1)). Theorem 4.1 survives because R(K) carries '+ O(1)'; the closed form of the "
+       "remainder must include this term.",
+       ("checks.identities.variance_quadratic_term_order", "checks.exponents.sm4_quadratic_order")),
+    _c("remainder-endpoint-growth", "statement", "|R(K)| grows like 1/dist(b_sing, endpoint), not logarithmically",
+       "thm:variance-scaling-naive-estimator (remarks on R(K))",
+       "|R(K)| -> infinity like rho(b_sing)/(K^4 dist(b_sing, endpoint)) as the pole approaches a support endpoint "
+       "(not logarithmically), and the O(1) remainder does not vanish in the symmetric case (only its log term does); "
+       "sup of |R| over N_delta stays finite, so the rate conclusions are unaffected.",
+       ("checks.identities.variance_remainder_endpoint_behaviour", "checks.asymptotics.variance_endpoint_growth")),
+    _c("persistence-factor", "proof", "A factor |K*| dropped in the persistence lemma's quadratic bound",
+       "lem:persistence-regularized-minimizer (b.1)",
+       "|int r(s) K s/(K^2 s^2 + eps^2) ds| <= ||f''|| R^2/(2|K*|), not ||f''|| R^2/(2 K*^2); any eps-uniform "
+       "bound suffices for the O(eps) conclusion, which stands.",
+       ("checks.identities.persistence_quadratic_bound",)),
+    _c("pl-last-step", "proof", "The last step of the PL proof uses J - J* <= (mu0/2)(K - K*)^2, the reverse of Taylor",
+       "thm:uniform-epsilon-pl-inequality (proof, last display)",
+       "The theorem holds with constant mu0, by strong convexity: J* >= J(K) + J'(K)(K* - K) + (mu0/2)(K* - K)^2 "
+       ">= J(K) - J'(K)^2/(2 mu0), i.e. J'(K)^2 >= 2 mu0 (J(K) - J*). The printed chain (mu0^2/2)(K-K*)^2 >= mu0 (J - J*) "
+       "is false in general (it needs d2J/dK2 <= mu0).",
+       ("checks.identities.pl_proof_step", "checks.proof_steps.plineq_chain")),
+    _c("plug-and-solve-variance", "proof", "Var[F(K*, rho_hat)] = Theta(1/(n1 h)), not O(1/n1)",
+       "prop:plug-and-solve-rate (proof, Variance)",
+       "phi_(K*,h) is not bounded uniformly in h: h Var[phi_h] -> pi^2 ||kappa||_2^2 rho(b_s)/K*^4 > 0, so "
+       "Var[F(K*, rho_hat)] = Theta(1/(n1 h)). With the corrected variance the MSE is O(h^(2s) + 1/(n1 h)).",
+       ("checks.identities.plug_and_solve_functional_variance",)),
+    _c("alg2-n1-log", "proof", "Algorithm 2's n1 has no log factor, so the Step-5 bias floor fails for small eta",
+       "alg:density-unknown-pg (n1); thm:total-sample-complexity-pl-basin Step 5",
+       "Use n1 = ceil(c1 eta^(-(2s+1)/(2s)) log^a(1/eta)) with the log power Step 5 needs; with n1 as printed "
+       "(bias floor)/eta grows like (log n1)^2 whatever c1 is. The O~ rate of the theorem is unchanged.",
+       ("checks.exponents.alg2_n1_log_factor", "checks.proof_steps.budget_floors"),
+       correction_of={"checks.proof_steps.budget_floors": "At the implementation's constants the bias floor exceeds "
+                      "eta/4 by large factors; only about 2x of that is the missing log factor (cause alg2-n1-log), the "
+                      "rest is the worst-case C_beta and a KDE not yet in its asymptotic regime, and c1 is free in the "
+                      "theorem: the floors can be met by a larger c1 except for the log factor."}),
+    _c("step3-strict", "typo", "Step 3 needs c > 6s/(2s+1), strictly",
+       "thm:total-sample-complexity-pl-basin Step 3",
+       "'for c > 6s/(2s+1)': at equality the complement event contributes Theta(eta), not o(eta).",
+       ("checks.exponents.step3_complement_threshold",)),
+    _c("parametric-n1-factor", "typo", "The parametric special case needs n1 >= 2 R^2/(mu0 eta)",
+       "cor:parametric-special-case (proof)",
+       "|beta|^2 = R^2/n1 <= mu0 eta/2 gives n1 >= 2 R^2/(mu0 eta), twice the printed R^2/(mu0 eta); the O(1/eta) rate stands.",
+       ("checks.exponents.parametric_n1_constant",)),
+    _c("delta-init", "proof", "Delta_init <= L0 delta^2/2 fails when K_eps* != K*",
+       "alg:density-known-pg, alg:density-unknown-pg (Delta_init)",
+       "Delta_init <= (L0/2)(delta + |K_eps* - K*|)^2 <= 2 L0 delta^2 for eps small enough; only the log factor of n* changes.",
+       ("checks.exponents.delta_init_bound",)),
+    _c("regularization-slack", "proof", "eps = eta/(share C_b) leaves no slack for a positive O(eps^2) term",
+       "thm:total-sample-complexity-pl-basin Step 5; thm:sample-complexity-density-known",
+       "Take eps = eta/(8 C_b) (valid for eta <= 8 C_b^2/c_2), or state the bias as eta/4 + O(eta^2). No consequence "
+       "for D1-D3, whose eps^2 coefficient is negative, so the printed choice suffices there.",
+       ("checks.exponents.regularization_budget_slack",)),
+    _c("appB1-order", "typo", "App. B.1's bookkeeping O(eps) x eps x O(1/eps) reads O(eps), the Taylor factor is O(eps^2)",
+       "App. B.1 (quadratic remainder)",
+       "The Taylor prefactor is (1/2)(eps t/K*)^2 rho'' = O(eps^2) (as SM3 writes it), so the remainder is O(eps^2) as concluded.",
+       ("checks.exponents.appB1_quadratic_order",)),
+    _c("sm2-preliminary", "proof", "SM2's preliminary-phase cost: its premises give d0^-8, and the premises are unproved for J_1",
+       "prop:preliminary-phase-sample-cost-eta; SM2 'Boundary behavior'; par:prelim-phase-pointer",
+       "From mu1 = Omega(d0^2) and L1 = O(d0^-2), T0 = O(d0^-4 log) and N0 = O(d0^-4), so T0 N0 = O(d0^-8 log(|K0|/delta)), "
+       "not O(d0^-4 log). These premises themselves need a proof for J_1 (its Hessian degenerates at channel-edge "
+       "gains); the cost is eta-independent, so the headline rates are unaffected.",
+       ("prop:preliminary-phase-sample-cost-eta.cost", "checks.exponents.sm2_preliminary_cost")),
+    _c("pvar-domain", "proof", "In the proof of prop:uniform-variance-bound, |s| on A_K(R) is not bounded by delta_K",
+       "prop:uniform-variance-bound (proof)",
+       "A_K(R) reaches the far endpoint, so |s| runs up to max(b_s - b_min, b_max - b_s), not delta_K; bound I_A by "
+       "2 b_max^2 ||rho||/(K_min^2 R) directly (drop the -1/delta_K term), which is the bound the statement uses.",
+       ("checks.proof_steps.pvar_unpaired_domain", "checks.proof_steps.pvar_unpaired_bound", "prop:uniform-variance-bound.checks")),
+    _c("d2-positivity", "statement", "D2 vanishes at its support ends, so it does not satisfy Assumption 2's positivity",
+       "sec. 6 Setup ('D1-D3 satisfy Assumptions 1-3'); asm:regularity",
+       "D2 (Beta-type on [0.5, 1.5]) has rho(b_min) = rho(b_max) = 0: it satisfies Assumption 1 and the C^2 part of "
+       "Assumption 2 but not rho > 0 on the closed interval; say 'D1 and D3' or weaken the assumption.",
+       ("sec6.setup.assumptions.D2.A2.positive", "checks.proof_steps.sigma_star_sup"),
+       severity_of={"checks.proof_steps.sigma_star_sup": "proof"},
+       correction_of={"checks.proof_steps.sigma_star_sup": "For D2 the bound sigma_star^2 of eq. (sigma2_bound) is "
+                      "infinite (rho_min = 0 on N_delta), while sup over N_delta of Var[psi~] is finite: no conclusion for "
+                      "D2 fails, but the proof's bound is vacuous there (D2 is outside asm:regularity)."}),
+    _c("sm5-parity-precision", "value", "The parity shell's sweep error is float64 round-off, larger than printed",
+       "SM5 'Pole-sweep error' (fig:SM-quadrature(a))",
+       "Max error over the sweep = {value}, float64 round-off of values |dJ/dK| of a few units; the printed maximum is "
+       "below half an ulp of such values, so it cannot be a float64 error against an exact reference.",
+       ("sm5.sweep.parity_shell",)),
+    _c("zeroth-order-rate", "interpretation", "With the C^3 smoothness of J the two-point method needs eta^-3/2, not eta^-2",
+       "sec. 5.1 / sec. 1.4 'Comparison with zeroth-order methods'",
+       "Central-difference bias ~ delta^2 and variance ~ 1/(m delta^2) give m ~ eta^(-3/2) at delta ~ eta^(1/4); "
+       "the eta^-2 of the comparison is the rate of the L-smooth analysis, an upper bound, not what this cost needs.",
+       ("sec5.1.zeroth_order.bias_variance_exponent", "sec5.1.zeroth_order_c3.slope.*")),
+    _c("d4-variance-slope", "value", "D4's naive variance slope differs from the exact integral",
+       "sec. 6 'Variance reduction' (fig:variance(a)); SM6 'Necessity of Assumption 2'",
+       "The slope of log Var[psi] against log eps for D4 on the figure's eps range is {value} (exact quadrature of "
+       "Var[psi]; Monte Carlo {interval}).",
+       ("fig:variance.naive_slope.D4", "sm6.d4.variance_slope")),
+    _c("fig-variance-constants", "value", "A printed leading constant or slope of figure 1 differs from the exact integral",
+       "fig:variance; sec. 6 'Variance reduction'",
+       "The exact value is {value} (quadrature of Var[psi]; Monte-Carlo interval {interval}).",
+       ("fig:variance.naive_slope.D[123]", "fig:variance.leading_constant.*", "fig:variance.paired_plateau.*",
+        "fig:variance.reduction.*")),
+    _c("sgd-rate-median", "value", "Figure 2's median slope of N(eta) is steeper than printed",
+       "fig:sgd-rate(b); sec. 6 'SGD rate'",
+       "Median slope over D1-D4 = {value} (95 % interval {interval}), outside the printed value for every reading of N(eta) the suite evaluates.",
+       ("fig:sgd-rate.*",)),
+    _c("fig-plugin", "value", "Figure 3 (density-unknown): gap ratios and slopes differ from the printed ones at this implementation's constants",
+       "fig:plugin caption; sec. 6 'Density-unknown rates'",
+       "Recomputed {value} (95 % interval {interval}) with Algorithm 2's constants of SECTION6_ALGORITHM2; the paper "
+       "leaves c1, c_h and the step constants open, so the printed numbers cannot be reproduced exactly.",
+       ("fig:plugin.*",),
+       severity_of={"fig:plugin.naive_no_improvement": "interpretation"},
+       correction_of={"fig:plugin.naive_no_improvement": "The naive-psi trace does improve, slowly (gap slope {value} over the "
+                      "budget range, 95 % interval {interval}), far less than the oracle's: 'improves far "
+                      "less than the oracle' rather than 'does not improve'."}),
+    _c("alg2-measured", "statement", "Algorithm 2 at this implementation's constants misses its guarantee or its rate",
+       "thm:total-sample-complexity-pl-basin; sec. 5.1",
+       "Measured {value} (95 % interval {interval}) with the constants of SECTION6_ALGORITHM2 (the paper's section-6 "
+       "settings where it states them, this suite's choice where it does not); with other constants the result may differ.",
+       ("sec5.1.algorithm2.*",)),
+)
