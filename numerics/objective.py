@@ -192,7 +192,7 @@ def _check_hessian_exists(rho: Density, k: np.ndarray) -> None:
     if np.any(pos == 3):
         kb = k[pos == 3][0]
         raise ValueError(
-            f"K = {kb!r} puts the pole on a kink of rho (b = {-1.0 / kb!r}) where g = 2b rho + b^2 rho' jumps: "
+            f"K = {float(kb)!r} puts the pole on a kink of rho (b = {float(-1.0 / kb)!r}) where g = 2b rho + b^2 rho' jumps: "
             "the finite-part Hessian does not exist there (valid range: poles off the kinks, or eps > 0)"
         )
     if np.any(pos == 2):
@@ -201,7 +201,7 @@ def _check_hessian_exists(rho: Density, k: np.ndarray) -> None:
             e = rho.lo if abs(-1.0 / kb - rho.lo) < abs(-1.0 / kb - rho.hi) else rho.hi
             if rho.pdf(np.array(e)) != 0 or g(np.array(e)) != 0:
                 raise ValueError(
-                    f"K = {kb!r} puts the pole on the support endpoint {e!r}: the finite-part Hessian "
+                    f"K = {float(kb)!r} puts the pole on the support endpoint {float(e)!r}: the finite-part Hessian "
                     "diverges there (valid range: poles strictly inside (b_min, b_max), or outside it, or eps > 0)"
                 )
 
