@@ -52,7 +52,7 @@ def test_hessian_parts_raw_is_none_with_the_pole_on_an_endpoint_and_exact_outsid
     p = numerics.hessian_parts(rho, K, 0.0)
     ref, _ = scipy.integrate.quad(lambda b: b * b * float(rho.pdf(b)) / (1 + b * K) ** 2, rho.lo, rho.hi, epsabs=1e-14, epsrel=1e-13)
     assert p.raw is not None and float(p.raw) == pytest.approx(-ref, rel=1e-12)  # d2/dK2 log|1+bK| = -b^2/(1+bK)^2
-    assert float(p.B + p.I) == pytest.approx(float(numerics.hessian(rho, K)), rel=1e-12)
+    assert float(p.boundary + p.integral) == pytest.approx(float(numerics.hessian(rho, K)), rel=1e-12)
 
 
 def test_abs_h_prime_takes_the_left_one_sided_value_at_a_kink():
