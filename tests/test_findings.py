@@ -98,7 +98,7 @@ def test_real_discrepancies_have_severity_correction_and_cause(kink_audit):
     d = reports.to_json_dict(kink_audit)
     assert reports.validate(d, reports.load_schema()) == []
     assert sum(d["severity_counts"].values()) == len(disc)
-    assert {c["id"] for c in d["causes"]} >= {"d4-kink", "sec6-constants-at-kstar"}
+    assert {c["id"] for c in d["causes"]} >= {"d4-kink", "tau-basin", "cb-definition"}
     for c in d["claims"]:
         assert (c["severity"] is None) == (c["verdict"] != "discrepancy")
     s = reports.summary_text(kink_audit)

@@ -9,7 +9,7 @@ first); a test checks that every pattern matches a registered claim.
 Example
 -------
 >>> [c.id for c in CAUSES][:2]
-['d4-kink', 'sec6-constants-at-kstar']
+['d4-kink', 'tau-basin']
 >>> CAUSES[0].explains("sec6.setup.hessian.D4")
 True
 """
@@ -83,18 +83,21 @@ CAUSES: tuple[Cause, ...] = (
        "what SM6 attributes to a kink-unaware integrator is the correct H_4.",
        ("sec6.setup.hessian.D4", "rem:A3-generic.hessian.D4", "sm6.kink.H4", "sm6.kink.g_left", "sm6.kink.factor_two"),
        severity_of={"sm6.kink.factor_two": "interpretation"},
-       correction_of={"sm6.kink.factor_two": "A kink-unaware integrator over-estimates the correct H_4 by a factor {value}, "
-                      "not by a factor close to two; the factor two is between the paper's H_4 and the correct one.",
+       correction_of={"sm6.kink.factor_two": "A kink-unaware integrator returns values close to the correct H_4 (adaptive "
+                      "QUADPACK without a break-point returns the correct value; this suite's fixed-panel rule a factor {value} "
+                      "of it), not twice it: the factor two is between the paper's H_4 and the correct one.",
                       "sm6.kink.g_left": "g(1-) = 2 rho(1) + rho'(1-) = {value} for the triangular D4 (g(1+) = 0)."}),
-    _c("sec6-constants-at-kstar", "value", "Section 6 evaluates tau and C_b at K*, not over N_delta as section 5.2 defines them",
-       "sec. 6 Setup (D2 constants); lem:uniform-PL-constant(a); tab:notation",
-       "Evaluate the constants over N_delta = [K* - 0.14, K* + 0.14] for D2, as section 5.2 defines them: the "
-       "pole-to-edge margin over the basin (not tau(K*)) and C_b as the sup over the basin (not its value at K*).",
-       ("sec6.setup.tau_basin.D2", "sec6.setup.cbar_sup.D2"),
-       correction_of={"sec6.setup.tau_basin.D2": "tau = {value} on N_0.14 = [K*-0.14, K*+0.14] for D2 (the pole-to-edge "
-                      "margin at the basin's worst end); the printed value is tau(K*), which does not bound it over the basin.",
-                      "sec6.setup.cbar_sup.D2": "C_b = sup over N_0.14 of pi rho(b_sing(K))/|K| = {value} for D2; the printed "
-                      "value is C_b(K*), the notation-table definition, not the sup that Alg. 1 and Thm 5.1 use."}),
+    _c("tau-basin", "value", "Section 6's pole-to-edge margin tau is tau(K*), not the margin over N_0.14 that the lemma needs",
+       "sec. 6 Setup (D2 constants); lem:uniform-PL-constant(a)",
+       "tau = {value} on N_0.14 = [K*-0.14, K*+0.14] for D2 (the pole-to-edge margin at the basin's worst end); the printed "
+       "value is tau(K*), correct as such, but lem:uniform-PL-constant(a) and the cap R <= tau/2 of Alg. 2 need the margin "
+       "over the basin.",
+       ("sec6.setup.tau_basin.D2",)),
+    _c("cb-definition", "typo", "Two definitions of C_b: its value at K* (notation table, sec. 6) and its sup over N_delta (sec. 5.2)",
+       "sec. 5.2 vs sec. 6 Setup and tab:notation",
+       "The printed value is C_b(K*), correct for the definition printed beside it (and all prop:properties-J-epsilon(c) "
+       "needs); the sup over N_0.14 that sec. 5.2 defines is {value}. Use one definition throughout.",
+       ("sec6.setup.cbar_sup.D2",)),
     _c("sm6-basin", "value", "SM6's basin sweep: the condition numbers are misprinted and mu0 changes sign inside the swept range",
        "SM6 'Basin geometry'",
        "Recompute L0/mu0 from the Hessian on each basin and stop the sweep before the pole reaches the support edge.",
@@ -106,7 +109,8 @@ CAUSES: tuple[Cause, ...] = (
     _c("remainder-sign", "statement", "The sgn(K) factor of R(K)'s log term is spurious: the log term has the opposite sign for K < 0",
        "thm:variance-scaling-naive-estimator eq. (R-form); App. B.2 (ii); SM4 'Linear-in-t term'",
        "R(K) = (f_1(K)/K^2) log|s_+/s_-| + O(1), without sgn(K): SM4's substitution t = K s/eps reverses the "
-       "orientation of the limits for K < 0, so for every gain of interest the printed term has the wrong sign.",
+       "orientation of the limits for K < 0, so for every gain of interest the printed term has the wrong sign. "
+       "Exactly, R(K) = -d2J/dK2(K) - (dJ/dK(K))^2 (finite parts), so R(K*) = -H(K*) < 0.",
        ("checks.identities.variance_linear_term_sign", "checks.asymptotics.variance_named_term",
         "sec6.variance.asymmetry_explains_slope.*"),
        severity_of={"sec6.variance.asymmetry_explains_slope.*": "interpretation"},
@@ -126,10 +130,10 @@ CAUSES: tuple[Cause, ...] = (
        "(not logarithmically), and the O(1) remainder does not vanish in the symmetric case (only its log term does); "
        "sup of |R| over N_delta stays finite, so the rate conclusions are unaffected.",
        ("checks.identities.variance_remainder_endpoint_behaviour", "checks.asymptotics.variance_endpoint_growth")),
-    _c("persistence-factor", "proof", "A factor |K*| dropped in the persistence lemma's quadratic bound",
+    _c("persistence-factor", "typo", "A factor |K*| dropped in the persistence lemma's quadratic bound",
        "lem:persistence-regularized-minimizer (b.1)",
        "|int r(s) K s/(K^2 s^2 + eps^2) ds| <= ||f''|| R^2/(2|K*|), not ||f''|| R^2/(2 K*^2); any eps-uniform "
-       "bound suffices for the O(eps) conclusion, which stands.",
+       "bound suffices for the O(eps) conclusion, which stands (and for |K*| < 1, as for D1-D4, the printed bound is the larger).",
        ("checks.identities.persistence_quadratic_bound",)),
     _c("pl-last-step", "proof", "The last step of the PL proof uses J - J* <= (mu0/2)(K - K*)^2, the reverse of Taylor",
        "thm:uniform-epsilon-pl-inequality (proof, last display)",
@@ -175,8 +179,9 @@ CAUSES: tuple[Cause, ...] = (
     _c("sm2-preliminary", "proof", "SM2's preliminary-phase cost: its premises give d0^-8, and the premises are unproved for J_1",
        "prop:preliminary-phase-sample-cost-eta; SM2 'Boundary behavior'; par:prelim-phase-pointer",
        "From mu1 = Omega(d0^2) and L1 = O(d0^-2), T0 = O(d0^-4 log) and N0 = O(d0^-4), so T0 N0 = O(d0^-8 log(|K0|/delta)), "
-       "not O(d0^-4 log). These premises themselves need a proof for J_1 (its Hessian degenerates at channel-edge "
-       "gains); the cost is eta-independent, so the headline rates are unaffected.",
+       "not O(d0^-4 log). The premises do not follow from eq. (hess_Kstar), which concerns eps = 0 at K*: for J_1 "
+       "(eps = 1) |d2J_1/dK2| <= b_max^2, so L_1 = O(1), and mu_1 > 0 is a hypothesis that needs stating, as does "
+       "argmin J_1 in N_delta. The cost is eta-independent, so the headline rates are unaffected.",
        ("prop:preliminary-phase-sample-cost-eta.cost", "checks.exponents.sm2_preliminary_cost")),
     _c("pvar-domain", "proof", "In the proof of prop:uniform-variance-bound, |s| on A_K(R) is not bounded by delta_K",
        "prop:uniform-variance-bound (proof)",
@@ -192,15 +197,17 @@ CAUSES: tuple[Cause, ...] = (
        correction_of={"checks.proof_steps.sigma_star_sup": "For D2 the bound sigma_star^2 of eq. (sigma2_bound) is "
                       "infinite (rho_min = 0 on N_delta), while sup over N_delta of Var[psi~] is finite: no conclusion for "
                       "D2 fails, but the proof's bound is vacuous there (D2 is outside asm:regularity)."}),
-    _c("sm5-parity-precision", "value", "The parity shell's sweep error is float64 round-off, larger than printed",
+    _c("sm5-parity-precision", "typo", "The parity shell's printed sweep error is below half an ulp of the values it measures",
        "SM5 'Pole-sweep error' (fig:SM-quadrature(a))",
-       "Max error over the sweep = {value}, float64 round-off of values |dJ/dK| of a few units; the printed maximum is "
-       "below half an ulp of such values, so it cannot be a float64 error against an exact reference.",
+       "State the reference: a maximum absolute error of the printed size is below half an ulp of |dJ/dK| (a few "
+       "units on this sweep), so it is either a comparison of the parity shell with itself or not a float64 error "
+       "against an exact reference. This suite's parity shell against mpmath: {value} (its implementation, not the paper's).",
        ("sm5.sweep.parity_shell",)),
-    _c("zeroth-order-rate", "interpretation", "With the C^3 smoothness of J the two-point method needs eta^-3/2, not eta^-2",
-       "sec. 5.1 / sec. 1.4 'Comparison with zeroth-order methods'",
-       "Central-difference bias ~ delta^2 and variance ~ 1/(m delta^2) give m ~ eta^(-3/2) at delta ~ eta^(1/4); "
-       "the eta^-2 of the comparison is the rate of the L-smooth analysis, an upper bound, not what this cost needs.",
+    _c("zeroth-order-rate", "interpretation", "The zeroth-order comparison: eta^-2 is the L-smooth analysis' bound; this cost's C^3 smoothness allows fewer samples",
+       "sec. 5.1 'Comparison with zeroth-order methods'",
+       "Optional wording: the eta^-2 quoted is the rate of the L-smooth analyses (function-value bias L delta^2 <= eta), an "
+       "upper bound whose tightness the paper leaves open; with the central difference on this C^3 cost the gradient bias "
+       "is ~ delta^2 and eta^(-3/2) samples suffice.",
        ("sec5.1.zeroth_order.bias_variance_exponent", "sec5.1.zeroth_order_c3.slope.*")),
     _c("d4-variance-slope", "value", "D4's naive variance slope differs from the exact integral",
        "sec. 6 'Variance reduction' (fig:variance(a)); SM6 'Necessity of Assumption 2'",
@@ -214,20 +221,22 @@ CAUSES: tuple[Cause, ...] = (
         "fig:variance.reduction.*")),
     _c("sgd-rate-median", "value", "Figure 2's median slope of N(eta) is steeper than printed",
        "fig:sgd-rate(b); sec. 6 'SGD rate'",
-       "Median slope over D1-D4 = {value} (95 % interval {interval}), outside the printed value for every reading of N(eta) the suite evaluates.",
+       "A reproducibility request: this suite's reimplementation gives a median slope over D1-D4 of {value} (95 % interval "
+       "{interval}) under every reading of N(eta) it evaluates; please define N(eta) and the eta grid so that the printed slope can be reproduced.",
        ("fig:sgd-rate.*",)),
     _c("fig-plugin", "value", "Figure 3 (density-unknown): gap ratios and slopes differ from the printed ones at this implementation's constants",
        "fig:plugin caption; sec. 6 'Density-unknown rates'",
-       "Recomputed {value} (95 % interval {interval}) with Algorithm 2's constants of SECTION6_ALGORITHM2; the paper "
-       "leaves c1, c_h and the step constants open, so the printed numbers cannot be reproduced exactly.",
+       "A reproducibility request: this suite's run with the constants section 6 states (c_R, c1, c_h, C_sigma and the D2 "
+       "local constants) gives {value} (95 % interval {interval}); the paper leaves the kernel, the seeds, Delta_bar and the "
+       "naive schedule open, so please state them so that the printed numbers can be reproduced.",
        ("fig:plugin.*",),
        severity_of={"fig:plugin.naive_no_improvement": "interpretation"},
        correction_of={"fig:plugin.naive_no_improvement": "The naive-psi trace does improve, slowly (gap slope {value} over the "
                       "budget range, 95 % interval {interval}), far less than the oracle's: 'improves far "
                       "less than the oracle' rather than 'does not improve'."}),
-    _c("alg2-measured", "statement", "Algorithm 2 at this implementation's constants misses its guarantee or its rate",
+    _c("alg2-measured", "interpretation", "Algorithm 2 at this implementation's constants misses its guarantee or its rate",
        "thm:total-sample-complexity-pl-basin; sec. 5.1",
-       "Measured {value} (95 % interval {interval}) with the constants of SECTION6_ALGORITHM2 (the paper's section-6 "
-       "settings where it states them, this suite's choice where it does not); with other constants the result may differ.",
+       "A reproduction note, not an error of the theorem (whose constants come from its proof): with section 6's constants "
+       "this suite measures {value} (95 % interval {interval}); the paper reports no run of this density.",
        ("sec5.1.algorithm2.*",)),
 )
