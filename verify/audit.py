@@ -20,7 +20,7 @@ from __future__ import annotations
 import time
 import traceback
 from dataclasses import dataclass
-from typing import Any, Callable, Optional, Sequence
+from typing import Any, Callable, Mapping, Optional, Sequence
 
 from verify.judges import judge
 from verify.model import VERDICTS, AuditContext, CheckNotFound, Claim, Outcome
@@ -46,7 +46,7 @@ class AuditResult:
         c = self.counts()
         if c["error"]:
             return 2
-        if c["discrepancy"] or c["inconclusive"]:
+        if c["discrepancy"] or c["inconclusive"] or c["stale"]:
             return 1
         return 0
 
@@ -72,14 +72,18 @@ def run_audit(
     claims: Sequence[Claim],
     ctx: AuditContext,
     progress: Optional[Callable[[int, int, str], None]] = None,
+    stale: Optional[Mapping[str, str]] = None,
 ) -> AuditResult:
-    """Run ``claims`` in order with one shared context (its cache is reused across claims)."""
+    """Run ``claims`` in order with one shared context (its cache is reused across claims); a claim
+    in ``stale`` (id -> detail: its quote is not in the audited paper, :func:`verify.anchors.resolve_all`)
+    is not recomputed but gets verdict "stale"."""
+    stale = stale or {}
     t0 = time.perf_counter()
     outs = []
     n = len(claims)
     suites: list[str] = []
     for c in claims:
-        for m in c.prefetch:
+        for m in (() if c.id in stale else c.prefetch):
             if m not in suites:
                 suites.append(m)
     try:
@@ -93,7 +97,8 @@ def run_audit(
         for j, i in enumerate(order):
             if progress is not None:
                 progress(j, n, claims[i].id)
-            done[i] = run_claim(claims[i], ctx)
+            c = claims[i]
+            done[i] = Outcome(c, "stale", stale[c.id]) if c.id in stale else run_claim(c, ctx)
         outs = [done[i] for i in range(n)]
         if progress is not None:
             progress(n, n, "")

@@ -29,6 +29,7 @@ from verify.tolerances import TOLERANCES, Tolerance, printed_half_unit
 __all__ = [
     "KINDS",
     "VERDICTS",
+    "FROM_QUOTE",
     "Kind",
     "Verdict",
     "Recomputed",
@@ -41,9 +42,13 @@ __all__ = [
 ]
 
 Kind = Literal["identity", "value", "inequality", "rate", "assumption", "algorithm"]
-Verdict = Literal["confirmed", "discrepancy", "inconclusive", "error"]
+Verdict = Literal["confirmed", "discrepancy", "inconclusive", "stale", "error"]
 KINDS: tuple[str, ...] = ("identity", "value", "inequality", "rate", "assumption", "algorithm")
-VERDICTS: tuple[str, ...] = ("confirmed", "discrepancy", "inconclusive", "error")
+#: "stale": the claim's quote is not in the audited version of the paper (``verify --paper``)
+VERDICTS: tuple[str, ...] = ("confirmed", "discrepancy", "inconclusive", "stale", "error")
+#: ``printed=FROM_QUOTE``: the printed value (and paper_value) is read from the claim's quote at audit
+#: time (:func:`verify.anchors.resolve`), never typed a second time
+FROM_QUOTE = "<from quote>"
 
 #: the paper's order of section groups (a claim's ``section``); claims are reported in this order
 SECTION_ORDER: tuple[str, ...] = (
@@ -176,7 +181,9 @@ class Claim:
     statement: one sentence.
     kind: identity | value | inequality | rate | assumption | algorithm.
     paper_value: what the PAPER says (float, "holds"/"fails", or None when it gives no number).
-    printed: the number exactly as printed ("-0.928"), which fixes the printed digits.
+    printed: the number exactly as printed ("-0.928"), which fixes the printed digits; FROM_QUOTE:
+        read from the quote (its ``quote_pick``-th number token) when the claim is resolved against
+        a version of the paper (:func:`verify.anchors.resolve`), paper_value then its value.
     relation: for inequalities: the claimed relation of the recomputed value to paper_value
         ("<", "<=", ">", ">=").
     rule: key into :data:`TOLERANCES` (default: the kind).
@@ -216,6 +223,8 @@ class Claim:
             raise ValueError(f"claim {self.id}: relation must be one of <, <=, >, >=; got {self.relation!r}")
         if self.kind == "inequality" and self.relation is None and self.paper_value is not None and not isinstance(self.paper_value, str):
             raise ValueError(f"claim {self.id}: a numeric inequality needs a relation")
+        if self.printed == FROM_QUOTE:
+            return  # validated when resolved against the paper's text
         if self.printed is not None:
             printed_half_unit(self.printed)  # validates the literal
         if self.rule == "value" and (self.printed is None or not isinstance(self.paper_value, float)):

@@ -43,6 +43,9 @@ def _outcome_dict(o: Outcome) -> dict[str, Any]:
         "detail": o.detail,
         "difference": json_scalar(o.difference),
         "seconds": round(o.seconds, 4),
+        "quote": c.quote,
+        "quote_pick": c.quote_pick,
+        "quote_note": c.quote_note,
         "recomputed": None if r is None else {
             "value": json_scalar(r.value),
             "methods": {str(k): json_scalar(v) for k, v in r.methods.items()},
@@ -137,7 +140,7 @@ def summary_text(res: AuditResult, show_all: bool = False) -> str:
     c = res.counts()
     lines = [f"verify: {len(res.outcomes)} claims in {res.seconds:.1f} s (mode {res.settings.get('mode')})"]
     lines.append("  " + "  ".join(f"{v}: {c[v]}" for v in VERDICTS))
-    for v in ("discrepancy", "inconclusive", "error"):
+    for v in ("discrepancy", "inconclusive", "stale", "error"):
         sel = [o for o in res.outcomes if o.verdict == v]
         if not sel:
             continue
@@ -160,7 +163,7 @@ def write_markdown(res: AuditResult, path: str | Path) -> None:
     out = ["# Audit of the paper's claims", "", f"Mode `{res.settings.get('mode')}`, seed {res.settings.get('seed')}, "
            f"{len(res.outcomes)} claims, {res.seconds:.1f} s.", "",
            "| verdict | count |", "|---|---|"] + [f"| {v} | {c[v]} |" for v in VERDICTS] + [""]
-    order = {v: i for i, v in enumerate(("discrepancy", "inconclusive", "error", "confirmed"))}
+    order = {v: i for i, v in enumerate(("discrepancy", "inconclusive", "stale", "error", "confirmed"))}
     secs = sorted({o.claim.section for o in res.outcomes}, key=lambda s: SECTION_ORDER.index(s) if s in SECTION_ORDER else 99)
     for s in secs:
         out += [f"## {s}", "", "| verdict | id | paper | recomputed | detail |", "|---|---|---|---|---|"]
@@ -175,13 +178,13 @@ def write_markdown(res: AuditResult, path: str | Path) -> None:
 def write_junit(res: AuditResult, path: str | Path) -> None:
     c = res.counts()
     suite = ET.Element("testsuite", name="verify", tests=str(len(res.outcomes)),
-                       failures=str(c["discrepancy"] + c["inconclusive"]), errors=str(c["error"]), skipped="0", time=f"{res.seconds:.3f}")
+                       failures=str(c["discrepancy"] + c["inconclusive"] + c["stale"]), errors=str(c["error"]), skipped="0", time=f"{res.seconds:.3f}")
     for o in res.outcomes:
         tc = ET.SubElement(suite, "testcase", classname=f"verify.{o.claim.section}", name=o.claim.id, time=f"{o.seconds:.3f}")
         if o.verdict == "discrepancy":
             ET.SubElement(tc, "failure", type="discrepancy", message=o.detail[:500]).text = o.detail
-        elif o.verdict == "inconclusive":
-            ET.SubElement(tc, "failure", type="inconclusive", message=o.detail[:500]).text = o.detail
+        elif o.verdict in ("inconclusive", "stale"):
+            ET.SubElement(tc, "failure", type=o.verdict, message=o.detail[:500]).text = o.detail
         elif o.verdict == "error":
             ET.SubElement(tc, "error", type="error", message=o.detail[:500]).text = o.detail + ("\n" + o.traceback if o.traceback else "")
     ET.ElementTree(suite).write(str(path), encoding="utf-8", xml_declaration=True)

@@ -22,9 +22,15 @@ from verify.model import SECTION_ORDER, Claim
 
 __all__ = ["SECTION_ORDER", "all_claims", "select_claims"]
 
-def all_claims() -> list[Claim]:
-    """Every claim of the registry, ordered by paper section; ids are unique."""
-    claims = collect()
+def all_claims(resolve: bool = True) -> list[Claim]:
+    """Every claim of the registry, ordered by paper section, with its quote (:mod:`verify.anchors`);
+    ids are unique.  ``resolve``: printed values read from the quotes in the shipped paper (False:
+    ``printed=FROM_QUOTE`` left for :func:`verify.anchors.resolve_all` against another version)."""
+    from verify import anchors
+
+    claims = anchors.attach(collect())
+    if resolve:
+        claims = anchors.resolve_all(claims)[0]
     seen: dict[str, Claim] = {}
     for c in claims:
         if c.id in seen:
@@ -34,12 +40,13 @@ def all_claims() -> list[Claim]:
     return sorted(claims, key=lambda c: order.get(c.section, len(order)))
 
 
-def select_claims(patterns: Optional[list[str]] = None, claims: Optional[list[Claim]] = None) -> list[Claim]:
-    """Claims whose id matches any of the fnmatch ``patterns`` (all when None/empty).
+def select_claims(patterns: Optional[list[str]] = None, claims: Optional[list[Claim]] = None, resolve: bool = True) -> list[Claim]:
+    """Claims whose id matches any of the fnmatch ``patterns`` (all when None/empty; the pool
+    ``claims``, default :func:`all_claims` (``resolve``)).
 
     Raises ValueError naming a pattern that matches nothing.
     """
-    pool = all_claims() if claims is None else claims
+    pool = all_claims(resolve) if claims is None else claims
     if not patterns:
         return list(pool)
     chosen: list[Claim] = []

@@ -18,21 +18,17 @@ from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims._build import grid, grid_hessians, hessian_value, kstar_value, numerics_kstar
 from verify.experiments import plugin_rates, sgd_rate_claims, variance
-from verify.model import AuditContext, Claim, Recomputed
+from verify.model import FROM_QUOTE, AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
 
-KSTAR_PRINTED = {"D1": "-0.835", "D2": "-0.928", "D3": "-0.930", "D4": "-0.969"}
-H_PRINTED = {"D1": "11.18", "D2": "16.97", "D3": "16.98", "D4": "12.96"}
+# Printed numbers are read from each claim's quote in the paper (printed=FROM_QUOTE; verify/data/anchors.toml):
+# "{printed}" in a statement is that number.
 DELTA_D2 = 0.14  # N_delta = [K* - 0.14, K* + 0.14] (section 6, Setup)
 GRID_POINTS = 561  # 0.0005 spacing on N_0.14: the extremes of H sit at the endpoints or are flat maxima
 GAP_TOLERANCE_PAPER = 0.002  # "verified against direct quadrature to within 0.2%" (paper's number)
 WARM_START_OFFSET = 0.05  # K0 = K* + 0.05 (fig:sgd-rate caption): the largest |K - K*| a gap is read at
 SETUP = "sec. 6 Setup"
-
-
-def _fp(s: str) -> float:
-    return float(s)
 
 
 # ------------------------------------------------------------------ assumptions
@@ -124,14 +120,14 @@ def _pole_inside(name: str):
 def _kstar_claims() -> list[Claim]:
     out: list[Claim] = []
     for d in ("D1", "D2", "D3", "D4"):
-        out.append(Claim(id=f"sec6.setup.kstar.{d}", ref=f"{SETUP}; eq:pv_foc", statement=f"The critical point of {d} is K* = {KSTAR_PRINTED[d]}.",
-                         kind="value", section="sec6", paper_value=_fp(KSTAR_PRINTED[d]), printed=KSTAR_PRINTED[d], recompute=kstar_value(d)))
+        out.append(Claim(id=f"sec6.setup.kstar.{d}", ref=f"{SETUP}; eq:pv_foc", statement=f"The critical point of {d} is K* = {{printed}}.",
+                         kind="value", section="sec6", printed=FROM_QUOTE, recompute=kstar_value(d)))
         out.append(Claim(id=f"sec6.setup.kstar_unique.{d}", ref=SETUP, statement=f"K* of {d} is the unique root of dJ/dK in (-1/b_min, -1/b_max).",
                          kind="identity", section="sec6", paper_value=1.0, recompute=_unique_root(d)))
-        out.append(Claim(id=f"sec6.setup.hessian.{d}", ref=f"{SETUP}; eq:hess_Kstar", statement=f"The Hadamard finite-part Hessian of {d} at K* is H = {H_PRINTED[d]}.",
-                         kind="value", section="sec6", paper_value=_fp(H_PRINTED[d]), printed=H_PRINTED[d], recompute=hessian_value(d)))
-        out.append(Claim(id=f"rem:A3-generic.hessian.{d}", ref="rem:A3-generic", statement=f"Remark A3-generic: d2J/dK2 at K* for {d} is {H_PRINTED[d]}.",
-                         kind="value", section="sec2", paper_value=_fp(H_PRINTED[d]), printed=H_PRINTED[d], recompute=hessian_value(d)))
+        out.append(Claim(id=f"sec6.setup.hessian.{d}", ref=f"{SETUP}; eq:hess_Kstar", statement=f"The Hadamard finite-part Hessian of {d} at K* is H = {{printed}}.",
+                         kind="value", section="sec6", printed=FROM_QUOTE, recompute=hessian_value(d)))
+        out.append(Claim(id=f"rem:A3-generic.hessian.{d}", ref="rem:A3-generic", statement=f"Remark A3-generic: d2J/dK2 at K* for {d} is {{printed}}.",
+                         kind="value", section="sec2", printed=FROM_QUOTE, recompute=hessian_value(d)))
         out.append(Claim(id=f"def:stab_reg.kstar_stabilizing.{d}", ref="def:stab_reg; sec. 2.2", statement=f"K* of {d} lies in K_stab, i.e. J(K*) < 0.",
                          kind="inequality", section="sec2", paper_value=0.0, relation="<", recompute=_stab(d)))
         out.append(Claim(id=f"lem:strict-cusp-optimum.{d}", ref="lem:strict-cusp-optimum", statement=f"For {d}, b_sing(K*) lies in the open interval (b_min, b_max).",
@@ -263,20 +259,20 @@ def _bias_floor(ctx: AuditContext) -> Recomputed:
 def _d2_claims() -> list[Claim]:
     ref = f"{SETUP} (D2 on N_delta = [K*-0.14, K*+0.14])"
     return [
-        Claim(id="sec6.setup.mu0.D2", ref=f"{ref}; lem:uniform-PL-constant(c)", statement="For D2 on N_0.14, mu0 = min d2J/dK2 = 6.96.",
-              kind="value", section="sec6", paper_value=6.96, printed="6.96", recompute=_d2_const("mu0")),
-        Claim(id="sec6.setup.L0.D2", ref=f"{ref}; lem:uniform-PL-constant(c)", statement="For D2 on N_0.14, L0 = max d2J/dK2 = 31.30.",
-              kind="value", section="sec6", paper_value=31.30, printed="31.30", recompute=_d2_const("L0")),
-        Claim(id="sec6.setup.tau.D2", ref=f"{ref}; SM6 tau(K*)", statement="For D2 the pole-to-edge margin tau(K*) = 0.422.",
-              kind="value", section="sec6", paper_value=0.422, printed="0.422", recompute=_tau("kstar")),
+        Claim(id="sec6.setup.mu0.D2", ref=f"{ref}; lem:uniform-PL-constant(c)", statement="For D2 on N_0.14, mu0 = min d2J/dK2 = {printed}.",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_d2_const("mu0")),
+        Claim(id="sec6.setup.L0.D2", ref=f"{ref}; lem:uniform-PL-constant(c)", statement="For D2 on N_0.14, L0 = max d2J/dK2 = {printed}.",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_d2_const("L0")),
+        Claim(id="sec6.setup.tau.D2", ref=f"{ref}; SM6 tau(K*)", statement="For D2 the pole-to-edge margin tau(K*) = {printed}.",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_tau("kstar")),
         Claim(id="sec6.setup.tau_basin.D2", ref=f"{ref}; lem:uniform-PL-constant(a)",
-              statement="tau = 0.422 is a pole-to-edge margin valid on N_0.14 in the sense of lem:uniform-PL-constant(a).",
-              kind="value", section="sec6", paper_value=0.422, printed="0.422", recompute=_tau("basin")),
-        Claim(id="sec6.setup.cbar.D2", ref=f"{ref}; prop:properties-J-epsilon(c)", statement="For D2, C_b = pi rho(b_sing(K*))/|K*| = 4.96.",
-              kind="value", section="sec6", paper_value=4.96, printed="4.96", recompute=_cbar("kstar")),
+              statement="tau = {printed} is a pole-to-edge margin valid on N_0.14 in the sense of lem:uniform-PL-constant(a).",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_tau("basin")),
+        Claim(id="sec6.setup.cbar.D2", ref=f"{ref}; prop:properties-J-epsilon(c)", statement="For D2, C_b = pi rho(b_sing(K*))/|K*| = {printed}.",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_cbar("kstar")),
         Claim(id="sec6.setup.cbar_sup.D2", ref="sec. 5.2 (C_b := sup over N_delta) vs sec. 6 Setup (C_b at K*); tab:notation",
-              statement="With the section-5.2 definition C_b = sup_{N_0.14} pi rho(b_sing(K))/|K|, D2 has C_b = 4.96 as printed.",
-              kind="value", section="sec6", paper_value=4.96, printed="4.96", recompute=_cbar("sup")),
+              statement="With the section-5.2 definition C_b = sup_{N_0.14} pi rho(b_sing(K))/|K|, D2 has C_b = {printed} as printed.",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_cbar("sup")),
         Claim(id="sec6.setup.gap_quadratic", ref=SETUP, statement="J(K) - J* = (H/2)(K-K*)^2 agrees with direct quadrature to within 0.2%.",
               kind="inequality", section="sec6", paper_value=GAP_TOLERANCE_PAPER, relation="<=", recompute=_gap_approx),
     ]
@@ -285,69 +281,66 @@ def _d2_claims() -> list[Claim]:
 # ------------------------------------------------------------------ Monte-Carlo / SGD figures (verify.experiments)
 def _figure_claims() -> list[Claim]:
     out: list[Claim] = []
-    slopes = {"D1": "-1.030", "D2": "-1.037", "D3": "-1.037", "D4": "-1.048"}
-    plateau = {"D1": "2.41", "D2": "0.25", "D3": "0.15", "D4": "0.36"}
-    sgd = {"D1": "-0.90", "D2": "-0.94", "D3": "-1.11", "D4": "-0.84"}
     for d in ("D1", "D2", "D3", "D4"):
         out.append(Claim(id=f"fig:variance.naive_slope.{d}", ref="fig:variance(a); sec. 6 'Variance reduction'; thm:variance-scaling-naive-estimator",
-                         statement=f"The empirical slope of log Var[psi] vs log eps for {d} is {slopes[d]}.",
-                         kind="rate", section="sec6", paper_value=_fp(slopes[d]), printed=slopes[d],
-                         recompute=partial(variance.hook_naive_slope, density=d, paper_value=_fp(slopes[d]))))
+                         statement=f"The empirical slope of log Var[psi] vs log eps for {d} is {{printed}}.",
+                         kind="rate", section="sec6", printed=FROM_QUOTE,
+                         recompute=partial(variance.hook_naive_slope, density=d, paper_value=None)))
         out.append(Claim(id=f"fig:variance.leading_constant.{d}", ref="sec. 6 'Variance reduction'; eq:variance_scaling",
                          statement=f"For {d}, eps*Var[psi] at eps = 1e-5 agrees with pi rho(b_sing(K*))/(2|K*|^3) to within 0.1%.",
                          kind="inequality", section="sec6", paper_value=0.001, relation="<=",
                          recompute=partial(variance.hook_leading_constant, density=d)))
         out.append(Claim(id=f"fig:variance.paired_plateau.{d}", ref="fig:variance(b); prop:unbiased-variance-psi-tilde(d,e)",
-                         statement=f"The paired estimator's variance for {d} saturates to {plateau[d]} at eps = 1e-5.",
-                         kind="value", section="sec6", paper_value=_fp(plateau[d]), printed=plateau[d], rule="value.monte_carlo",
+                         statement=f"The paired estimator's variance for {d} saturates to {{printed}} at eps = 1e-5.",
+                         kind="value", section="sec6", printed=FROM_QUOTE, rule="value.monte_carlo",
                          recompute=partial(variance.hook_plateau, density=d)))
         out.append(Claim(id=f"fig:sgd-rate.gap_slope.{d}", ref="fig:sgd-rate(a); thm:sample-complexity-density-known",
-                         statement=f"The tail-averaged median gap of density-known SGD on {d} decays with last-decade slope {sgd[d]}.",
-                         kind="rate", section="sec6", paper_value=_fp(sgd[d]), printed=sgd[d],
+                         statement=f"The tail-averaged median gap of density-known SGD on {d} decays with last-decade slope {{printed}}.",
+                         kind="rate", section="sec6", printed=FROM_QUOTE,
                          recompute=partial(sgd_rate_claims.hook_gap_slope, density=d, averaging="tail")))
     out.append(Claim(id="fig:variance.reduction.D1", ref="fig:variance caption",
-                     statement="The variance reduction at eps = 1e-5 is 1.1e5 for D1 (the smallest).",
-                     kind="value", section="sec6", paper_value=1.1e5, printed="1.1e5", rule="value.monte_carlo",
+                     statement="The variance reduction at eps = 1e-5 is {printed} for D1 (the smallest).",
+                     kind="value", section="sec6", printed=FROM_QUOTE, rule="value.monte_carlo",
                      recompute=partial(variance.hook_reduction, density="D1")))
     out.append(Claim(id="fig:variance.reduction.D3", ref="fig:variance caption",
-                     statement="The variance reduction at eps = 1e-5 is 1.8e6 for D3 (the largest).",
-                     kind="value", section="sec6", paper_value=1.8e6, printed="1.8e6", rule="value.monte_carlo",
+                     statement="The variance reduction at eps = 1e-5 is {printed} for D3 (the largest).",
+                     kind="value", section="sec6", printed=FROM_QUOTE, rule="value.monte_carlo",
                      recompute=partial(variance.hook_reduction, density="D3")))
     out.append(Claim(id="fig:sgd-rate.gap_slope.median", ref="fig:sgd-rate(a) caption",
-                     statement="The median last-decade gap slope over D1-D4 is -0.92.",
-                     kind="rate", section="sec6", paper_value=-0.92, printed="-0.92",
+                     statement="The median last-decade gap slope over D1-D4 is {printed}.",
+                     kind="rate", section="sec6", printed=FROM_QUOTE,
                      recompute=sgd_rate_claims.hook_gap_slope_median))
     out.append(Claim(id="fig:sgd-rate.sample_complexity.median", ref="fig:sgd-rate(b)",
-                     statement="N(eta) = Theta(1/eta) with median slope -0.84 over D1-D4.",
-                     kind="rate", section="sec6", paper_value=-0.84, printed="-0.84",
-                     recompute=partial(sgd_rate_claims.hook_sample_complexity_slope_median, paper_value=-0.84)))
+                     statement="N(eta) = Theta(1/eta) with median slope {printed} over D1-D4.",
+                     kind="rate", section="sec6", printed=FROM_QUOTE,
+                     recompute=partial(sgd_rate_claims.hook_sample_complexity_slope_median, paper_value=None)))
     out.append(Claim(id="fig:sgd-rate.regularization_bias", ref="sec. 6 'Density-known sample complexity'; prop:properties-J-epsilon(c)",
-                     statement="With eps = 1e-5 the regularization bias C_b*eps is ~5e-5 (largest over D1-D4).", kind="value", section="sec6",
-                     paper_value=5e-5, printed="5e-5", rule="value.approx", recompute=_bias_floor))
+                     statement="With eps = 1e-5 the regularization bias C_b*eps is ~{printed} (largest over D1-D4).", kind="value", section="sec6",
+                     printed=FROM_QUOTE, rule="value.approx", recompute=_bias_floor))
     # fig:plugin
     out.append(Claim(id="fig:plugin.naive_no_improvement", ref="fig:plugin; sec. 6 'Density-unknown rates'",
                      statement="The naive-psi trace does not improve with samples (fitted slope of the gap vs budget >= 0).",
                      kind="inequality", section="sec6", paper_value=0.0, relation=">=",
                      recompute=partial(plugin_rates.hook_plugin_slope, scheme="naive")))
     out.append(Claim(id="fig:plugin.oracle_slope", ref="fig:plugin caption",
-                     statement="The oracle paired estimator achieves slope -1.013.",
-                     kind="rate", section="sec6", paper_value=-1.013, printed="-1.013",
+                     statement="The oracle paired estimator achieves slope {printed}.",
+                     kind="rate", section="sec6", printed=FROM_QUOTE,
                      recompute=partial(plugin_rates.hook_plugin_slope, scheme="oracle")))
     out.append(Claim(id="fig:plugin.alg2_slope", ref="fig:plugin caption; alg:density-unknown-pg",
-                     statement="Alg. 2 with the exact scalings achieves last-decade slope -0.72.",
-                     kind="rate", section="sec6", paper_value=-0.72, printed="-0.72",
+                     statement="Alg. 2 with the exact scalings achieves last-decade slope {printed}.",
+                     kind="rate", section="sec6", printed=FROM_QUOTE,
                      recompute=partial(plugin_rates.hook_plugin_slope, scheme="alg2")))
     out.append(Claim(id="fig:plugin.pns_slope", ref="fig:plugin caption; prop:plug-and-solve-rate",
-                     statement="Plug-and-solve achieves slope -0.79.",
-                     kind="rate", section="sec6", paper_value=-0.79, printed="-0.79",
+                     statement="Plug-and-solve achieves slope {printed}.",
+                     kind="rate", section="sec6", printed=FROM_QUOTE,
                      recompute=partial(plugin_rates.hook_plugin_slope, scheme="plug_and_solve")))
     out.append(Claim(id="fig:plugin.gap_ratio.min", ref="fig:plugin caption",
-                     statement="min over the plotted range of E[J(K^)-J*]/eta is 0.23.",
-                     kind="value", section="sec6", paper_value=0.23, printed="0.23", rule="value.monte_carlo",
+                     statement="min over the plotted range of E[J(K^)-J*]/eta is {printed}.",
+                     kind="value", section="sec6", printed=FROM_QUOTE, rule="value.monte_carlo",
                      recompute=partial(plugin_rates.hook_gap_ratio, which="min")))
     out.append(Claim(id="fig:plugin.gap_ratio.max", ref="fig:plugin caption",
-                     statement="max over the plotted range of E[J(K^)-J*]/eta is 0.39 (so E[J-J*] <= eta on eta in [9e-5, 5e-2]).",
-                     kind="value", section="sec6", paper_value=0.39, printed="0.39", rule="value.monte_carlo",
+                     statement="max over the plotted range of E[J(K^)-J*]/eta is {printed} (so E[J-J*] <= eta on eta in [9e-5, 5e-2]).",
+                     kind="value", section="sec6", printed=FROM_QUOTE, rule="value.monte_carlo",
                      recompute=partial(plugin_rates.hook_gap_ratio, which="max")))
     out.append(Claim(id="fig:plugin.pns_offset", ref="sec. 6 'Density-unknown rates'",
                      statement="Plug-and-solve sits one decade below the PG trace at any fixed budget.",

@@ -41,7 +41,7 @@ from verify.claims.theory_integrals import (
     sm4_kernel,
     sm4_tail,
 )
-from verify.model import Claim
+from verify.model import FROM_QUOTE, Claim
 
 __all__ = ["claims", "LIMIT_RTOL"]
 
@@ -84,8 +84,8 @@ def claims() -> list[Claim]:
         ineq("lem:persistence-regularized-minimizer.b", "lem:persistence-regularized-minimizer (b)", "|K_eps* - K*| <= C_K eps (D2, eps = 1e-3).", "sec3", persistence("b")),
         ineq("lem:persistence-regularized-minimizer.c", "lem:persistence-regularized-minimizer (c)", "0 <= J_eps(K*) - J_eps(K_eps*) <= (L0/2) C_K^2 eps^2 (D2, eps = 1e-3).", "sec3", persistence("c")),
         Claim(id="prop:properties-J-epsilon.c.remainder_order", ref="prop:properties-J-epsilon(c); eq:Jeps_bias_at_Kstar; SM3",
-              statement="J_eps(K*) - J(K*) = (pi rho(b*)/|K*|) eps + O(eps^2): the remainder decays with exponent 2.", kind="rate", section="sec3",
-              paper_value=2.0, printed="2", recompute=bias_rate),
+              statement="J_eps(K*) - J(K*) = (pi rho(b*)/|K*|) eps + O(eps^2): the remainder decays with exponent {printed}.", kind="rate", section="sec3",
+              printed=FROM_QUOTE, recompute=bias_rate),
         ineq("prop:unbiased-variance-psi-tilde.d", "prop:unbiased-variance-psi-tilde(c,d); eq:sigma2_bound", "Var[psi~] <= M_S^2 Pr(B in S_K) + sup_A |b/(1+bK)|^2 (D2, K*, eps = 1e-3).", "sec4", variance_bound),
         Claim(id="prop:unbiased-variance-psi-tilde.a", ref="prop:unbiased-variance-psi-tilde(a); def:symmetric-pairing-estimator",
               statement="E[psi~(B; K, eps)] = dJ_eps/dK(K) (D2, K*, eps = 1e-3).", kind="identity", section="sec4", recompute=unbiased),
