@@ -2,8 +2,14 @@
 
 Runs the selected claims (:func:`verify.selection.select_claims`, :func:`verify.audit.run_audit`),
 prints the summary (:func:`verify.reports.summary_text`, or the counts with ``--quiet``), writes
-the requested reports and figures (:data:`verify.figures.FIGURES`).  Exit status 0 every selected
-claim confirmed, 1 any discrepancy or inconclusive, 2 the suite itself failed or bad arguments.
+the requested reports and figures (:data:`verify.figures.FIGURES`).  ``--paper PATH`` audits another
+version of the paper's source (each claim's quote looked up there, :mod:`verify.anchors`; a claim
+whose quote is gone is "stale"); ``--baseline OLD.json`` prints what changed since an earlier
+report (:mod:`verify.baseline`) and exits with its gate.  Exit status 0 every selected claim
+confirmed, 1 any discrepancy, inconclusive or stale claim (with ``--baseline``: a claim got worse),
+2 the suite itself failed or bad input (one line, no traceback: an output path whose folder does
+not exist, a ``--paper`` that is not a text file, a baseline that is not a report, a glob that
+matches no claim).
 
 Example
 -------
@@ -22,6 +28,7 @@ import traceback
 from pathlib import Path
 
 from verify.cli import listing
+from verify.cli._paths import add_output, check_outputs
 
 __all__ = ["add_arguments", "run"]
 
@@ -50,10 +57,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--list", action="store_true", help="list claim ids with kind and reference, and exit")
     p.add_argument("--seed", type=_nonneg_int, default=0, help="root seed (default 0)")
     p.add_argument("--dps", type=_dps, default=30, help="mpmath digits for the reference methods (default 30; quick mode caps at 20)")
-    p.add_argument("--json", metavar="PATH", help="write the JSON report (schema verify/report_schema.json)")
-    p.add_argument("--markdown", metavar="PATH", help="write a Markdown report grouped by paper section")
-    p.add_argument("--junit", metavar="PATH", help="write a JUnit XML report (one testcase per claim)")
-    p.add_argument("--figures", metavar="DIR", help="write the figures of verify.figures.FIGURES into DIR")
+    p.add_argument("--paper", metavar="PATH", help="audit this version of the paper's LaTeX source (default: the shipped one)")
+    p.add_argument("--baseline", metavar="OLD.json", help="compare with an earlier --json report; exit 1 if a claim got worse")
+    add_output(p, "--json", "write the JSON report (schema verify/report_schema.json)")
+    add_output(p, "--markdown", "write a Markdown report grouped by paper section")
+    add_output(p, "--junit", "write a JUnit XML report (one testcase per claim)")
+    add_output(p, "--figures", "write the figures of verify.figures.FIGURES into DIR", metavar="DIR", directory=True)
     p.add_argument("--quiet", action="store_true", help="no progress bar, summary counts only")
 
 
@@ -73,12 +82,26 @@ def _write_figures(ctx: object, outdir: str) -> int:
     return code
 
 
+def _fail(msg: str) -> int:
+    print(f"verify: error: {msg}", file=sys.stderr)
+    return 2
+
+
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     """Run the audit (or ``--list``) for the parsed ``args``; returns the exit status."""
     if args.list:
         return listing.run(args, parser)
     try:
-        claims = listing.selected(args, parser)
+        from verify import anchors, baseline
+        from verify.paper import load_paper
+
+        check_outputs(args)
+        paper = load_paper(args.paper)
+        old = baseline.load_baseline(args.baseline) if args.baseline else None
+    except ValueError as exc:  # bad input: one line, exit 2
+        return _fail(str(exc))
+    try:
+        claims = listing.selected(args, parser, resolve=False)
         if claims is None:
             return 2
         from verify import reports
@@ -86,23 +109,36 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         from verify.model import AuditContext
         from verify.progress import Progress
 
+        claims, stale = anchors.resolve_all(claims, paper)
         ctx = AuditContext(mode="full" if args.full else "quick", seed=args.seed, dps=args.dps)
-        res = run_audit(claims, ctx, progress=Progress(enabled=not args.quiet))
+        res = run_audit(claims, ctx, progress=Progress(enabled=not args.quiet), stale=stale)
         if args.quiet:
             c = res.counts()
             print(f"verify: {len(res.outcomes)} claims: " + ", ".join(f"{k} {v}" for k, v in c.items()))
         else:
             print(reports.summary_text(res))
-        if args.json:
-            reports.write_json(res, args.json)
-        if args.markdown:
-            reports.write_markdown(res, args.markdown)
-        if args.junit:
-            reports.write_junit(res, args.junit)
+        try:
+            if args.json:
+                reports.write_json(res, args.json)
+            if args.markdown:
+                reports.write_markdown(res, args.markdown)
+            if args.junit:
+                reports.write_junit(res, args.junit)
+        except OSError as exc:
+            return _fail(f"cannot write a report: {exc}")
         code = res.exit_code()
         if args.figures:
             code = max(code, _write_figures(ctx, args.figures))
+        if old is not None:
+            from verify.selection import all_claims
+
+            cmp = baseline.compare(reports.to_json_dict(res), old, source=args.baseline,
+                                   registry=[c.id for c in all_claims(resolve=False)])
+            print(cmp.table())
+            code = cmp.exit_code()
         return code
+    except BrokenPipeError:
+        raise
     except Exception:  # the suite itself failed
         traceback.print_exc()
         return 2

@@ -32,15 +32,14 @@ def add_parser(subparsers: Any) -> None:
     add_claim_argument(p)
 
 
-def selected(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Optional[list]:
-    """The claims ``--claim`` selects (all without it); None after printing the usage error of a glob
-    that matches nothing."""
+def selected(args: argparse.Namespace, parser: argparse.ArgumentParser, resolve: bool = True) -> Optional[list]:
+    """The claims ``--claim`` selects (all without it; ``resolve``: see :func:`verify.selection.all_claims`);
+    None after printing the one-line error of a glob that matches nothing."""
     from verify.selection import select_claims
 
     try:
-        return select_claims(args.claim or None)
+        return select_claims(args.claim or None, resolve=resolve)
     except ValueError as exc:
-        parser.print_usage(sys.stderr)
         print(f"verify: error: {exc}", file=sys.stderr)
         return None
 
@@ -53,7 +52,10 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             return 2
         for c in claims:
             print(f"{c.id}\t{c.kind}\t{c.ref}")
+        sys.stdout.flush()
         return 0
+    except BrokenPipeError:  # verify --list | head: the reader has what it wanted
+        raise
     except Exception:  # the suite itself failed
         traceback.print_exc()
         return 2
