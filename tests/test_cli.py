@@ -43,10 +43,33 @@ def test_discrepancy_exits_1_and_is_printed():
 
 
 def test_bad_arguments_exit_2_with_usage():
-    for args in (("--seed", "-3"), ("--bogus",), ("--claim", "no.such.claim*")):
+    for args in (("--seed", "-3"), ("--bogus",)):
         r = run(*args)
         assert r.returncode == 2, args
         assert "usage:" in r.stderr, args
+
+
+def test_glob_matching_nothing_is_one_line_exit_2():
+    r = run("--claim", "no.such.claim*")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "matches no claim id" in r.stderr
+
+
+def test_output_into_missing_folder_is_one_line_exit_2(tmp_path):
+    for opt in ("--json", "--markdown", "--junit", "--figures"):
+        r = run("--claim", "sm3.frullani", "--quiet", opt, str(tmp_path / "missing" / "out"))
+        assert r.returncode == 2 and r.stderr.count("\n") == 1 and opt in r.stderr and "does not exist" in r.stderr, (opt, r.stderr)
+        assert "Traceback" not in r.stderr and r.stdout == ""  # checked before the audit runs
+
+
+def test_list_into_closed_pipe_has_no_traceback():
+    p = subprocess.run(f"{sys.executable} -m verify --list | head -1", shell=True, capture_output=True, text=True, timeout=120)
+    assert p.stdout.count("\n") == 1 and "Traceback" not in p.stderr and "BrokenPipe" not in p.stderr, p.stderr
+
+
+def test_help_lists_commands_and_exit_codes():
+    out = run("--help").stdout
+    assert "channel" in out and "list" in out and "exit status" in out
+    assert "0  every selected claim confirmed" in out and "stale" in out and "2  the suite itself failed" in out
 
 
 def test_reports_written_and_parseable(tmp_path):
@@ -91,7 +114,7 @@ def test_check_that_cannot_run_exits_2(tmp_path):
     assert "ERROR (1):" in r.stdout and "zz.suite_failure" in r.stdout
     assert "Check could not run: RuntimeError: simulated failure of the suite" in r.stdout
     d = json.loads((tmp_path / "r.json").read_text())
-    assert d["exit_code"] == 2 and d["counts"] == {"confirmed": 1, "discrepancy": 0, "inconclusive": 0, "error": 1}
+    assert d["exit_code"] == 2 and d["counts"] == {"confirmed": 1, "discrepancy": 0, "inconclusive": 0, "stale": 0, "error": 1}
 
 
 def test_subcommands():
