@@ -124,4 +124,4 @@ def test_subcommands():
     r = run("channel", "D2", "--bogus")
     assert r.returncode == 2 and r.stderr.strip() == "verify channel: error: unrecognized arguments: --bogus (see verify channel --help)"
     r = run("list", "--claim", "no.such.claim*")
-    assert r.returncode == 2 and "usage: verify list" in r.stderr and "matches no claim id" in r.stderr
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and r.stderr.startswith("verify list: error:") and "matches no claim id" in r.stderr

@@ -15,7 +15,7 @@ Example
 >>> from verify.model import FROM_QUOTE, Claim, Recomputed
 >>> from verify.paper import Paper
 >>> c = Claim(id="demo", ref="r", statement="K* = {printed}", kind="value", printed=FROM_QUOTE,
-...           quote="For D2 with $K^* = -0.928$,", quote_pick=1, recompute=lambda ctx: Recomputed())
+...           quote="For D2 with $K^* = -0.928$,", quote_pick=0, recompute=lambda ctx: Recomputed())
 >>> r, stale = resolve(c, Paper("v2", "For D2 with $K^* = -0.930$, we swept."))
 >>> r.printed, r.paper_value, r.statement, stale
 ('-0.930', -0.93, 'K* = -0.930', None)

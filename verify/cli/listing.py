@@ -40,7 +40,7 @@ def selected(args: argparse.Namespace, parser: argparse.ArgumentParser, resolve:
     try:
         return select_claims(args.claim or None, resolve=resolve)
     except ValueError as exc:
-        print(f"verify: error: {exc}", file=sys.stderr)
+        print(f"{parser.prog}: error: {exc}", file=sys.stderr)
         return None
 
 
