@@ -19,7 +19,7 @@ Example
 >>> r, stale = resolve(c, Paper("v2", "For D2 with $K^* = -0.930$, we swept."))
 >>> r.printed, r.paper_value, r.statement, stale
 ('-0.930', -0.93, 'K* = -0.930', None)
->>> resolve(c, Paper("v3", "For D3 we swept."))[1][:40]
+>>> resolve(c, Paper("v3", "For D3 with a margin we swept."))[1][:40]
 'quote not found in v3; closest passage ('
 """
 
