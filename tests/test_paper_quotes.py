@@ -29,11 +29,13 @@ def test_printed_values_come_from_the_quote_and_equal_the_registry_values():
     raw = {c.id: c for c in all_claims(resolve=False)}
     resolved = {c.id: c for c in all_claims()}
     from_quote = [cid for cid, c in raw.items() if c.printed == FROM_QUOTE]
-    assert len(from_quote) >= 59
-    for cid in from_quote:
+    bounds = [cid for cid, c in raw.items() if c.paper_value == FROM_QUOTE and c.printed is None]
+    assert len(from_quote) >= 59 and len(bounds) >= 5
+    for cid in from_quote + bounds:
         c = resolved[cid]
         printed, value = printed_from_quote(c.quote, c.quote_pick)
-        assert (c.printed, c.paper_value) == (printed, value) and "{printed}" not in c.statement, cid
+        assert c.paper_value == value and "{printed}" not in c.statement, cid
+        assert c.printed == (printed if cid in from_quote else None), cid
     if BASELINE.exists():  # the printed numbers of the registry before the quotes: unchanged
         old = {d["id"]: d for d in json.loads(BASELINE.read_text())["claims"]}
         diff = [cid for cid, c in resolved.items() if cid in old and (old[cid]["printed"], old[cid]["paper_value"]) != (c.printed, c.paper_value)]

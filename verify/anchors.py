@@ -3,7 +3,7 @@
 The table ``verify/data/anchors.toml`` gives each claim id its ``quote`` (a verbatim,
 whitespace-normalized substring of the paper source, unique in it -- see :mod:`verify.paper`), the
 ``pick`` (which number token of the quote is the printed value, for claims built with
-``printed=FROM_QUOTE``) and a ``note`` (set when the quote is the nearest sentence rather than the
+``printed=FROM_QUOTE``, or ``paper_value=FROM_QUOTE`` for a bound that keeps ``printed=None``) and a ``note`` (set when the quote is the nearest sentence rather than the
 claim's own words, e.g. a proof step the paper leaves implicit).  :func:`attach` puts them on the
 claims (``Claim.quote``, ``quote_pick``, ``quote_note``); :func:`resolve` looks a claim's quote up in a
 version of the paper and, for a ``FROM_QUOTE`` claim, sets ``printed`` and ``paper_value`` from the
@@ -86,12 +86,14 @@ def resolve(claim: Claim, paper: Paper) -> tuple[Claim, Optional[str]]:
         short = passage if len(passage) <= 300 else passage[:297] + "..."
         return claim, (f"quote not found in {paper.source}; closest passage (similarity {ratio:.2f}): "
                        f"'{short}'" if passage else f"quote not found in {paper.source}; no similar passage")
-    if claim.printed != FROM_QUOTE:
+    if FROM_QUOTE not in (claim.printed, claim.paper_value):
         return claim, None
     toks = m.tokens()
     if not 0 <= claim.quote_pick < len(toks):
         return claim, f"quote found in {paper.source}, but it holds {len(toks)} number(s), not a number #{claim.quote_pick}: '{m.text[:200]}'"
     printed, value = toks[claim.quote_pick].printed, toks[claim.quote_pick].value
+    if claim.printed != FROM_QUOTE:  # paper_value=FROM_QUOTE: a bound the paper prints (the claim keeps printed=None)
+        return dataclasses.replace(claim, paper_value=value, recompute=_with_paper_value(claim.recompute, value)), None
     return dataclasses.replace(claim, printed=printed, paper_value=value, statement=claim.statement.replace("{printed}", printed),
                                recompute=_with_paper_value(claim.recompute, value)), None
 
@@ -104,7 +106,7 @@ def resolve_all(claims: Sequence[Claim], paper: Optional[Paper] = None) -> tuple
         r, detail = resolve(c, paper)
         if detail is not None:
             stale[c.id] = detail
-            if r.printed == FROM_QUOTE and paper is not shipped_paper():  # reported with the shipped paper's number
+            if FROM_QUOTE in (r.printed, r.paper_value) and paper is not shipped_paper():  # reported with the shipped paper's number
                 r = resolve(c, shipped_paper())[0]
         out.append(r)
     return out, stale

@@ -180,7 +180,8 @@ class Claim:
     ref: where the paper states it (section / label / equation).
     statement: one sentence.
     kind: identity | value | inequality | rate | assumption | algorithm.
-    paper_value: what the PAPER says (float, "holds"/"fails", or None when it gives no number).
+    paper_value: what the PAPER says (float, "holds"/"fails", or None when it gives no number);
+        FROM_QUOTE: a bound the paper prints, read from the quote (``printed`` stays None).
     printed: the number exactly as printed ("-0.928"), which fixes the printed digits; FROM_QUOTE:
         read from the quote (its ``quote_pick``-th number token) when the claim is resolved against
         a version of the paper (:func:`verify.anchors.resolve`), paper_value then its value.

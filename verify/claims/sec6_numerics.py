@@ -288,7 +288,7 @@ def _figure_claims() -> list[Claim]:
                          recompute=partial(variance.hook_naive_slope, density=d, paper_value=None)))
         out.append(Claim(id=f"fig:variance.leading_constant.{d}", ref="sec. 6 'Variance reduction'; eq:variance_scaling",
                          statement=f"For {d}, eps*Var[psi] at eps = 1e-5 agrees with pi rho(b_sing(K*))/(2|K*|^3) to within 0.1%.",
-                         kind="inequality", section="sec6", paper_value=0.001, relation="<=",
+                         kind="inequality", section="sec6", paper_value=FROM_QUOTE, relation="<=",
                          recompute=partial(variance.hook_leading_constant, density=d)))
         out.append(Claim(id=f"fig:variance.paired_plateau.{d}", ref="fig:variance(b); prop:unbiased-variance-psi-tilde(d,e)",
                          statement=f"The paired estimator's variance for {d} saturates to {{printed}} at eps = 1e-5.",

@@ -109,7 +109,7 @@ def claims() -> list[Claim]:
         Claim(id="sm6.kink.factor_two", ref=sm6, statement="25.9 over-estimates 12.96 by a factor close to two.", kind="value",
               section="SM6", paper_value=2.0, printed="2", recompute=_ratio_kink),
         Claim(id="sm6.kink.central_difference", ref=sm6, statement="A central second difference of J at K* (h = 2e-4) agrees with the parity-shell (kink-aware) H_4 to 1e-3 relative.",
-              kind="inequality", section="SM6", paper_value=1e-3, relation="<=", recompute=_central_difference_agreement),
+              kind="inequality", section="SM6", paper_value=FROM_QUOTE, relation="<=", recompute=_central_difference_agreement),
         Claim(id="sm6.basin.kstar.D2", ref=basin, statement="For D2, K* = {printed}.", kind="value", section="SM6",
               printed=FROM_QUOTE, recompute=kstar_value("D2")),
         Claim(id="sm6.basin.tau.D2", ref=basin, statement="For D2, tau(K*) = {printed}.", kind="value", section="SM6",
