@@ -57,7 +57,7 @@ def test_revision_and_baseline_gate(tmp_path):
 
 
 @pytest.mark.parametrize("content, msg", [(None, "no such file"), ("not json", "not JSON"), ('{"claims": [{"id": 3}]}', "not a verify --json report"),
-                                          ("[1, 2]", "not a verify --json report")])
+                                          ("[1, 2]", "not a verify --json report"), ('{"schema_version": 9, "claims": []}', "schema_version")])
 def test_bad_baseline_is_one_line_exit_2(tmp_path, content, msg):
     p = tmp_path / "old.json"
     if content is not None:

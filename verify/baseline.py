@@ -96,6 +96,8 @@ def load_baseline(path: str | Path) -> dict[str, Any]:
         raise ValueError(f"--baseline {str(path)!r}: cannot be read ({type(exc).__name__})") from None
     except json.JSONDecodeError as exc:
         raise ValueError(f"--baseline {str(path)!r}: not JSON ({exc.msg} at line {exc.lineno})") from None
+    if isinstance(data, dict) and data.get("schema_version", 1) != 1:
+        raise ValueError(f"--baseline {str(path)!r}: report schema_version {data.get('schema_version')!r}, this verify reads version 1")
     claims = data.get("claims") if isinstance(data, dict) else None
     if not isinstance(claims, list) or not all(isinstance(c, dict) and isinstance(c.get("id"), str) and c.get("verdict") in VERDICTS
                                               for c in claims):

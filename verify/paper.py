@@ -213,6 +213,10 @@ def closest_passage(quote: str, paper: Paper, max_windows: int = 40) -> tuple[st
             lo = a + (blocks[0].b if blocks and blocks[0].size else 0)
             last = [b for b in blocks if b.size]
             hi = a + (last[-1].b + last[-1].size if last else len(win))
+            while lo > 0 and text[lo - 1].isalnum():  # whole words
+                lo -= 1
+            while hi < len(text) and text[hi].isalnum():
+                hi += 1
             cand = text[lo:hi]
             r = difflib.SequenceMatcher(None, q, cand, autojunk=False).ratio()
             if r > best_r:
