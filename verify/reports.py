@@ -51,6 +51,9 @@ def _outcome_dict(o: Outcome) -> dict[str, Any]:
         "cause": o.cause,
         "certified": o.certified,
         "enclosure": None if o.enclosure is None else [json_scalar(o.enclosure[0]), json_scalar(o.enclosure[1])],
+        "quote": c.quote,
+        "quote_pick": c.quote_pick,
+        "quote_note": c.quote_note,
         "recomputed": None if r is None else {
             "value": json_scalar(r.value),
             "methods": {str(k): json_scalar(v) for k, v in r.methods.items()},
@@ -171,13 +174,13 @@ def summary_text(res: AuditResult, show_all: bool = False) -> str:
 def write_junit(res: AuditResult, path: str | Path) -> None:
     c = res.counts()
     suite = ET.Element("testsuite", name="verify", tests=str(len(res.outcomes)),
-                       failures=str(c["discrepancy"] + c["inconclusive"]), errors=str(c["error"]), skipped="0", time=f"{res.seconds:.3f}")
+                       failures=str(c["discrepancy"] + c["inconclusive"] + c["stale"]), errors=str(c["error"]), skipped="0", time=f"{res.seconds:.3f}")
     for o in res.outcomes:
         tc = ET.SubElement(suite, "testcase", classname=f"verify.{o.claim.section}", name=o.claim.id, time=f"{o.seconds:.3f}")
         if o.verdict == "discrepancy":
             ET.SubElement(tc, "failure", type="discrepancy", message=o.detail[:500]).text = o.detail
-        elif o.verdict == "inconclusive":
-            ET.SubElement(tc, "failure", type="inconclusive", message=o.detail[:500]).text = o.detail
+        elif o.verdict in ("inconclusive", "stale"):
+            ET.SubElement(tc, "failure", type=o.verdict, message=o.detail[:500]).text = o.detail
         elif o.verdict == "error":
             ET.SubElement(tc, "error", type="error", message=o.detail[:500]).text = o.detail + ("\n" + o.traceback if o.traceback else "")
     ET.ElementTree(suite).write(str(path), encoding="utf-8", xml_declaration=True)
