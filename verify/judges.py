@@ -20,7 +20,7 @@ import math
 from typing import Any, Callable, Mapping, NamedTuple, Optional, Union
 
 from verify.model import Claim, Outcome, Recomputed
-from verify.tolerances import IDENTITY_RTOL, METHOD_SPREAD_FRACTION, ORDER_OF_MAGNITUDE_DECADES, TOLERANCES, printed_half_unit
+from verify.tolerances import APPROX_FACTOR, IDENTITY_RTOL, METHOD_SPREAD_FRACTION, TOLERANCES, printed_half_unit
 
 __all__ = ["Judgement", "JUDGES", "judge"]
 
@@ -95,25 +95,27 @@ def judge_printed_value(claim: Claim, rec: Recomputed) -> Judgement:
 
 
 def judge_order_of_magnitude(claim: Claim, rec: Recomputed) -> Judgement:
-    """Rule "value.approx": the same decade (half a decade either way), the methods too."""
+    """Rule "value.approx": within a factor APPROX_FACTOR of the paper's "~" number (1/2 <= x/p <= 2),
+    same sign, the methods agreeing with each other to the same factor."""
     got = _printed_number(claim, rec)
     if isinstance(got, Judgement):
         return got
     pv, x, methods = got
     vals = list(methods.values())
-    if pv == 0 or any(v == 0 for v in vals) or x == 0:
-        ok = all(v == pv for v in vals)
-        dec = 0.0 if ok else math.inf
-    else:
-        if any((v > 0) != (pv > 0) for v in vals):
-            return Judgement("discrepancy", f"Paper says ~{claim.printed or _fmt(pv)}; recomputed {x:.3g} has the opposite sign.", x - pv)
-        logs = [math.log10(abs(v)) for v in vals]
-        if max(logs) - min(logs) > ORDER_OF_MAGNITUDE_DECADES:
-            return Judgement("error", f"methods disagree by {max(logs) - min(logs):.2f} decades: {methods}.")
-        dec = abs(math.log10(abs(x) / abs(pv)))
-    if dec <= ORDER_OF_MAGNITUDE_DECADES:
-        return Judgement("confirmed", f"Recomputed {x:.3g} is within {dec:.2f} decades of the paper's ~{claim.printed or _fmt(pv)}.", x - pv)
-    return Judgement("discrepancy", f"Paper says ~{claim.printed or _fmt(pv)}; recomputed {x:.3g} is {dec:.2f} decades away (allowed {ORDER_OF_MAGNITUDE_DECADES}).", x - pv)
+    shown = claim.printed or _fmt(pv)
+    if pv == 0 or x == 0 or any(v == 0 for v in vals):
+        if all(v == pv for v in vals) and x == pv:
+            return Judgement("confirmed", f"Recomputed {x:.3g} equals the paper's ~{shown}.", 0.0)
+        return Judgement("discrepancy", f"Paper says ~{shown}; recomputed {x:.3g} (a zero on one side only: no factor relates them).", x - pv)
+    if any((v > 0) != (pv > 0) for v in vals) or (x > 0) != (pv > 0):
+        return Judgement("discrepancy", f"Paper says ~{shown}; recomputed {x:.3g} has the opposite sign.", x - pv)
+    spread = max(abs(v) for v in vals) / min(abs(v) for v in vals)
+    if spread > APPROX_FACTOR:
+        return Judgement("error", f"methods disagree by a factor {spread:.3g} (> {APPROX_FACTOR:g}): {methods}.")
+    ratio = x / pv
+    if 1.0 / APPROX_FACTOR <= ratio <= APPROX_FACTOR:
+        return Judgement("confirmed", f"Recomputed {x:.3g} is {ratio:.3g} x the paper's ~{shown} (within a factor {APPROX_FACTOR:g}).", x - pv)
+    return Judgement("discrepancy", f"Paper says ~{shown}; recomputed {x:.3g} is {ratio:.3g} x it (allowed: a factor {APPROX_FACTOR:g} either way).", x - pv)
 
 
 def judge_interval(claim: Claim, rec: Recomputed) -> Judgement:

@@ -24,7 +24,9 @@ __all__ = [
     "TOLERANCES",
     "METHOD_SPREAD_FRACTION",
     "IDENTITY_RTOL",
-    "ORDER_OF_MAGNITUDE_DECADES",
+    "APPROX_FACTOR",
+    "ONE_SIDED_RTOL",
+    "EXPONENT_FIT_ATOL",
     "printed_half_unit",
 ]
 
@@ -34,8 +36,23 @@ METHOD_SPREAD_FRACTION = 0.1
 #: Relative agreement demanded of an exact identity evaluated in float64 / mpmath: a smooth
 #: quadrature reaches 1e-12; 1e-9 leaves room for conditioning and is far below any printed digit.
 IDENTITY_RTOL = 1e-9
-#: "~", "of order", "roughly": only the decade is asserted; half a decade either way.
-ORDER_OF_MAGNITUDE_DECADES = 0.5
+#: "~", "approximately", "roughly", "near", "one decade": the paper prints such numbers with one
+#: significant digit and asserts them only loosely, so the recomputed value must lie within a factor
+#: APPROX_FACTOR of it, 1/2 <= x/p <= 2 (a relative criterion).  Two is the usual reading of
+#: "approximately" for a one-digit number; the earlier half-decade rule (a factor 3.16) accepted 4.2
+#: for "one decade" (10), which no reader would call approximately ten.
+APPROX_FACTOR = 2.0
+#: A one-sided difference quotient (J(K+h) - J(K))/h, Richardson-extrapolated from h and h/2
+#: (h = 1e-7, mpmath at >= 20 digits), has truncation error O(h^2 J''') ~ 1e-14 relative and rounding
+#: ~ 1e-13 (measured: 3e-14 for D1, D2 at K = -1.05); 1e-10 leaves a factor > 1000 above both, and a
+#: one-sided limit that differed from the PV gradient would differ at O(1).
+ONE_SIDED_RTOL = 1e-10
+#: An exponent measured from an implemented parameter rule by the exact log-ratio of its values at
+#: eta = 1e-12 and 1e-14 (a ceiling perturbs a value >= 1e3 by < 1e-3 relative, i.e. the log-ratio by
+#: < 1e-3/log(100) ~ 2e-4; a log factor log(1/eta) by ln(14/12)/ln(100) ~ 0.033): 0.05 separates the
+#: measured exponent from any other exponent with denominator <= 4 (spacing >= 1/12 for the paper's
+#: s = 2, 3, 4 rules).
+EXPONENT_FIT_ATOL = 0.05
 
 
 @dataclass(frozen=True)
@@ -63,10 +80,10 @@ TOLERANCES: Mapping[str, Tolerance] = {
     "value.approx": Tolerance(
         "value.approx",
         "value",
-        f"|log10(x / p)| <= {ORDER_OF_MAGNITUDE_DECADES} (the same decade), methods agreeing to "
-        "the same rule",
-        "the paper writes '~', '≈ order', 'roughly' or prints a round-off-level number: only the "
-        "order of magnitude is asserted",
+        f"1/{APPROX_FACTOR:g} <= x/p <= {APPROX_FACTOR:g} (within a factor {APPROX_FACTOR:g}, same sign), "
+        "the methods agreeing with each other to the same factor",
+        "the paper writes '~', 'approximately', 'roughly', 'near' or 'one decade' before a one-digit "
+        "number: a loose relative statement, read as a factor of two either way",
     ),
     "value.monte_carlo": Tolerance(
         "value.monte_carlo",

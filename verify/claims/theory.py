@@ -103,8 +103,9 @@ def claims() -> list[Claim]:
     for d in ("D1", "D2"):
         out.append(ex(f"prop:non-lebesgue-gradient.b.{d}", "prop:non-lebesgue-gradient(b); lem:pv_directional_derivative",
                       f"The PV gradient equals the derivative of J ({d}, K = -1.05).", "sec2", pv_equals_derivative(d), 1e-6))
-        out.append(ex(f"prop:non-lebesgue-gradient.b.one_sided.{d}", "prop:non-lebesgue-gradient(b)",
-                      f"Both one-sided difference quotients of J converge to the PV gradient ({d}).", "sec2", one_sided(d, 1), LIMIT_RTOL))
+        out.append(Claim(id=f"prop:non-lebesgue-gradient.b.one_sided.{d}", ref="prop:non-lebesgue-gradient(b)",
+                         statement=f"Both one-sided difference quotients of J converge to the PV gradient ({d}).", kind="identity", section="sec2",
+                         recompute=one_sided(d)))
         out.append(ex(f"prop:non-lebesgue-gradient.a.{d}", "prop:non-lebesgue-gradient(a)",
                       f"int |phi_K| = +inf: the truncated integral grows like 2 rho(b_s) b_s/|K| log(1/h) ({d}).", "sec2", log_divergence(d), LIMIT_RTOL))
     return out

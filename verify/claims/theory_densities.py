@@ -22,6 +22,7 @@ from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims._build import grid, numerics_kstar
 from verify.model import AuditContext, Recomputed
+from verify.tolerances import ONE_SIDED_RTOL
 
 __all__ = ["hess_decomp", "pv_equals_derivative", "one_sided", "phi_signs", "log_divergence", "variance_leading", "asymmetry_sign",
            "j_le_jeps", "pl_inequality", "boundary_bound", "persistence", "bias_rate", "variance_bound", "unbiased", "parity_delta"]
@@ -53,15 +54,32 @@ def pv_equals_derivative(name: str):
     return fn
 
 
-def one_sided(name: str, side: int):
-    def fn(ctx):
-        md = src.mp_density(ctx, name)
-        K = mpmath.mpf("-1.05")
-        h = side * mpmath.mpf("1e-7")
-        q = (mpr.cost(md, K + h, dps=ctx.mp_dps) - mpr.cost(md, K, dps=ctx.mp_dps)) / h
-        return float(q), src.fnum(mpr.grad(md, K, dps=ctx.mp_dps)), f"{name}: {'right' if side > 0 else 'left'} difference quotient of J at K = -1.05 (h = 1e-7) vs PV gradient (mpmath subtraction);"
+def one_sided(name: str):
+    """prop:non-lebesgue-gradient(b): BOTH one-sided difference quotients of J at K = -1.05 tend to the
+    PV gradient.  Each side is Richardson-extrapolated, 2 q(h/2) - q(h) with q(h) = (J(K + h) - J(K))/h at
+    h = +-1e-7 (mpmath J, split at the pole), so its O(h J'') term cancels; both must agree with the PV
+    gradient (mpmath subtraction) to :data:`verify.tolerances.ONE_SIDED_RTOL`."""
 
-    return fn
+    def recompute(ctx: AuditContext) -> Recomputed:
+        md = src.mp_density(ctx, name)
+        with mpmath.workdps(ctx.mp_dps):
+            K = mpmath.mpf("-1.05")
+            h = mpmath.mpf("1e-7")
+            g = mpr.grad(md, K, dps=ctx.mp_dps)
+            J0 = mpr.cost(md, K, dps=ctx.mp_dps)
+            q = lambda hh: (mpr.cost(md, K + hh, dps=ctx.mp_dps) - J0) / hh  # noqa: E731
+            sides = {side: 2 * q(side * h / 2) - q(side * h) for side in (1, -1)}
+            errs = {side: float(abs(v - g) / abs(g)) for side, v in sides.items()}
+        worst = max(errs.values())
+        return Recomputed(value=worst, methods={"mpmath right quotient (Richardson, h = 1e-7)": float(sides[1]),
+                                                "mpmath left quotient (Richardson, h = -1e-7)": float(sides[-1]),
+                                                "mpmath PV gradient (subtraction)": float(g)},
+                          passed=bool(worst <= ONE_SIDED_RTOL),
+                          detail=f"{name}, K = -1.05: right and left difference quotients of J (Richardson-extrapolated from h = +-1e-7, +-5e-8) "
+                                 f"vs the PV gradient {float(g):.15g}: relative differences {errs[1]:.2g} (right), {errs[-1]:.2g} (left); "
+                                 f"tolerance {ONE_SIDED_RTOL:g}.")
+
+    return recompute
 
 
 def phi_signs(ctx):
