@@ -160,13 +160,22 @@ def check_step3_complement_threshold(claimed_threshold: sp.Expr = 6 * s / (2 * s
     With ``eps ~ eta`` and ``n1 ~ eta^(-(2s+1)/(2s))`` the contribution is ``eta^(c(2s+1)/(2s) - 2)``;
     ``o(eta)`` iff ``c(2s+1)/(2s) - 2 > 1`` iff ``c > 6s/(2s+1)``; at equality it is ``Theta(eta)``.
     """
+    if printed_relation not in (">", ">="):
+        raise ValueError(f"printed_relation must be '>' or '>='; got {printed_relation!r}")
     cc = sp.Symbol("c", positive=True)
     contrib = (eta / (4 * Cb)) ** (-2) * (c_1 * eta ** (-(2 * s + 1) / (2 * s))) ** (-cc)
     p = log_slope(contrib)
     thr = sp.solve(sp.Eq(p, 1), cc)
     thr_ok = len(thr) == 1 and is_identically_zero(thr[0] - claimed_threshold)
     at_equality = sp.simplify(p.subs(cc, claimed_threshold))
-    passed = thr_ok and printed_relation == ">"
+    # The printed condition {c : c <printed_relation> threshold} must lie inside {c : p(c) > 1} (o(eta)).
+    # p is affine in c with slope dp/dc > 0, so that holds iff p > 1 at every admitted point: at the
+    # boundary c = threshold when the printed relation admits it, just above it otherwise.
+    printed_set = {">": sp.Gt, ">=": sp.Ge}[printed_relation](cc, claimed_threshold)
+    increasing = bool(sp.simplify(sp.diff(p, cc)).subs(k, 0) > 0) and is_identically_zero(sp.diff(p, cc, 2))
+    boundary_admitted = bool(printed_set.subs(cc, claimed_threshold))
+    margin_at_boundary = sp.simplify(at_equality - 1)
+    passed = thr_ok and increasing and (bool(margin_at_boundary.subs(k, 0) > 0) if boundary_admitted else bool(margin_at_boundary.subs(k, 0) >= 0))
     detail = (
         f"exponent of the contribution = {p}; equals 1 (Theta(eta), not o(eta)) at c = {thr[0] if thr else '?'}. "
         + ("" if passed else

@@ -19,6 +19,7 @@ import numerics
 from verify.claims import _sources as src
 from verify.claims._build import grid, numerics_kstar
 from verify.model import AuditContext, Claim, Recomputed
+from verify.tolerances import IDENTITY_RTOL
 
 __all__ = ["claims"]
 
@@ -26,43 +27,102 @@ CONST_GRID = (1e-3, 0.37, 1.0, 6.9, 31.3, 1e3)  # constants spanning six decades
 ETA_GRID = (1e-6, 1e-4, 1e-2, 0.3)
 
 
+def _alg_params(share: int, eta: float, *, mu0: float = 1.0, L0: float = 2.0, C: float = 1.0, c_R: float = 0.6,
+                delta: float = 0.1, Delta: float | None = None) -> object:
+    """The parameters numerics' Algorithm 1 (share 3; C = sigma^2, Delta = L0 delta^2/2) or Algorithm 2
+    (share 4; C = C_sigma, R = c_R eta^(1/4) uncapped, Delta_bar = Delta) computes (the implemented rules)."""
+    alg = numerics.algorithms
+    if share == 3:
+        return alg.algorithm1_parameters(eta, mu0=mu0, L0=L0, cb_bar=1.0, sigma_sq=C, delta=delta)
+    return alg.algorithm2_parameters(eta, s=2, c_R=c_R, c_1=0.5, C_sigma=C, mu0=mu0, L0=L0, cb_bar=1.0, tau=1e6,
+                                     delta=delta, Delta_bar=Delta)
+
+
 def _n_budget(share: int, factor: float, with_R: bool):
-    """N = ceil(factor * C/(mu0 [R] eta)) gives C/(2 mu0 [R] N) <= eta/share."""
+    """The paper's N = ceil(factor * C/(mu0 [R] eta)) gives C/(2 mu0 [R] N) <= eta/share (exact rationals: the
+    rule is a ceiling); the N (and R) numerics' Algorithm 1/2 computes must be that N (passed=False otherwise)."""
 
     def recompute(ctx: AuditContext) -> Recomputed:
-        worst = Fraction(0)
+        worst, worst_impl, differ = Fraction(0), Fraction(0), []
         fac = Fraction(factor)
         for C, mu, eta in itertools.product(CONST_GRID, CONST_GRID, ETA_GRID):
-            for R in ((0.05, 0.21) if with_R else (1.0,)):
-                C_, mu_, eta_, R_ = (Fraction(x) for x in (C, mu, eta, R))  # exact rationals: the rule is a ceiling
-                N = math.ceil(fac * C_ / (mu_ * R_ * eta_))
+            for c_R in ((0.05, 0.21) if with_R else (1.0,)):
+                p = _alg_params(share, eta, mu0=mu, C=C, c_R=c_R)
+                R = p.R if with_R else 1.0
+                if with_R and abs(R - c_R * eta ** 0.25) > 1e-15 * R:
+                    differ.append(("R", eta, c_R, R))
+                C_, mu_, eta_, R_ = (Fraction(x) for x in (C, mu, eta, R))
+                q = fac * C_ / (mu_ * R_ * eta_)
+                N = math.ceil(q)
                 worst = max(worst, (C_ / (2 * mu_ * R_ * N)) / (eta_ / share))
-        worst = float(worst)
-        return Recomputed(value=worst, methods={"float64 grid": worst}, detail=f"max over {len(CONST_GRID) ** 2 * len(ETA_GRID)} constant/eta combinations of (variance floor)/(eta/{share}).")
+                worst_impl = max(worst_impl, (C_ / (2 * mu_ * R_ * p.N)) / (eta_ / share))
+                at_integer = abs(q - round(q)) <= 1e-9 * q and abs(p.N - N) <= 1  # float rounding at a ceiling's jump
+                if p.N != N and not at_integer:
+                    differ.append(("N", eta, C, mu, p.N, N))
+        worst, wi = float(worst), float(worst_impl)
+        name = "algorithm1_parameters" if share == 3 else "algorithm2_parameters"
+        return Recomputed(value=worst, methods={"exact rationals: the paper's rule": worst, f"numerics.algorithms.{name} (implemented N)": wi},
+                          passed=not differ,
+                          detail=f"max over {len(CONST_GRID) ** 2 * len(ETA_GRID) * (2 if with_R else 1)} constant/eta combinations of (variance floor)/(eta/{share}): "
+                                 f"{worst:.6g} with the paper's N, {wi:.6g} with the N numerics' {name} uses"
+                                 + (f"; the implementation differs from the paper's rule at {len(differ)} point(s), e.g. {differ[0]}" if differ else "; the implemented N equals the paper's everywhere") + ".")
 
     return recompute
 
 
 def _nstar_budget(share: int):
-    """n* = ceil((L0/mu0) log(share*Delta/eta)) gives (1 - mu0/L0)^n* Delta <= eta/share."""
+    """The paper's n* = ceil((L0/mu0) log(share*Delta/eta)) gives (1 - mu0/L0)^n* Delta <= eta/share; numerics'
+    Algorithm 1/2 must compute that n* (Algorithm 1 from Delta = L0 delta^2/2, Algorithm 2 from Delta_bar)."""
 
     def recompute(ctx: AuditContext) -> Recomputed:
-        worst = 0.0
+        worst, worst_impl, differ = 0.0, 0.0, []
         for mu, L, D, eta in itertools.product(CONST_GRID, CONST_GRID, CONST_GRID, ETA_GRID):
             if mu > L or share * D <= eta:
                 continue
             n = math.ceil(L / mu * math.log(share * D / eta))
-            worst = max(worst, math.exp(n * math.log1p(-mu / L)) * D / (eta / share) if mu < L else 0.0)
-        return Recomputed(value=worst, methods={"float64 grid": worst}, detail=f"max of gamma^n* Delta/(eta/{share}) over the grid (uses (1-x)^n <= e^(-nx)).")
+            p = _alg_params(share, eta, mu0=mu, L0=L, delta=math.sqrt(2 * D / L), Delta=D)
+            g = (lambda m: math.exp(m * math.log1p(-mu / L)) * D / (eta / share) if mu < L else 0.0)
+            worst, worst_impl = max(worst, g(n)), max(worst_impl, g(p.n_star))
+            if p.n_star != n and abs(L / mu * math.log(share * D / eta) - round(L / mu * math.log(share * D / eta))) > 1e-9:
+                differ.append((mu, L, D, eta, p.n_star, n))  # a ceiling at an exact integer may round either way
+        name = "algorithm1_parameters" if share == 3 else "algorithm2_parameters"
+        return Recomputed(value=worst, methods={"float64: the paper's rule": worst, f"numerics.algorithms.{name} (implemented n*)": worst_impl},
+                          passed=not differ,
+                          detail=f"max of gamma^n* Delta/(eta/{share}) over the grid (uses (1-x)^n <= e^(-nx)): {worst:.6g} with the paper's n*, "
+                                 f"{worst_impl:.6g} with the n* numerics' {name} uses"
+                                 + (f"; the implementation differs from the paper's rule at {len(differ)} point(s), e.g. {differ[0]}" if differ else "; the implemented n* equals the paper's everywhere") + ".")
 
     return recompute
 
 
+def _implemented_eps(share: int, eta: float, cb: float) -> float:
+    """eps as numerics' Algorithm 1 (share 3) or Algorithm 2 (share 4) computes it from (eta, C_b bar)."""
+    alg = numerics.algorithms
+    if share == 3:
+        return alg.algorithm1_parameters(eta, mu0=1.0, L0=2.0, cb_bar=cb, sigma_sq=1.0, delta=0.1).eps
+    return alg.algorithm2_parameters(eta, s=2, c_R=0.6, c_1=0.5, C_sigma=1.0, mu0=1.0, L0=2.0, cb_bar=cb, tau=0.4, delta=0.1).eps
+
+
 def _eps_budget(share: int):
+    """The paper's rule eps = eta/(share C_b) (sympy: its bias C_b eps is exactly eta/share) against the
+    eps numerics' Algorithm 1/2 actually uses, on the grid of (eta, C_b bar)."""
+
     def recompute(ctx: AuditContext) -> Recomputed:
         eta, C = sympy.symbols("eta C", positive=True)
-        ok = sympy.simplify(C * (eta / (share * C)) - eta / share) == 0
-        return Recomputed(value=float(ok), methods={"sympy": str(ok)}, passed=bool(ok), detail=f"C_b * eta/({share} C_b) - eta/{share} simplifies to 0.")
+        rule = eta / (share * C)  # the paper's eps rule
+        bias_ok = sympy.simplify(C * rule - eta / share) == 0
+        worst = 0.0
+        for cb, e in itertools.product(CONST_GRID, ETA_GRID):
+            got = _implemented_eps(share, e, cb)
+            want = float(rule.subs({eta: sympy.Float(e, 30), C: sympy.Float(cb, 30)}))
+            worst = max(worst, abs(got - want) / want)
+        ok = bool(bias_ok) and worst <= IDENTITY_RTOL
+        name = "algorithm1_parameters" if share == 3 else "algorithm2_parameters"
+        return Recomputed(value=worst, methods={f"numerics.algorithms.{name}(...).eps (implemented rule)": worst,
+                                                f"sympy: the paper's eps = eta/({share} C_b), bias C_b eps - eta/{share}": str(sympy.simplify(C * rule - eta / share))},
+                          passed=ok,
+                          detail=f"sympy: C_b * eta/({share} C_b) - eta/{share} = {sympy.simplify(C * rule - eta / share)}; numerics' {name} eps vs "
+                                 f"eta/({share} C_b) over {len(CONST_GRID) * len(ETA_GRID)} (C_b, eta): max relative difference {worst:.2g} (tolerance {IDENTITY_RTOL:g}).")
 
     return recompute
 
