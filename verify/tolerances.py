@@ -47,12 +47,13 @@ APPROX_FACTOR = 2.0
 #: ~ 1e-13 (measured: 3e-14 for D1, D2 at K = -1.05); 1e-10 leaves a factor > 1000 above both, and a
 #: one-sided limit that differed from the PV gradient would differ at O(1).
 ONE_SIDED_RTOL = 1e-10
-#: An exponent measured from an implemented parameter rule by the exact log-ratio of its values at
-#: eta = 1e-12 and 1e-14 (a ceiling perturbs a value >= 1e3 by < 1e-3 relative, i.e. the log-ratio by
-#: < 1e-3/log(100) ~ 2e-4; a log factor log(1/eta) by ln(14/12)/ln(100) ~ 0.033): 0.05 separates the
-#: measured exponent from any other exponent with denominator <= 4 (spacing >= 1/12 for the paper's
-#: s = 2, 3, 4 rules).
-EXPONENT_FIT_ATOL = 0.05
+#: An exponent measured from an implemented rule (numerics' Algorithm 1/2 parameter functions, its
+#: KDE bandwidth rule) by the exact log-ratio of its values at eta = 1e-100 and 1e-120: a ceiling
+#: changes nothing at float precision there, and a log(1/eta) factor (n*) shifts the log-ratio by
+#: ln(120/100)/ln(1e20) = 0.004 (measured: 1.00396 for Algorithm 1's n* N); a variance measured at
+#: R = 1e-4, 1e-5 deviates from its power by the O(1) paired part, 2e-4.  0.02 is 5x above both and
+#: below half the smallest gap between distinct exponents the paper states (7/6 - 9/8 = 1/24).
+EXPONENT_FIT_ATOL = 0.02
 
 
 @dataclass(frozen=True)

@@ -48,6 +48,7 @@ from numerics.algorithms.plugin import (
     MLEPluginResult,
     PlugAndSolveResult,
     mle_plugin,
+    mle_plugin_schedule,
     plug_and_solve,
     plugin_pv_gradient,
     plugin_pv_hessian,

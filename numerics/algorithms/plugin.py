@@ -38,6 +38,7 @@ from numerics.validation import check_eta, check_finite_array, check_int_at_leas
 __all__ = [
     "MLEPluginResult",
     "mle_plugin",
+    "mle_plugin_schedule",
     "PlugAndSolveResult",
     "plug_and_solve",
     "plugin_pv_gradient",
@@ -72,6 +73,19 @@ def _beta_pdf(a: float, b: float, lo: float, hi: float) -> Callable[[np.ndarray]
     return lambda x: dist.pdf(x)
 
 
+def mle_plugin_schedule(eta: float, *, c_1: float, c_N: float, c_iter: float, R: float) -> tuple[int, int, int]:
+    """(n1, N, n*) of :func:`mle_plugin`: n1 = ceil(c_1/eta), N = ceil(c_N/(R eta)), n* = max(1, ceil(c_iter log(1/eta))).
+
+    >>> mle_plugin_schedule(0.01, c_1=2.0, c_N=1.0, c_iter=3.0, R=0.1)
+    (200, 1000, 14)
+    """
+    eta = check_eta(eta)
+    n1 = int(math.ceil(check_positive("c_1", c_1) / eta))
+    N = int(math.ceil(check_positive("c_N", c_N) / (R * eta)))
+    n_star = max(1, int(math.ceil(check_positive("c_iter", c_iter) * math.log(1.0 / eta))))
+    return n1, N, n_star
+
+
 def mle_plugin(
     eta: float,
     stream: Any,
@@ -103,9 +117,7 @@ def mle_plugin(
     tau = check_positive("tau", tau)
     if R > tau / 2.0:
         raise ValueError(f"R = c_R must lie in (0, tau/2] = (0, {tau / 2.0!r}], got {R!r}")
-    n1 = int(math.ceil(check_positive("c_1", c_1) / eta))
-    N = int(math.ceil(check_positive("c_N", c_N) / (R * eta)))
-    n_star = max(1, int(math.ceil(check_positive("c_iter", c_iter) * math.log(1.0 / eta))))
+    n1, N, n_star = mle_plugin_schedule(eta, c_1=c_1, c_N=c_N, c_iter=c_iter, R=R)
     L0 = check_L0(L0)
     eps = eta / (4.0 * check_positive("cb_bar", cb_bar))
     sup = support_pair(support)

@@ -2,17 +2,15 @@
 
 from __future__ import annotations
 
-from fractions import Fraction
-from typing import Any, Callable, Optional
+from typing import Any, Callable
 
 import numpy as np
-import sympy
 
 import numerics
 from verify.model import AuditContext, Recomputed
 from verify.claims import _sources as src
 
-__all__ = ["kstar_value", "hessian_value", "exponent", "numerics_kstar", "grid", "grid_hessians", "grad_central_difference"]
+__all__ = ["kstar_value", "hessian_value", "numerics_kstar", "grid", "grid_hessians", "grad_central_difference"]
 
 #: central-difference step on numerics.grad: grad is accurate to ~1e-13, so the difference error is ~1e-8 + O(step^2 J'''')
 CD_STEP = 1e-5
@@ -49,20 +47,6 @@ def hessian_value(name: str) -> Callable[[AuditContext], Recomputed]:
                    "proofs_checks.references.mp.k_star.hessian (mpmath)": src.fnum(src.mp_kstar(ctx, name).hessian),
                    "proofs_checks.references.arb (certified Arb ball)": float(src.arb(ctx, name).hessian_mid)}
         return Recomputed(value=h, methods=methods, settings={"K*": how, "central difference step": step})
-
-    return recompute
-
-
-def exponent(expr_fn: Callable[[], Any], fraction_fn: Callable[[], Fraction], detail: str = "",
-             settings: Optional[dict[str, Any]] = None) -> Callable[[AuditContext], Recomputed]:
-    """A recompute for an exact exponent: sympy (``expr_fn``) and Fraction arithmetic (``fraction_fn``)."""
-
-    def recompute(ctx: AuditContext) -> Recomputed:
-        e = sympy.nsimplify(sympy.simplify(expr_fn()))
-        f = fraction_fn()
-        ok = sympy.Rational(f.numerator, f.denominator) == e
-        return Recomputed(value=float(e), methods={"sympy": str(e), "fractions": str(f)}, passed=bool(ok),
-                          detail=detail + ("" if ok else f" (sympy {e} and Fraction {f} disagree)"), settings=settings or {})
 
     return recompute
 
