@@ -15,6 +15,7 @@ import numpy as np
 
 import numerics
 from proofs_checks.references import mp as mpr
+from proofs_checks.smoothness import C2_SHRINK, c2_closed_interval
 from verify.claims import _sources as src
 from verify.claims._build import grid, grid_hessians, hessian_value, kstar_value, numerics_kstar
 from verify.experiments import plugin_rates, sgd_rate_claims, variance
@@ -42,8 +43,15 @@ def _assumption(name: str, which: str):
         rep = rho.assumptions()
         if which == "A1":
             return Recomputed(value=bool(rep.a1), detail=f"Density reports: {rep.detail}.")
-        if which == "A2.c2":
-            return Recomputed(value=bool(rep.c2), detail=f"Density reports smoothness C^{rep.smoothness:g}: {rep.detail}.")
+        if which == "A2.c2":  # computed from the mpmath pdf (proofs_checks.smoothness), not read from the declared smoothness
+            c2 = c2_closed_interval(src.mp_density(ctx, name), dps=max(30, ctx.mp_dps))
+            agree = "agrees" if bool(rep.c2) == c2.c2 else "DISAGREES"
+            return Recomputed(value=c2.c2, methods={"mpmath: J(h/2)/J(h), finite-difference rho'' jumps (proofs_checks.smoothness)": c2.ratio,
+                                                    "numerics.Density declared smoothness": float(rep.smoothness)},
+                              detail=f"mpmath pdf on grids of {c2.n} and {2 * c2.n} intervals: the largest jump of the finite-difference rho'' is "
+                                     f"{c2.jump_h:.3g} at h and {c2.jump_h2:.3g} at h/2 (near b = {c2.where:.4g}; ratio {c2.ratio:.3g}; C^2 iff it shrinks, "
+                                     f"ratio <= {C2_SHRINK}, or vanishes): rho is {'C^2' if c2.c2 else 'NOT C^2'}; the density's declared smoothness "
+                                     f"C^{rep.smoothness:g} {agree}.")
         if which == "A2.positive":
             return Recomputed(value=bool(rep.positive_on_closed_interval),
                               detail=f"min rho on [b_min, b_max] = {rep.min_pdf:.3g} at b = {rep.argmin_pdf:.6g} ({rep.detail}).")
