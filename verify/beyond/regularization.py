@@ -4,7 +4,8 @@ For each regularization and each value of its parameter (eps for Cauchy and More
 risk-sensitive family) this measures, on one density:
 
 * the bias at the optimum, min_K R_par(K) - J*, with the minimizer found by Brent on the
-  regularized gradient over N_delta (Moreau: the envelope's minimum value, which equals J*);
+  regularized gradient over N_delta (Moreau too: Brent on the envelope's gradient (K - prox)/eps,
+  so its minimum value -- J* in theory -- is measured, not evaluated at K* where it is J* by definition);
 * the variance of its gradient estimator at the regularized optimum:
   Cauchy: Var[psi] (naive) and Var[psi~] (paired), by quadrature (numerics.estimator_moments);
   risk-sensitive: Var of the single-sample numerator |v|^theta B/v (infinite for theta <= 1/2
@@ -26,6 +27,7 @@ import scipy.optimize
 import numerics
 from numerics.baselines.regularizations import (
     moreau_envelope,
+    moreau_grad,
     moreau_stochastic_grad,
     risk_sensitive_cost,
     risk_sensitive_grad,
@@ -55,6 +57,7 @@ class RegularizationComparison:
     rs_batch: int
     moreau_inner: int
     seeds: int
+    moreau_kmin: tuple[float, ...] = ()  # argmin of the envelope on N_delta (Brent on its gradient)
 
 
 RS_BATCH = 64
@@ -96,15 +99,17 @@ def compare_regularizations(name: str = "D2", *, quick: bool = True, seed: int =
             rn.append(math.inf)
         rr.append(float(np.var(risk_sensitive_ratio_estimator(B, k, th), ddof=1)))
 
-    mb, mv = [], []
+    mb, mv, mk = [], [], []
     Bm = rho.sample(rng_mo, (n_seeds, MOREAU_INNER))
     for e in eps_grid:
-        mb.append(float(moreau_envelope(rho, K0, e)) - J0)  # the envelope's minimum is attained at K*
+        km = _argmin(lambda x: float(moreau_grad(rho, x, e)), lo, hi)  # the envelope's minimizer, found, not assumed
+        mk.append(km)
+        mb.append(float(moreau_envelope(rho, km, e)) - J0)
         est = moreau_stochastic_grad(rho, K0, e, Bm)
         mv.append(float(np.var(est, ddof=1)))
     return RegularizationComparison(
         name, K0, J0, eps_grid, tuple(cb), tuple(vn), tuple(vp), theta_grid, tuple(rb), tuple(rn), tuple(rr),
-        eps_grid, tuple(mb), tuple(mv), RS_BATCH, MOREAU_INNER, n_seeds,
+        eps_grid, tuple(mb), tuple(mv), RS_BATCH, MOREAU_INNER, n_seeds, tuple(mk),
     )
 
 

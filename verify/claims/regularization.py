@@ -8,12 +8,15 @@ as theta -> 0) and argues qualitatively about the three regularizations.  The me
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import mpmath
 
+from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.beyond.regularization import cached_comparison as _comparison
 from verify.model import AuditContext, Claim, Recomputed
+from verify.tolerances import IDENTITY_RTOL
 
 __all__ = ["claims"]
 
@@ -108,15 +111,37 @@ def _rs_estimation(ctx: AuditContext) -> Recomputed:
     )
 
 
+def _mp_envelope(ctx: AuditContext, name: str, K: float, eps: float) -> Any:
+    """mpmath: J^M_eps(K) = min_y J(y) + (K - y)^2/(2 eps), the prox y solving J'(y) + (y - K)/eps = 0
+    (mpmath.findroot on proofs_checks.references.mp.grad, J by mp.cost)."""
+    md = src.mp_density(ctx, name)
+    dps = ctx.mp_dps
+    with mpmath.workdps(dps):
+        k, e = mpmath.mpf(K), mpmath.mpf(eps)
+        y = mpmath.findroot(lambda v: mpr.grad(md, v, dps=dps) + (v - k) / e, k, tol=mpmath.mpf(10) ** (4 - dps))
+        return mpr.cost(md, y, dps=dps) + (k - y) ** 2 / (2 * e)
+
+
 def _moreau_no_bias(ctx: AuditContext) -> Recomputed:
+    """min_K J^M_eps(K) - J*: the envelope minimized over N_delta by numerics (Brent on its gradient),
+    re-evaluated at that minimizer in mpmath (its own prox solve) against the mpmath J*; the envelope
+    at K* + 0.03 shows that the minimum is not attained everywhere (the check is not an identity)."""
     d = _comparison(ctx)
-    worst = max(abs(b) for b in d.moreau_bias)
+    name = d.density
+    js = src.mp_kstar(ctx, name).j_star
+    with mpmath.workdps(ctx.mp_dps):
+        mp_bias = [float(_mp_envelope(ctx, name, k, e) - js) for k, e in zip(d.moreau_kmin, d.moreau_eps)]
+        off = float(_mp_envelope(ctx, name, d.k_star + 0.03, d.moreau_eps[-1]) - js)
+    worst = max(abs(b) for b in list(d.moreau_bias) + mp_bias)
+    tol = IDENTITY_RTOL * max(1.0, abs(d.j_star))
     return Recomputed(
         value=worst,
-        methods={"numerics: min J^M_eps - J* (prox by Newton)": worst,
+        methods={"numerics: min J^M_eps - J* (Brent on the envelope gradient, prox by Newton)": max(abs(b) for b in d.moreau_bias),
+                 "mpmath: J^M_eps at that minimizer - J* (findroot prox, mp.cost)": max(abs(b) for b in mp_bias),
                  "Cauchy J_eps* - J* at the same eps": d.cauchy_bias[-1]},
-        passed=worst <= 1e-12,
-        detail=f"The Moreau envelope's minimum equals J* exactly (bias {worst:.1e} for eps in {d.eps}), whereas the Cauchy "
+        passed=bool(worst <= tol and off > 10 * tol),
+        detail=f"The Moreau envelope's minimum over N_delta equals J*: bias {worst:.1e} (numerics and mpmath, eps in {d.moreau_eps}; "
+               f"tolerance {tol:.0e}), while at K* + 0.03 the envelope exceeds J* by {off:.3g}; the Cauchy "
                f"bias is {d.cauchy_bias[-1]:.3g} at eps={d.eps[-1]:g} (= C_b eps); but its stochastic gradient needs an inner "
                f"prox solve ({d.moreau_inner} samples per gradient here, per-sample variance "
                f"{d.moreau_var[-1] * d.moreau_inner:.3g} using psi~ inside): no single-sample estimator.",
