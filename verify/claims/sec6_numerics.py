@@ -225,33 +225,54 @@ def _cbar(kind: str):
     return recompute
 
 
+#: The paper does not say over which |K - K*| its 0.2% check of J - J* = (H/2)(K - K*)^2 was made.
+#: The family of readings: the largest |K - K*| of the gaps it reports, (a) every reported gap, from
+#: the warm start K* + 0.05 of fig:sgd-rate (the natural reading: "gaps are reported via" the formula),
+#: (b) gaps <= 1e-4 (the last decade of fig:sgd-rate), (c) gaps <= 1e-5 (the smallest reported),
+#: with |K - K*| = sqrt(2 g/H) for a gap g.  Chosen without looking at the recomputed errors.
+GAP_READINGS = (("every reported gap (from the warm start K* + 0.05)", None), ("gaps <= 1e-4", 1e-4), ("gaps <= 1e-5", 1e-5))
+
+
 def _gap_approx(ctx: AuditContext) -> Recomputed:
+    """The largest relative error of (H/2)(K - K*)^2 against J(K) - J* over |K - K*| <= r, both sides,
+    numerics.cost on 60 offsets and mpmath (mp.cost) at r, for each reading r of :data:`GAP_READINGS`:
+    confirmed if the natural reading meets 0.2%, inconclusive if only another does, discrepancy if none."""
     k, _ = numerics_kstar(ctx, "D2")
     rho = src.density(ctx, "D2")
     cost = numerics.cost
     H = float(numerics.hessian(rho, k))
     J = float(cost(rho, k))
-    offs = np.geomspace(1e-4, WARM_START_OFFSET, 60)
-    errs = []
-    for o in offs:
-        e = 0.0
-        for s in (1.0, -1.0):
-            g = float(cost(rho, k + s * o)) - J
-            e = max(e, abs(H / 2 * o * o - g) / g)
-        errs.append(e)
-    errs_a = np.asarray(errs)
-    ok = offs[errs_a <= GAP_TOLERANCE_PAPER]
-    thr = float(ok.max()) if ok.size else 0.0
-    # second method: mpmath gaps at the threshold and at the warm start
     md = src.mp_density(ctx, "D2")
     km = src.mp_kstar(ctx, "D2")
-    gw = src.fnum(mpr.cost(md, km.k_star + WARM_START_OFFSET, dps=ctx.mp_dps)) - src.fnum(km.j_star)
-    ew_mp = abs(src.fnum(km.hessian) / 2 * WARM_START_OFFSET ** 2 - gw) / gw
-    return Recomputed(value=float(errs_a[-1]), methods={"numerics.cost": float(errs_a[-1]), "mp_reference.cost (K*+0.05)": ew_mp},
-                      settings={"|K - K*| range": f"[1e-4, {WARM_START_OFFSET}] (warm start K* + 0.05)", "density": "D2"},
-                      inconclusive_reason=(f"the paper does not say over which |K - K*| the 0.2% agreement was checked: for D2 the relative error of "
-                                           f"(H/2)(K-K*)^2 is <= 0.2% only for |K - K*| <= {thr:.2g}, and reaches {errs_a[-1]:.1%} at the warm start "
-                                           f"|K - K*| = {WARM_START_OFFSET} (mpmath: {ew_mp:.1%})") if errs_a[-1] > GAP_TOLERANCE_PAPER else None)
+    Hm, Jm = src.fnum(km.hessian), km.j_star
+
+    def worst(r: float) -> tuple[float, float]:
+        e = 0.0
+        for o in np.geomspace(1e-4, r, 60):
+            for sg in (1.0, -1.0):
+                g = float(cost(rho, k + sg * o)) - J
+                e = max(e, abs(H / 2 * o * o - g) / g)
+        em = 0.0
+        for sg in (1.0, -1.0):
+            gm = src.fnum(mpr.cost(md, km.k_star + sg * r, dps=ctx.mp_dps) - Jm)
+            em = max(em, abs(Hm / 2 * r * r - gm) / gm)
+        return e, em
+
+    rows = []
+    for label, gap in GAP_READINGS:
+        r = WARM_START_OFFSET if gap is None else math.sqrt(2 * gap / H)
+        rows.append((label, r) + worst(r))
+    natural = rows[0]
+    meets = [lab for lab, _, e, em in rows if max(e, em) <= GAP_TOLERANCE_PAPER]
+    text = "; ".join(f"{lab}: |K - K*| <= {r:.3g}, error {e:.3%} (mpmath {em:.3%})" for lab, r, e, em in rows)
+    reason = None
+    if natural[0] not in meets and meets:
+        reason = (f"the paper does not say over which |K - K*| the 0.2% agreement was checked; the natural reading (every reported gap) "
+                  f"gives {natural[2]:.2%}, only the reading(s) {', '.join(meets)} meet 0.2% ({text})")
+    return Recomputed(value=max(natural[2], natural[3]), methods={"numerics.cost": natural[2], "mp_reference.cost (mpmath) at |K - K*| = r": natural[3]},
+                      settings={"readings": text, "density": "D2", "natural reading": natural[0]},
+                      detail=f"Relative error of (H/2)(K-K*)^2 against direct quadrature over |K - K*| <= r, both sides ({text}).",
+                      inconclusive_reason=reason)
 
 
 SGD_EPS = 1e-5  # fig:sgd-rate: eps = 1e-5
