@@ -112,7 +112,7 @@ def wrap_checks(module: str, names: tuple[str, ...] = (), refs: tuple[str, ...] 
         if not res:
             raise CheckNotFound(f"no check in proofs_checks.suites[{module}] matches names={list(names)} refs={list(refs)}")
         failed = [r for r in res if not r.passed]
-        methods = {f"{r.name}": (float(r.error) if isinstance(r.error, (int, float)) else str(r.passed)) for r in res[:8]}
+        methods = {f"{r.name} ({str(r.method)[:120]})": (float(r.error) if isinstance(r.error, (int, float)) else str(r.passed)) for r in res[:8]}
         if failed:
             det = "; ".join(f"{r.name}: {getattr(r, 'detail', '') or getattr(r, 'reason', '')} (error {r.error}, tol {r.tolerance})" for r in failed[:3])
             return Recomputed(value=False, methods=methods, passed=False, detail=f"{len(failed)}/{len(res)} checks failed: {det}")

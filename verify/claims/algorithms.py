@@ -12,10 +12,12 @@ import itertools
 import math
 from fractions import Fraction
 
+import mpmath
 import numpy as np
 import sympy
 
 import numerics
+from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims._build import grid, numerics_kstar
 from verify.model import AuditContext, Claim, Recomputed
@@ -79,16 +81,20 @@ def _nstar_budget(share: int):
         for mu, L, D, eta in itertools.product(CONST_GRID, CONST_GRID, CONST_GRID, ETA_GRID):
             if mu > L or share * D <= eta:
                 continue
-            n = math.ceil(L / mu * math.log(share * D / eta))
-            p = _alg_params(share, eta, mu0=mu, L0=L, delta=math.sqrt(2 * D / L), Delta=D)
-            g = (lambda m: math.exp(m * math.log1p(-mu / L)) * D / (eta / share) if mu < L else 0.0)
-            worst, worst_impl = max(worst, g(n)), max(worst_impl, g(p.n_star))
-            if p.n_star != n and abs(L / mu * math.log(share * D / eta) - round(L / mu * math.log(share * D / eta))) > 1e-9:
+            with mpmath.workdps(30):  # the paper's rule in mpmath: n* and gamma^n* Delta/(eta/share)
+                m_, L_, D_, e_ = (mpmath.mpf(x) for x in (mu, L, D, eta))
+                n = int(mpmath.ceil(L_ / m_ * mpmath.log(share * D_ / e_)))
+                g = (lambda m: float((1 - m_ / L_) ** m * D_ / (e_ / share)))
+                worst = max(worst, g(n))
+                p = _alg_params(share, eta, mu0=mu, L0=L, delta=math.sqrt(2 * D / L), Delta=D)
+                worst_impl = max(worst_impl, g(p.n_star))
+                x = L_ / m_ * mpmath.log(share * D_ / e_)
+            if p.n_star != n and abs(x - mpmath.nint(x)) > 1e-9:
                 differ.append((mu, L, D, eta, p.n_star, n))  # a ceiling at an exact integer may round either way
         name = "algorithm1_parameters" if share == 3 else "algorithm2_parameters"
-        return Recomputed(value=worst, methods={"float64: the paper's rule": worst, f"numerics.algorithms.{name} (implemented n*)": worst_impl},
+        return Recomputed(value=worst, methods={"mpmath: the paper's rule": worst, f"numerics.algorithms.{name} (implemented n*)": worst_impl},
                           passed=not differ,
-                          detail=f"max of gamma^n* Delta/(eta/{share}) over the grid (uses (1-x)^n <= e^(-nx)): {worst:.6g} with the paper's n*, "
+                          detail=f"max of gamma^n* Delta/(eta/{share}) over the grid (mpmath, 30 digits): {worst:.6g} with the paper's n*, "
                                  f"{worst_impl:.6g} with the n* numerics' {name} uses"
                                  + (f"; the implementation differs from the paper's rule at {len(differ)} point(s), e.g. {differ[0]}" if differ else "; the implemented n* equals the paper's everywhere") + ".")
 
@@ -138,6 +144,9 @@ def _unrolled(ctx: AuditContext) -> Recomputed:
 
 
 def _delta_init(ctx: AuditContext) -> Recomputed:
+    """max_{N_0.14} (J - min J) - L0 delta^2/2 on D2: numerics on a 281-point grid, and mpmath (J at the
+    ends of the convex basin, where its maximum is, minus J*; L0 from the mpmath Hessian at numerics'
+    maximizing grid point)."""
     k, _ = numerics_kstar(ctx, "D2")
     rho = src.density(ctx, "D2")
     delta = 0.14
@@ -146,8 +155,13 @@ def _delta_init(ctx: AuditContext) -> Recomputed:
     L0 = float(H.max())
     J = np.asarray(numerics.cost(rho, Ks))
     gap = float(J.max() - J.min())
-    return Recomputed(value=gap - L0 * delta ** 2 / 2, methods={"numerics": gap - L0 * delta ** 2 / 2},
-                      detail=f"D2, N_0.14: max Delta_init = {gap:.4g} <= L0 delta^2/2 = {L0 * delta ** 2 / 2:.4g}.")
+    md, km = src.mp_density(ctx, "D2"), src.mp_kstar(ctx, "D2")
+    with mpmath.workdps(ctx.mp_dps):
+        gap_mp = max(mpr.cost(md, km.k_star + sg * delta, dps=ctx.mp_dps) for sg in (1, -1)) - km.j_star
+        L0_mp = mpr.hessian(md, float(Ks[H.argmax()]), dps=ctx.mp_dps)
+        margin_mp = float(gap_mp - L0_mp * delta ** 2 / 2)
+    return Recomputed(value=gap - L0 * delta ** 2 / 2, methods={"numerics": gap - L0 * delta ** 2 / 2, "mpmath (proofs_checks.references.mp cost and hessian)": margin_mp},
+                      detail=f"D2, N_0.14: max Delta_init = {gap:.4g} <= L0 delta^2/2 = {L0 * delta ** 2 / 2:.4g} (mpmath: {float(gap_mp):.4g} <= {float(L0_mp) * delta ** 2 / 2:.4g}).")
 
 
 LITERAL_RTOL = 1e-9  # the literal form cancels two O(1/eps) terms; at eps = 1e-3 float64 keeps ~1e-12 relative
@@ -185,7 +199,7 @@ def _literal_paired(which: str):
                 else:
                     ref = psi(b)
                 worst = max(worst, float(abs(g - ref) / max(1, abs(ref))))
-        return Recomputed(value=worst, methods={"max relative difference": worst}, passed=bool(worst <= LITERAL_RTOL),
+        return Recomputed(value=worst, methods={"numerics vs the mpmath literal definition: max relative difference": worst}, passed=bool(worst <= LITERAL_RTOL),
                           detail=f"D2, K*, eps = 1e-3, 95 samples: numerics vs the literal definition in mpmath (30 digits), max difference {worst:.2g}.")
 
     return recompute

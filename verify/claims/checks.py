@@ -24,7 +24,7 @@ def _one(module: str, index: int):
         failed = [r for r in rs if not r.passed]
         methods = {}
         for r in rs[:6]:
-            methods[f"{r.name} reference"] = r.reference if isinstance(r.reference, (int, float, str)) else str(r.reference)
+            methods[f"{r.name} reference ({str(r.method)[:120]})"] = r.reference if isinstance(r.reference, (int, float, str)) else str(r.reference)
             methods[f"{r.name} value"] = r.value if isinstance(r.value, (int, float, str)) else str(r.value)
         if failed:
             det = " ".join(f"{r.name} [{r.ref}]: {r.detail or r.reason} (error {r.error}, tolerance {r.tolerance})." for r in failed[:3])

@@ -169,9 +169,8 @@ def _d2_const(which: str):
                    "central difference of numerics.grad on the same grid": e[key + "_cd"]}
         if key + "_lc" in e:
             methods["numerics.local_constants"] = e[key + "_lc"]
-        if not ctx.quick:
-            methods["mp_reference.hessian at the extremal grid point"] = src.fnum(
-                mpr.hessian(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
+        # the independent method (issue 11 point 8), in quick mode too: one mpmath Hessian at the extremal point
+        methods["mp_reference.hessian at the extremal grid point"] = src.fnum(mpr.hessian(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
         return Recomputed(value=e[key], methods=methods, settings={"eps range": "eps = 0 (SM6 defines mu0(delta), L0(delta) from eq. hess_Kstar)", "grid": GRID_POINTS},
                           detail=f"Attained at K - K* = {at - numerics_kstar(ctx, 'D2')[0]:+.3g}.")
 

@@ -104,12 +104,17 @@ def _central_difference_agreement(ctx: AuditContext) -> Recomputed:
 def _basin(delta: float, what: str):
     def recompute(ctx: AuditContext) -> Recomputed:
         k, Ks, H, Hc = grid_hessians(ctx, "D2", delta, BASIN_GRID)
+        md = src.mp_density(ctx, "D2")
+        mp_h = lambda K: src.fnum(mpr.hessian(md, float(K), dps=ctx.mp_dps))  # noqa: E731  (mpmath, at numerics' extremal grid points)
         if what == "ratio":
             r, rc = float(H.max() / H.min()), float(Hc.max() / Hc.min())
-            return Recomputed(value=r, methods={"numerics.hessian grid": r, "central difference of numerics.grad": rc},
+            rm = mp_h(Ks[H.argmax()]) / mp_h(Ks[H.argmin()])
+            return Recomputed(value=r, methods={"numerics.hessian grid": r, "central difference of numerics.grad": rc,
+                                                "mp_reference.hessian at the extremal grid points": rm},
                               detail=f"mu0({delta}) = {H.min():.4g}, L0({delta}) = {H.max():.4g}.", settings={"grid": BASIN_GRID, "eps": 0.0})
         m, mc = float(H.min()), float(Hc.min())
-        return Recomputed(value=m, methods={"numerics.hessian grid": m, "central difference of numerics.grad": mc},
+        return Recomputed(value=m, methods={"numerics.hessian grid": m, "central difference of numerics.grad": mc,
+                                            "mp_reference.hessian at the minimizing grid point": mp_h(Ks[H.argmin()])},
                           detail=f"min d2J/dK2 on |K - K*| <= {delta} is {m:.4g} at K - K* = {float(Ks[H.argmin()] - k):+.3g} "
                                  f"(pole at {-1.0 / float(Ks[H.argmin()]):.4f}).", settings={"grid": BASIN_GRID})
 

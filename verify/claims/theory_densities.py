@@ -37,7 +37,8 @@ def hess_decomp(name: str):
         rho = src.density(ctx, name)
         parts = numerics.hessian_parts(rho, k, 1e-2)
         raw = mpr.hessian_eps_raw(src.mp_density(ctx, name), k, mpmath.mpf("0.01"), dps=ctx.mp_dps)
-        return float(parts.boundary + parts.integral), src.fnum(raw), f"{name}, K = K*, eps = 1e-2: numerics B_eps + I_eps vs mpmath eq. hess_raw;"
+        return (float(parts.boundary + parts.integral), src.fnum(raw), f"{name}, K = K*, eps = 1e-2: numerics B_eps + I_eps vs mpmath eq. hess_raw;",
+                ("numerics.hessian_parts: B_eps + I_eps", "mpmath: eq. hess_raw (proofs_checks.references.mp)"))
 
     return fn
 
@@ -49,7 +50,8 @@ def pv_equals_derivative(name: str):
         h = mpmath.mpf("1e-7")
         cd = (mpr.cost(md, K + h, dps=ctx.mp_dps) - mpr.cost(md, K - h, dps=ctx.mp_dps)) / (2 * h)
         g = numerics.grad(src.density(ctx, name), -1.05)
-        return float(cd), float(g), f"{name}, K = -1.05 (pole interior): mpmath central difference of J (h = 1e-7) vs numerics PV gradient;"
+        return (float(cd), float(g), f"{name}, K = -1.05 (pole interior): mpmath central difference of J (h = 1e-7) vs numerics PV gradient;",
+                ("mpmath: central difference of J (h = 1e-7)", "numerics.grad (PV gradient)"))
 
     return fn
 
@@ -83,13 +85,20 @@ def one_sided(name: str):
 
 
 def phi_signs(ctx):
-    rho = src.density(ctx, "D2")
+    """phi_K(b) = rho(b) b/(1 + bK) on either side of b_sing, with the numerics pdf (value) and the mpmath pdf (reference)."""
+    rho, md = src.density(ctx, "D2"), src.mp_density(ctx, "D2")
     K = -1.05
     bs = -1 / K
-    phi = lambda b: float(rho.pdf(b)) * b / (1 + b * K)
-    left, right = phi(bs - 1e-9), phi(bs + 1e-9)
-    ok = (left > 1e6) and (right < -1e6)  # -inf*sign(K) = +inf from the left, +inf*sign(K) = -inf from the right (K < 0)
-    return float(ok), 1.0, f"phi_K(b_sing -+ 1e-9) = {left:.3g}, {right:.3g} for K = -1.05 (D2):"
+
+    def signs_ok(pdf) -> tuple[bool, float, float]:
+        phi = lambda b: pdf(b) * b / (1 + b * K)  # noqa: E731
+        left, right = float(phi(bs - 1e-9)), float(phi(bs + 1e-9))
+        return (left > 1e6) and (right < -1e6), left, right  # -inf*sign(K) = +inf from the left, +inf*sign(K) = -inf from the right (K < 0)
+
+    ok, left, right = signs_ok(lambda b: float(rho.pdf(b)))
+    ok_mp, _, _ = signs_ok(lambda b: md.pdf(mpmath.mpf(b)))
+    return (float(ok), float(ok_mp), f"phi_K(b_sing -+ 1e-9) = {left:.3g}, {right:.3g} for K = -1.05 (D2), both signs as stated (1 = yes):",
+            ("numerics pdf: signs as stated", "mpmath pdf (proofs_checks.references.mp): signs as stated"))
 
 
 def log_divergence(name: str):
@@ -102,7 +111,8 @@ def log_divergence(name: str):
         slope = (a2 - a1) / mpmath.log(h1 / h2)
         bs = -1 / K
         C = 2 * md.pdf(bs) * bs / abs(K)
-        return slope, C, f"{name}: d/dlog(1/h) of int_(|s|>h) |phi_K| between h = 1e-4 and 1e-6 vs 2 rho(b_s) b_s/|K| (so the integral diverges);"
+        return (slope, C, f"{name}: d/dlog(1/h) of int_(|s|>h) |phi_K| between h = 1e-4 and 1e-6 vs 2 rho(b_s) b_s/|K| (so the integral diverges);",
+                ("mpmath: d/dlog(1/h) of the truncated integral", "mpmath: 2 rho(b_s) b_s/|K|"))
 
     return fn
 
@@ -114,7 +124,8 @@ def variance_leading(name: str):
         e = mpmath.mpf("1e-5")
         v = mpr.variance_psi(md, k, e, dps=ctx.mp_dps)
         A = mpmath.pi * md.pdf(-1 / k) / (2 * abs(k) ** 3)
-        return v * e, A, f"{name}, K = K*: eps*Var[psi] at eps = 1e-5 by mpmath quadrature vs pi rho(b*)/(2|K*|^3);"
+        return (v * e, A, f"{name}, K = K*: eps*Var[psi] at eps = 1e-5 by mpmath quadrature vs pi rho(b*)/(2|K*|^3);",
+                ("mpmath: eps Var[psi] at eps = 1e-5", "mpmath: pi rho(b*)/(2|K*|^3)"))
 
     return fn
 
@@ -156,7 +167,14 @@ def j_le_jeps(ctx: AuditContext) -> Recomputed:
         J = np.asarray(cost(rho, Ks))
         for e in (1e-3, 1e-1, 1.0):
             worst = min(worst, float(np.min(np.asarray(cost(rho, Ks, eps=e)) - J)))
-    return Recomputed(value=worst, methods={"numerics.cost": worst}, detail="min over D1-D4, 41 gains in the stabilizing window and eps in {1e-3, 0.1, 1} of J_eps - J.")
+    worst_mp = math.inf
+    with mpmath.workdps(ctx.mp_dps):  # mpmath at K* of each density (where J_eps - J is smallest: rho(b_sing) largest nearby)
+        for d in src.DENSITIES:
+            md, km = src.mp_density(ctx, d), src.mp_kstar(ctx, d)
+            for e in ("1e-3", "0.1", "1"):
+                worst_mp = min(worst_mp, float(mpr.cost(md, km.k_star, mpmath.mpf(e), dps=ctx.mp_dps) - km.j_star))
+    return Recomputed(value=worst, methods={"numerics.cost": worst, "mpmath: J_eps(K*) - J* (proofs_checks.references.mp)": worst_mp},
+                      detail=f"min over D1-D4, 41 gains in the stabilizing window and eps in {{1e-3, 0.1, 1}} of J_eps - J (mpmath at K*: {worst_mp:.3g}).")
 
 
 def pl_inequality(eps: float):
@@ -170,8 +188,14 @@ def pl_inequality(eps: float):
         g = np.asarray(numerics.grad(rho, Ks, eps=eps))
         jstar = float(J.min())
         margin = 0.5 * g ** 2 - mu0 * (J - jstar)
-        return Recomputed(value=float(margin.min()), methods={"numerics": float(margin.min())},
-                          detail=f"D2, N_0.14, eps = {eps:g}, mu0 = {mu0:.4g}: min over 281 gains of (1/2)(dJ/dK)^2 - mu0 (J - J*).")
+        md = src.mp_density(ctx, "D2")
+        with mpmath.workdps(ctx.mp_dps):  # mpmath at 5 gains of the grid, J* of J_eps from numerics' grid minimizer
+            e = mpmath.mpf(eps)
+            j0 = mpr.cost(md, float(Ks[J.argmin()]), e, dps=ctx.mp_dps)
+            mp_margin = min(float(mpr.grad(md, float(Kq), e, dps=ctx.mp_dps) ** 2 / 2 - mu0 * (mpr.cost(md, float(Kq), e, dps=ctx.mp_dps) - j0))
+                            for Kq in Ks[::70])
+        return Recomputed(value=float(margin.min()), methods={"numerics": float(margin.min()), "mpmath at 5 gains (proofs_checks.references.mp)": mp_margin},
+                          detail=f"D2, N_0.14, eps = {eps:g}, mu0 = {mu0:.4g}: min over 281 gains of (1/2)(dJ/dK)^2 - mu0 (J - J*) (mpmath at 5 of them: {mp_margin:.4g}).")
 
     return recompute
 
@@ -280,5 +304,12 @@ def parity_delta(ctx: AuditContext) -> Recomputed:
     D = w(rhohat, b) - w(rho.pdf, b)
     Dr = w(rhohat, 2 * bs - b) - w(rho.pdf, 2 * bs - b)
     res = float(np.max(np.abs(Dr + D)))
-    return Recomputed(value=res, methods={"float64": res}, passed=bool(res <= 1e-14),
+    md = src.mp_density(ctx, "D2")
+    with mpmath.workdps(30):  # the same algebra with the mpmath pdf at 21 points
+        bsm = -1 / mpmath.mpf(K)
+        rh = lambda x: md.pdf(x) * (1 + mpmath.mpf("0.1") * mpmath.sin(7 * x)) + mpmath.mpf("0.05")  # noqa: E731
+        wm = lambda f, x: f(x) / (f(x) + f(2 * bsm - x))  # noqa: E731
+        res_mp = max(float(abs((wm(rh, 2 * bsm - x) - wm(md.pdf, 2 * bsm - x)) + (wm(rh, x) - wm(md.pdf, x))))
+                     for x in (bsm - mpmath.mpf("0.2") + mpmath.mpf("0.02") * i for i in range(21)))
+    return Recomputed(value=res, methods={"float64": res, "mpmath (30 digits, proofs_checks.references.mp pdf)": res_mp}, passed=bool(res <= 1e-14),
                       detail=f"max |Delta(2b_s - b) + Delta(b)| = {res:.2g} over 401 points for a perturbed estimate rho^ (D2, K = -0.93).")

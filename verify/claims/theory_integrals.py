@@ -21,23 +21,31 @@ import sympy
 
 from verify.model import AuditContext, Recomputed
 
-__all__ = ["EXACT_RTOL", "exact", "frullani", "frullani_tail", "sm4_kernel", "sm4_tail", "sm4_antiderivative", "sm1_I",
+__all__ = ["EXACT_RTOL", "EXACT_LABELS", "exact", "frullani", "frullani_tail", "sm4_kernel", "sm4_tail", "sm4_antiderivative", "sm1_I",
            "arctan_integral", "cauchy_parity", "delta_kernel", "ck_consistency"]
 
 EXACT_RTOL = 1e-12  # mpmath quadrature of an analytic integrand at >= 15 digits vs its closed form
 
 
-def exact(fn: Callable[[AuditContext], tuple[float, float, str]], rtol: float = EXACT_RTOL):
-    """recompute from fn -> (lhs by method A, rhs by method B, detail); passed if they agree to rtol."""
+#: method labels of :func:`exact` when ``fn`` names none: the closed forms of this module evaluate the
+#: paper's integral or expression in mpmath (or sympy) on the left and its closed form on the right
+EXACT_LABELS = ("mpmath/sympy: the paper's integral or expression (lhs)", "closed form (rhs)")
+
+
+def exact(fn: Callable[[AuditContext], tuple], rtol: float = EXACT_RTOL):
+    """recompute from fn -> (lhs by method A, rhs by method B, detail[, (label A, label B)]); passed if
+    they agree to rtol.  The labels say where each side comes from (default :data:`EXACT_LABELS`)."""
 
     def recompute(ctx: AuditContext) -> Recomputed:
         with mpmath.workdps(ctx.mp_dps):
-            a, b, det = fn(ctx)
+            out = fn(ctx)
+        a, b, det = out[:3]
+        la, lb = out[3] if len(out) > 3 else EXACT_LABELS
         a, b = float(a), float(b)
         err = abs(a - b) / max(1e-300, abs(b), 1e-12 if b == 0 else abs(b))
         if b == 0:
             err = abs(a)
-        return Recomputed(value=a, methods={"lhs": a, "rhs": b}, passed=bool(err <= rtol),
+        return Recomputed(value=a, methods={la: a, lb: b}, passed=bool(err <= rtol),
                           detail=f"{det} lhs = {a:.15g}, rhs = {b:.15g}, relative difference {err:.2g} (tolerance {rtol:g}).")
 
     return recompute
