@@ -244,3 +244,20 @@ def test_neighbouring_printed_number_helpers() -> None:
     rec = c.recompute(AuditContext())
     w: Optional[Claim] = _variant(c, rec, wrong=True)
     assert w is not None and w.printed == "-0.929" and judge(w, rec).verdict == "discrepancy"
+
+
+@pytest.mark.slow
+def test_the_quadpack_sweep_claim_decides_in_full_mode() -> None:
+    """sm5.sweep.quadpack: discrepancy when no sweep of the family reproduces the printed maximum,
+    inconclusive when only a non-natural one does (full mode; quick mode lacks the family)."""
+    from verify.experiments import _key
+    from verify.experiments.sm5_quadrature import run_sm5
+
+    run = run_sm5("quick")
+    claim = _BY_ID["sm5.sweep.quadpack"]
+    got = []
+    for fam in ({12: 8.98, 60: 6.18, 240: 31.9, 1000: 7114.0}, {12: 8.98, 60: 6.18, 240: 431.0, 1000: 7114.0}):
+        ctx = AuditContext(mode="full", parallel=False)
+        ctx.cache[_key("sm5", "full", 0)] = ("ok", dataclasses.replace(run, quadpack_max_by_size=fam))
+        got.append(judge(claim, claim.recompute(ctx)).verdict)
+    assert got == ["discrepancy", "inconclusive"]

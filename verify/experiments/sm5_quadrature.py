@@ -289,6 +289,40 @@ def hook_sweep_max_error(ctx, scheme: str, paper_value: Optional[float] = None):
     return Recomputed(value=v1, methods=methods, settings=_settings(r), detail=detail, inconclusive_reason=reason)
 
 
+def hook_quadpack_family(ctx, printed: str):
+    """fig:SM-quadrature(a), black-box QUADPACK: the paper leaves the sweep points open, and the maximum
+    of an erratic error depends on them.  The family of readings: sweeps of 12, 60, 240, 1000 poles
+    (sm5_quadrature.SWEEP_SIZES_SENSITIVITY, geometric in b_max - b_s), the natural one the audit's main
+    sweep.  Decided by the one rule: confirmed if the natural sweep's maximum rounds to the printed
+    number, inconclusive if only another sweep's does, discrepancy if none does; the whole family is
+    evaluated with --full only (1000 QUADPACK calls take ~2 minutes), so quick mode is inconclusive."""
+    import dataclasses
+
+    from verify.experiments import cached_run
+    from verify.tolerances import printed_half_unit
+
+    base = hook_sweep_max_error(ctx, scheme="quadpack")
+    r = cached_run(ctx, "sm5")
+    fam = dict(r.quadpack_max_by_size)
+    natural = int(r.sweep.b_sing.size)
+    fam[natural] = float(base.value)
+    sizes = sorted(set(SWEEP_SIZES_SENSITIVITY) | {natural})
+    missing = [m for m in sizes if m not in fam]
+    pv, half = float(printed), printed_half_unit(printed)
+    text = ", ".join(f"{m} poles: {fam[m]:.3g}" for m in sizes if m in fam)
+    reproducing = [m for m in sizes if m in fam and abs(fam[m] - pv) <= half]
+    if missing:
+        reason = (f"under-resolved in quick mode; run --full: the maximum of the black-box error depends on the (unstated) sweep points "
+                  f"and the family of sweeps ({', '.join(map(str, sizes))} poles) is evaluated only with --full (here {text})")
+    elif natural not in reproducing and reproducing:
+        reason = f"only the sweep(s) of {', '.join(map(str, reproducing))} poles reproduce the printed maximum; the natural sweep ({natural} poles) does not ({text})"
+    else:
+        reason = None
+    return dataclasses.replace(base, inconclusive_reason=reason,
+                               settings=dict(base.settings) | {"sweep family (max error vs numerics.grad)": text, "natural sweep": f"{natural} poles"},
+                               detail=base.detail + f" Maxima over the family of sweeps: {text}; sweeps whose maximum rounds to {printed}: {', '.join(map(str, reproducing)) or 'none'}.")
+
+
 def hook_newton_residual(ctx, scheme: str):
     from verify.model import Recomputed
     from verify.experiments import cached_run
