@@ -51,7 +51,7 @@ def test_bad_arguments_exit_2_with_usage():
 
 def test_reports_written_and_parseable(tmp_path):
     j, m, x = tmp_path / "r.json", tmp_path / "r.md", tmp_path / "r.xml"
-    r = run("--claim", "sm3.frullani", "--claim", "sec6.setup.gap_quadratic", "--claim", "sm6.kink.g_left", "--quiet",
+    r = run("--claim", "sm3.frullani", "--claim", "sm6.kink.kink_unaware", "--claim", "sm6.kink.g_left", "--quiet",
             "--json", str(j), "--markdown", str(m), "--junit", str(x), "--figures", str(tmp_path / "figs"))
     assert r.returncode == 1, r.stdout + r.stderr
     d = json.loads(j.read_text())
@@ -62,7 +62,7 @@ def test_reports_written_and_parseable(tmp_path):
     cases = {tc.get("name"): tc for tc in root.iter("testcase")}
     assert len(cases) == 3 and root.find(".//skipped") is None
     assert cases["sm6.kink.g_left"].find("failure").get("type") == "discrepancy"
-    assert cases["sec6.setup.gap_quadratic"].find("failure").get("type") == "inconclusive"
+    assert cases["sm6.kink.kink_unaware"].find("failure").get("type") == "inconclusive"
     assert cases["sm3.frullani"].find("failure") is None
 
 
