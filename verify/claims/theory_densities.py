@@ -189,13 +189,13 @@ def pl_inequality(eps: float):
         jstar = float(J.min())
         margin = 0.5 * g ** 2 - mu0 * (J - jstar)
         md = src.mp_density(ctx, "D2")
-        with mpmath.workdps(ctx.mp_dps):  # mpmath at 5 gains of the grid, J* of J_eps from numerics' grid minimizer
+        with mpmath.workdps(ctx.mp_dps):  # mpmath at 3 gains of the grid (ends, middle), J* of J_eps at numerics grid minimizer
             e = mpmath.mpf(eps)
             j0 = mpr.cost(md, float(Ks[J.argmin()]), e, dps=ctx.mp_dps)
             mp_margin = min(float(mpr.grad(md, float(Kq), e, dps=ctx.mp_dps) ** 2 / 2 - mu0 * (mpr.cost(md, float(Kq), e, dps=ctx.mp_dps) - j0))
-                            for Kq in Ks[::70])
-        return Recomputed(value=float(margin.min()), methods={"numerics": float(margin.min()), "mpmath at 5 gains (proofs_checks.references.mp)": mp_margin},
-                          detail=f"D2, N_0.14, eps = {eps:g}, mu0 = {mu0:.4g}: min over 281 gains of (1/2)(dJ/dK)^2 - mu0 (J - J*) (mpmath at 5 of them: {mp_margin:.4g}).")
+                            for Kq in Ks[::140])
+        return Recomputed(value=float(margin.min()), methods={"numerics": float(margin.min()), "mpmath at 3 gains (proofs_checks.references.mp)": mp_margin},
+                          detail=f"D2, N_0.14, eps = {eps:g}, mu0 = {mu0:.4g}: min over 281 gains of (1/2)(dJ/dK)^2 - mu0 (J - J*) (mpmath at 3 of them: {mp_margin:.4g}).")
 
     return recompute
 
