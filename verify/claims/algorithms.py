@@ -40,6 +40,16 @@ def _alg_params(share: int, eta: float, *, mu0: float = 1.0, L0: float = 2.0, C:
                                      delta=delta, Delta_bar=Delta)
 
 
+def _budget_result(share: int, what: str, paper_label: str, worst: float, worst_impl: float, differ: list, head: str) -> Recomputed:
+    """The budget ratio with the paper's rule (the value) and with numerics' implemented rule; passed=False
+    when the implementation's ``what`` (N or n*) differs from the paper's anywhere on the grid."""
+    name = "algorithm1_parameters" if share == 3 else "algorithm2_parameters"
+    where = (f"; the implementation differs from the paper's rule at {len(differ)} point(s), e.g. {differ[0]}" if differ
+             else f"; the implemented {what} equals the paper's everywhere")
+    return Recomputed(value=worst, methods={paper_label: worst, f"numerics.algorithms.{name} (implemented {what})": worst_impl}, passed=not differ,
+                      detail=f"{head}: {worst:.6g} with the paper's {what}, {worst_impl:.6g} with the {what} numerics' {name} uses{where}.")
+
+
 def _n_budget(share: int, factor: float, with_R: bool):
     """The paper's N = ceil(factor * C/(mu0 [R] eta)) gives C/(2 mu0 [R] N) <= eta/share (exact rationals: the
     rule is a ceiling); the N (and R) numerics' Algorithm 1/2 computes must be that N (passed=False otherwise)."""
@@ -61,13 +71,9 @@ def _n_budget(share: int, factor: float, with_R: bool):
                 at_integer = abs(q - round(q)) <= 1e-9 * q and abs(p.N - N) <= 1  # float rounding at a ceiling's jump
                 if p.N != N and not at_integer:
                     differ.append(("N", eta, C, mu, p.N, N))
-        worst, wi = float(worst), float(worst_impl)
-        name = "algorithm1_parameters" if share == 3 else "algorithm2_parameters"
-        return Recomputed(value=worst, methods={"exact rationals: the paper's rule": worst, f"numerics.algorithms.{name} (implemented N)": wi},
-                          passed=not differ,
-                          detail=f"max over {len(CONST_GRID) ** 2 * len(ETA_GRID) * (2 if with_R else 1)} constant/eta combinations of (variance floor)/(eta/{share}): "
-                                 f"{worst:.6g} with the paper's N, {wi:.6g} with the N numerics' {name} uses"
-                                 + (f"; the implementation differs from the paper's rule at {len(differ)} point(s), e.g. {differ[0]}" if differ else "; the implemented N equals the paper's everywhere") + ".")
+        n_points = len(CONST_GRID) ** 2 * len(ETA_GRID) * (2 if with_R else 1)
+        return _budget_result(share, "N", "exact rationals: the paper's rule", float(worst), float(worst_impl), differ,
+                              f"max over {n_points} constant/eta combinations of (variance floor)/(eta/{share})")
 
     return recompute
 
@@ -91,12 +97,8 @@ def _nstar_budget(share: int):
                 x = L_ / m_ * mpmath.log(share * D_ / e_)
             if p.n_star != n and abs(x - mpmath.nint(x)) > 1e-9:
                 differ.append((mu, L, D, eta, p.n_star, n))  # a ceiling at an exact integer may round either way
-        name = "algorithm1_parameters" if share == 3 else "algorithm2_parameters"
-        return Recomputed(value=worst, methods={"mpmath: the paper's rule": worst, f"numerics.algorithms.{name} (implemented n*)": worst_impl},
-                          passed=not differ,
-                          detail=f"max of gamma^n* Delta/(eta/{share}) over the grid (mpmath, 30 digits): {worst:.6g} with the paper's n*, "
-                                 f"{worst_impl:.6g} with the n* numerics' {name} uses"
-                                 + (f"; the implementation differs from the paper's rule at {len(differ)} point(s), e.g. {differ[0]}" if differ else "; the implemented n* equals the paper's everywhere") + ".")
+        return _budget_result(share, "n*", "mpmath: the paper's rule", worst, worst_impl, differ,
+                              f"max of gamma^n* Delta/(eta/{share}) over the grid (mpmath, 30 digits)")
 
     return recompute
 
