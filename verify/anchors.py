@@ -68,10 +68,17 @@ def attach(claims: Sequence[Claim], table: Optional[Mapping[str, Anchor]] = None
     return out
 
 
-def _with_paper_value(recompute, value):
-    """A ``functools.partial`` hook that takes the paper's number (``paper_value=``) gets the resolved one."""
-    if isinstance(recompute, functools.partial) and "paper_value" in recompute.keywords:
-        return functools.partial(recompute.func, *recompute.args, **{**recompute.keywords, "paper_value": value})
+def _with_paper_value(recompute, value, printed=None):
+    """A ``functools.partial`` hook that takes the paper's number (``paper_value=``) gets the resolved one;
+    a hook that takes the number as printed (``printed=``) gets the printed string."""
+    if isinstance(recompute, functools.partial):
+        kw = dict(recompute.keywords)
+        if "paper_value" in kw:
+            kw["paper_value"] = value
+        if "printed" in kw and printed is not None:
+            kw["printed"] = printed
+        if kw != recompute.keywords:
+            return functools.partial(recompute.func, *recompute.args, **kw)
     return recompute
 
 
@@ -95,7 +102,7 @@ def resolve(claim: Claim, paper: Paper) -> tuple[Claim, Optional[str]]:
     if claim.printed != FROM_QUOTE:  # paper_value=FROM_QUOTE: a bound the paper prints (the claim keeps printed=None)
         return dataclasses.replace(claim, paper_value=value, recompute=_with_paper_value(claim.recompute, value)), None
     return dataclasses.replace(claim, printed=printed, paper_value=value, statement=claim.statement.replace("{printed}", printed),
-                               recompute=_with_paper_value(claim.recompute, value)), None
+                               recompute=_with_paper_value(claim.recompute, value, printed)), None
 
 
 def resolve_all(claims: Sequence[Claim], paper: Optional[Paper] = None) -> tuple[list[Claim], dict[str, str]]:

@@ -15,6 +15,7 @@ import numpy as np
 
 import numerics
 from proofs_checks.references import mp as mpr
+from proofs_checks.smoothness import C2_SHRINK, c2_closed_interval
 from verify.claims import _sources as src
 from verify.claims._build import grid, grid_hessians, hessian_value, kstar_value, numerics_kstar
 from verify.experiments import plugin_rates, sgd_rate_claims, variance
@@ -38,8 +39,15 @@ def _assumption(name: str, which: str):
         rep = rho.assumptions()
         if which == "A1":
             return Recomputed(value=bool(rep.a1), detail=f"Density reports: {rep.detail}.")
-        if which == "A2.c2":
-            return Recomputed(value=bool(rep.c2), detail=f"Density reports smoothness C^{rep.smoothness:g}: {rep.detail}.")
+        if which == "A2.c2":  # computed from the mpmath pdf (proofs_checks.smoothness), not read from the declared smoothness
+            c2 = c2_closed_interval(src.mp_density(ctx, name), dps=max(30, ctx.mp_dps))
+            agree = "agrees" if bool(rep.c2) == c2.c2 else "DISAGREES"
+            return Recomputed(value=c2.c2, methods={"mpmath: J(h/2)/J(h), finite-difference rho'' jumps (proofs_checks.smoothness)": c2.ratio,
+                                                    "numerics.Density declared smoothness": float(rep.smoothness)},
+                              detail=f"mpmath pdf on grids of {c2.n} and {2 * c2.n} intervals: the largest jump of the finite-difference rho'' is "
+                                     f"{c2.jump_h:.3g} at h and {c2.jump_h2:.3g} at h/2 (near b = {c2.where:.4g}; ratio {c2.ratio:.3g}; C^2 iff it shrinks, "
+                                     f"ratio <= {C2_SHRINK}, or vanishes): rho is {'C^2' if c2.c2 else 'NOT C^2'}; the density's declared smoothness "
+                                     f"C^{rep.smoothness:g} {agree}.")
         if which == "A2.positive":
             return Recomputed(value=bool(rep.positive_on_closed_interval),
                               detail=f"min rho on [b_min, b_max] = {rep.min_pdf:.3g} at b = {rep.argmin_pdf:.6g} ({rep.detail}).")
@@ -157,9 +165,8 @@ def _d2_const(which: str):
                    "central difference of numerics.grad on the same grid": e[key + "_cd"]}
         if key + "_lc" in e:
             methods["numerics.local_constants"] = e[key + "_lc"]
-        if not ctx.quick:
-            methods["mp_reference.hessian at the extremal grid point"] = src.fnum(
-                mpr.hessian(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
+        # the independent method (issue 11 point 8), in quick mode too: one mpmath Hessian at the extremal point
+        methods["mp_reference.hessian at the extremal grid point"] = src.fnum(mpr.hessian(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
         return Recomputed(value=e[key], methods=methods, settings={"eps range": "eps = 0 (SM6 defines mu0(delta), L0(delta) from eq. hess_Kstar)", "grid": GRID_POINTS},
                           detail=f"Attained at K - K* = {at - numerics_kstar(ctx, 'D2')[0]:+.3g}.")
 
@@ -213,33 +220,54 @@ def _cbar(kind: str):
     return recompute
 
 
+#: The paper does not say over which |K - K*| its 0.2% check of J - J* = (H/2)(K - K*)^2 was made.
+#: The family of readings: the largest |K - K*| of the gaps it reports, (a) every reported gap, from
+#: the warm start K* + 0.05 of fig:sgd-rate (the natural reading: "gaps are reported via" the formula),
+#: (b) gaps <= 1e-4 (the last decade of fig:sgd-rate), (c) gaps <= 1e-5 (the smallest reported),
+#: with |K - K*| = sqrt(2 g/H) for a gap g.  Chosen without looking at the recomputed errors.
+GAP_READINGS = (("every reported gap (from the warm start K* + 0.05)", None), ("gaps <= 1e-4", 1e-4), ("gaps <= 1e-5", 1e-5))
+
+
 def _gap_approx(ctx: AuditContext) -> Recomputed:
+    """The largest relative error of (H/2)(K - K*)^2 against J(K) - J* over |K - K*| <= r, both sides,
+    numerics.cost on 60 offsets and mpmath (mp.cost) at r, for each reading r of :data:`GAP_READINGS`:
+    confirmed if the natural reading meets 0.2%, inconclusive if only another does, discrepancy if none."""
     k, _ = numerics_kstar(ctx, "D2")
     rho = src.density(ctx, "D2")
     cost = numerics.cost
     H = float(numerics.hessian(rho, k))
     J = float(cost(rho, k))
-    offs = np.geomspace(1e-4, WARM_START_OFFSET, 60)
-    errs = []
-    for o in offs:
-        e = 0.0
-        for s in (1.0, -1.0):
-            g = float(cost(rho, k + s * o)) - J
-            e = max(e, abs(H / 2 * o * o - g) / g)
-        errs.append(e)
-    errs_a = np.asarray(errs)
-    ok = offs[errs_a <= GAP_TOLERANCE_PAPER]
-    thr = float(ok.max()) if ok.size else 0.0
-    # second method: mpmath gaps at the threshold and at the warm start
     md = src.mp_density(ctx, "D2")
     km = src.mp_kstar(ctx, "D2")
-    gw = src.fnum(mpr.cost(md, km.k_star + WARM_START_OFFSET, dps=ctx.mp_dps)) - src.fnum(km.j_star)
-    ew_mp = abs(src.fnum(km.hessian) / 2 * WARM_START_OFFSET ** 2 - gw) / gw
-    return Recomputed(value=float(errs_a[-1]), methods={"numerics.cost": float(errs_a[-1]), "mp_reference.cost (K*+0.05)": ew_mp},
-                      settings={"|K - K*| range": f"[1e-4, {WARM_START_OFFSET}] (warm start K* + 0.05)", "density": "D2"},
-                      inconclusive_reason=(f"the paper does not say over which |K - K*| the 0.2% agreement was checked: for D2 the relative error of "
-                                           f"(H/2)(K-K*)^2 is <= 0.2% only for |K - K*| <= {thr:.2g}, and reaches {errs_a[-1]:.1%} at the warm start "
-                                           f"|K - K*| = {WARM_START_OFFSET} (mpmath: {ew_mp:.1%})") if errs_a[-1] > GAP_TOLERANCE_PAPER else None)
+    Hm, Jm = src.fnum(km.hessian), km.j_star
+
+    def worst(r: float) -> tuple[float, float]:
+        e = 0.0
+        for o in np.geomspace(1e-4, r, 60):
+            for sg in (1.0, -1.0):
+                g = float(cost(rho, k + sg * o)) - J
+                e = max(e, abs(H / 2 * o * o - g) / g)
+        em = 0.0
+        for sg in (1.0, -1.0):
+            gm = src.fnum(mpr.cost(md, km.k_star + sg * r, dps=ctx.mp_dps) - Jm)
+            em = max(em, abs(Hm / 2 * r * r - gm) / gm)
+        return e, em
+
+    rows = []
+    for label, gap in GAP_READINGS:
+        r = WARM_START_OFFSET if gap is None else math.sqrt(2 * gap / H)
+        rows.append((label, r) + worst(r))
+    natural = rows[0]
+    meets = [lab for lab, _, e, em in rows if max(e, em) <= GAP_TOLERANCE_PAPER]
+    text = "; ".join(f"{lab}: |K - K*| <= {r:.3g}, error {e:.3%} (mpmath {em:.3%})" for lab, r, e, em in rows)
+    reason = None
+    if natural[0] not in meets and meets:
+        reason = (f"the paper does not say over which |K - K*| the 0.2% agreement was checked; the natural reading (every reported gap) "
+                  f"gives {natural[2]:.2%}, only the reading(s) {', '.join(meets)} meet 0.2% ({text})")
+    return Recomputed(value=max(natural[2], natural[3]), methods={"numerics.cost": natural[2], "mp_reference.cost (mpmath) at |K - K*| = r": natural[3]},
+                      settings={"readings": text, "density": "D2", "natural reading": natural[0]},
+                      detail=f"Relative error of (H/2)(K-K*)^2 against direct quadrature over |K - K*| <= r, both sides ({text}).",
+                      inconclusive_reason=reason)
 
 
 SGD_EPS = 1e-5  # fig:sgd-rate: eps = 1e-5

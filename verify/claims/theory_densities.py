@@ -22,6 +22,7 @@ from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims._build import grid, numerics_kstar
 from verify.model import AuditContext, Recomputed
+from verify.tolerances import ONE_SIDED_RTOL
 
 __all__ = ["hess_decomp", "pv_equals_derivative", "one_sided", "phi_signs", "log_divergence", "variance_leading", "asymmetry_sign",
            "j_le_jeps", "pl_inequality", "boundary_bound", "persistence", "bias_rate", "variance_bound", "unbiased", "parity_delta"]
@@ -36,7 +37,8 @@ def hess_decomp(name: str):
         rho = src.density(ctx, name)
         parts = numerics.hessian_parts(rho, k, 1e-2)
         raw = mpr.hessian_eps_raw(src.mp_density(ctx, name), k, mpmath.mpf("0.01"), dps=ctx.mp_dps)
-        return float(parts.boundary + parts.integral), src.fnum(raw), f"{name}, K = K*, eps = 1e-2: numerics B_eps + I_eps vs mpmath eq. hess_raw;"
+        return (float(parts.boundary + parts.integral), src.fnum(raw), f"{name}, K = K*, eps = 1e-2: numerics B_eps + I_eps vs mpmath eq. hess_raw;",
+                ("numerics.hessian_parts: B_eps + I_eps", "mpmath: eq. hess_raw (proofs_checks.references.mp)"))
 
     return fn
 
@@ -48,30 +50,55 @@ def pv_equals_derivative(name: str):
         h = mpmath.mpf("1e-7")
         cd = (mpr.cost(md, K + h, dps=ctx.mp_dps) - mpr.cost(md, K - h, dps=ctx.mp_dps)) / (2 * h)
         g = numerics.grad(src.density(ctx, name), -1.05)
-        return float(cd), float(g), f"{name}, K = -1.05 (pole interior): mpmath central difference of J (h = 1e-7) vs numerics PV gradient;"
+        return (float(cd), float(g), f"{name}, K = -1.05 (pole interior): mpmath central difference of J (h = 1e-7) vs numerics PV gradient;",
+                ("mpmath: central difference of J (h = 1e-7)", "numerics.grad (PV gradient)"))
 
     return fn
 
 
-def one_sided(name: str, side: int):
-    def fn(ctx):
+def one_sided(name: str):
+    """prop:non-lebesgue-gradient(b): BOTH one-sided difference quotients of J at K = -1.05 tend to the
+    PV gradient.  Each side is Richardson-extrapolated, 2 q(h/2) - q(h) with q(h) = (J(K + h) - J(K))/h at
+    h = +-1e-7 (mpmath J, split at the pole), so its O(h J'') term cancels; both must agree with the PV
+    gradient (mpmath subtraction) to :data:`verify.tolerances.ONE_SIDED_RTOL`."""
+
+    def recompute(ctx: AuditContext) -> Recomputed:
         md = src.mp_density(ctx, name)
-        K = mpmath.mpf("-1.05")
-        h = side * mpmath.mpf("1e-7")
-        q = (mpr.cost(md, K + h, dps=ctx.mp_dps) - mpr.cost(md, K, dps=ctx.mp_dps)) / h
-        return float(q), src.fnum(mpr.grad(md, K, dps=ctx.mp_dps)), f"{name}: {'right' if side > 0 else 'left'} difference quotient of J at K = -1.05 (h = 1e-7) vs PV gradient (mpmath subtraction);"
+        with mpmath.workdps(ctx.mp_dps):
+            K = mpmath.mpf("-1.05")
+            h = mpmath.mpf("1e-7")
+            g = mpr.grad(md, K, dps=ctx.mp_dps)
+            J0 = mpr.cost(md, K, dps=ctx.mp_dps)
+            q = lambda hh: (mpr.cost(md, K + hh, dps=ctx.mp_dps) - J0) / hh  # noqa: E731
+            sides = {side: 2 * q(side * h / 2) - q(side * h) for side in (1, -1)}
+            errs = {side: float(abs(v - g) / abs(g)) for side, v in sides.items()}
+        worst = max(errs.values())
+        return Recomputed(value=worst, methods={"mpmath right quotient (Richardson, h = 1e-7)": float(sides[1]),
+                                                "mpmath left quotient (Richardson, h = -1e-7)": float(sides[-1]),
+                                                "mpmath PV gradient (subtraction)": float(g)},
+                          passed=bool(worst <= ONE_SIDED_RTOL),
+                          detail=f"{name}, K = -1.05: right and left difference quotients of J (Richardson-extrapolated from h = +-1e-7, +-5e-8) "
+                                 f"vs the PV gradient {float(g):.15g}: relative differences {errs[1]:.2g} (right), {errs[-1]:.2g} (left); "
+                                 f"tolerance {ONE_SIDED_RTOL:g}.")
 
-    return fn
+    return recompute
 
 
 def phi_signs(ctx):
-    rho = src.density(ctx, "D2")
+    """phi_K(b) = rho(b) b/(1 + bK) on either side of b_sing, with the numerics pdf (value) and the mpmath pdf (reference)."""
+    rho, md = src.density(ctx, "D2"), src.mp_density(ctx, "D2")
     K = -1.05
     bs = -1 / K
-    phi = lambda b: float(rho.pdf(b)) * b / (1 + b * K)
-    left, right = phi(bs - 1e-9), phi(bs + 1e-9)
-    ok = (left > 1e6) and (right < -1e6)  # -inf*sign(K) = +inf from the left, +inf*sign(K) = -inf from the right (K < 0)
-    return float(ok), 1.0, f"phi_K(b_sing -+ 1e-9) = {left:.3g}, {right:.3g} for K = -1.05 (D2):"
+
+    def signs_ok(pdf) -> tuple[bool, float, float]:
+        phi = lambda b: pdf(b) * b / (1 + b * K)  # noqa: E731
+        left, right = float(phi(bs - 1e-9)), float(phi(bs + 1e-9))
+        return (left > 1e6) and (right < -1e6), left, right  # -inf*sign(K) = +inf from the left, +inf*sign(K) = -inf from the right (K < 0)
+
+    ok, left, right = signs_ok(lambda b: float(rho.pdf(b)))
+    ok_mp, _, _ = signs_ok(lambda b: md.pdf(mpmath.mpf(b)))
+    return (float(ok), float(ok_mp), f"phi_K(b_sing -+ 1e-9) = {left:.3g}, {right:.3g} for K = -1.05 (D2), both signs as stated (1 = yes):",
+            ("numerics pdf: signs as stated", "mpmath pdf (proofs_checks.references.mp): signs as stated"))
 
 
 def log_divergence(name: str):
@@ -84,7 +111,8 @@ def log_divergence(name: str):
         slope = (a2 - a1) / mpmath.log(h1 / h2)
         bs = -1 / K
         C = 2 * md.pdf(bs) * bs / abs(K)
-        return slope, C, f"{name}: d/dlog(1/h) of int_(|s|>h) |phi_K| between h = 1e-4 and 1e-6 vs 2 rho(b_s) b_s/|K| (so the integral diverges);"
+        return (slope, C, f"{name}: d/dlog(1/h) of int_(|s|>h) |phi_K| between h = 1e-4 and 1e-6 vs 2 rho(b_s) b_s/|K| (so the integral diverges);",
+                ("mpmath: d/dlog(1/h) of the truncated integral", "mpmath: 2 rho(b_s) b_s/|K|"))
 
     return fn
 
@@ -96,7 +124,8 @@ def variance_leading(name: str):
         e = mpmath.mpf("1e-5")
         v = mpr.variance_psi(md, k, e, dps=ctx.mp_dps)
         A = mpmath.pi * md.pdf(-1 / k) / (2 * abs(k) ** 3)
-        return v * e, A, f"{name}, K = K*: eps*Var[psi] at eps = 1e-5 by mpmath quadrature vs pi rho(b*)/(2|K*|^3);"
+        return (v * e, A, f"{name}, K = K*: eps*Var[psi] at eps = 1e-5 by mpmath quadrature vs pi rho(b*)/(2|K*|^3);",
+                ("mpmath: eps Var[psi] at eps = 1e-5", "mpmath: pi rho(b*)/(2|K*|^3)"))
 
     return fn
 
@@ -138,7 +167,14 @@ def j_le_jeps(ctx: AuditContext) -> Recomputed:
         J = np.asarray(cost(rho, Ks))
         for e in (1e-3, 1e-1, 1.0):
             worst = min(worst, float(np.min(np.asarray(cost(rho, Ks, eps=e)) - J)))
-    return Recomputed(value=worst, methods={"numerics.cost": worst}, detail="min over D1-D4, 41 gains in the stabilizing window and eps in {1e-3, 0.1, 1} of J_eps - J.")
+    worst_mp = math.inf
+    with mpmath.workdps(ctx.mp_dps):  # mpmath at K* of each density (where J_eps - J is smallest: rho(b_sing) largest nearby)
+        for d in src.DENSITIES:
+            md, km = src.mp_density(ctx, d), src.mp_kstar(ctx, d)
+            for e in ("1e-3", "0.1", "1"):
+                worst_mp = min(worst_mp, float(mpr.cost(md, km.k_star, mpmath.mpf(e), dps=ctx.mp_dps) - km.j_star))
+    return Recomputed(value=worst, methods={"numerics.cost": worst, "mpmath: J_eps(K*) - J* (proofs_checks.references.mp)": worst_mp},
+                      detail=f"min over D1-D4, 41 gains in the stabilizing window and eps in {{1e-3, 0.1, 1}} of J_eps - J (mpmath at K*: {worst_mp:.3g}).")
 
 
 def pl_inequality(eps: float):
@@ -152,8 +188,14 @@ def pl_inequality(eps: float):
         g = np.asarray(numerics.grad(rho, Ks, eps=eps))
         jstar = float(J.min())
         margin = 0.5 * g ** 2 - mu0 * (J - jstar)
-        return Recomputed(value=float(margin.min()), methods={"numerics": float(margin.min())},
-                          detail=f"D2, N_0.14, eps = {eps:g}, mu0 = {mu0:.4g}: min over 281 gains of (1/2)(dJ/dK)^2 - mu0 (J - J*).")
+        md = src.mp_density(ctx, "D2")
+        with mpmath.workdps(ctx.mp_dps):  # mpmath at 3 gains of the grid (ends, middle), J* of J_eps at numerics grid minimizer
+            e = mpmath.mpf(eps)
+            j0 = mpr.cost(md, float(Ks[J.argmin()]), e, dps=ctx.mp_dps)
+            mp_margin = min(float(mpr.grad(md, float(Kq), e, dps=ctx.mp_dps) ** 2 / 2 - mu0 * (mpr.cost(md, float(Kq), e, dps=ctx.mp_dps) - j0))
+                            for Kq in Ks[::140])
+        return Recomputed(value=float(margin.min()), methods={"numerics": float(margin.min()), "mpmath at 3 gains (proofs_checks.references.mp)": mp_margin},
+                          detail=f"D2, N_0.14, eps = {eps:g}, mu0 = {mu0:.4g}: min over 281 gains of (1/2)(dJ/dK)^2 - mu0 (J - J*) (mpmath at 3 of them: {mp_margin:.4g}).")
 
     return recompute
 
@@ -262,5 +304,12 @@ def parity_delta(ctx: AuditContext) -> Recomputed:
     D = w(rhohat, b) - w(rho.pdf, b)
     Dr = w(rhohat, 2 * bs - b) - w(rho.pdf, 2 * bs - b)
     res = float(np.max(np.abs(Dr + D)))
-    return Recomputed(value=res, methods={"float64": res}, passed=bool(res <= 1e-14),
+    md = src.mp_density(ctx, "D2")
+    with mpmath.workdps(30):  # the same algebra with the mpmath pdf at 21 points
+        bsm = -1 / mpmath.mpf(K)
+        rh = lambda x: md.pdf(x) * (1 + mpmath.mpf("0.1") * mpmath.sin(7 * x)) + mpmath.mpf("0.05")  # noqa: E731
+        wm = lambda f, x: f(x) / (f(x) + f(2 * bsm - x))  # noqa: E731
+        res_mp = max(float(abs((wm(rh, 2 * bsm - x) - wm(md.pdf, 2 * bsm - x)) + (wm(rh, x) - wm(md.pdf, x))))
+                     for x in (bsm - mpmath.mpf("0.2") + mpmath.mpf("0.02") * i for i in range(21)))
+    return Recomputed(value=res, methods={"float64": res, "mpmath (30 digits, proofs_checks.references.mp pdf)": res_mp}, passed=bool(res <= 1e-14),
                       detail=f"max |Delta(2b_s - b) + Delta(b)| = {res:.2g} over 401 points for a perturbed estimate rho^ (D2, K = -0.93).")
