@@ -20,7 +20,7 @@ import os
 
 import pytest
 
-from verify.claims import collect
+from verify.selection import all_claims
 from verify.independence import independent_methods, is_independent, is_numeric_result
 from verify.model import AuditContext
 
@@ -70,7 +70,7 @@ FIXED = (
 
 def test_the_fixed_claims_have_an_independent_method() -> None:
     ctx = AuditContext(parallel=False)
-    claims = [c for c in collect() if any(fnmatch.fnmatchcase(c.id, p) for p in FIXED)]
+    claims = [c for c in all_claims() if any(fnmatch.fnmatchcase(c.id, p) for p in FIXED)]
     assert len(claims) >= 30, len(claims)
     missing = []
     try:
@@ -91,7 +91,7 @@ def _report() -> list[dict]:
     from verify.audit import run_audit
     from verify.reports import to_json_dict
 
-    return to_json_dict(run_audit(collect(), AuditContext()))["claims"]
+    return to_json_dict(run_audit(all_claims(), AuditContext()))["claims"]
 
 
 @pytest.mark.slow

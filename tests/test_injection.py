@@ -32,7 +32,7 @@ from typing import Any, Optional
 
 import pytest
 
-from verify.claims import collect
+from verify.selection import all_claims
 from verify.judges import judge
 from verify.model import AuditContext, Claim, Recomputed
 from verify.tolerances import APPROX_FACTOR, IDENTITY_RTOL, printed_half_unit
@@ -52,7 +52,7 @@ REAL = (
 #: claims of the REAL pass that cannot become a discrepancy, and why
 EXEMPT: dict[str, str] = {}
 
-_CLAIMS = collect()
+_CLAIMS = all_claims()  # printed values resolved from their quotes (verify.anchors)
 _BY_ID = {c.id: c for c in _CLAIMS}
 
 
