@@ -1,49 +1,77 @@
-"""A progress indicator for the audit: a bar on a TTY (stderr), plain lines otherwise.
+"""Progress for long runs (the audit, ``verify --figures``, ``verify channel --learn`` / ``--figures``), with tqdm.
+
+On a TTY: a tqdm bar on stderr.  Otherwise (CI logs): the same tqdm, its refreshes written as
+plain lines, at most one every :data:`PLAIN_INTERVAL` seconds (and the last one), so logs stay short.
+``enabled=False`` prints nothing.  :class:`Progress` is the audit's callback ``progress(i, n, claim_id)``;
+:func:`bar` is a tqdm for any loop.
 
 Example
 -------
 >>> import io
->>> p = Progress(stream=io.StringIO(), enabled=True)
+>>> s = io.StringIO()
+>>> p = Progress(stream=s, enabled=True)
 >>> p(0, 2, "a"); p(2, 2, "")
+>>> "2/2" in s.getvalue()
+True
 """
 
 from __future__ import annotations
 
 import sys
-import time
-from typing import Optional, TextIO
+from typing import Any, Iterable, Optional, TextIO
 
-__all__ = ["Progress"]
+from tqdm import tqdm
+
+__all__ = ["PLAIN_INTERVAL", "Progress", "bar"]
+
+#: seconds between two progress lines when the stream is not a TTY
+PLAIN_INTERVAL = 10.0
+
+
+class _Lines:
+    """A file for tqdm that turns its carriage-return refreshes into whole lines (non-TTY streams)."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+
+    def write(self, s: str) -> None:
+        text = s.replace("\r", "\n")
+        for line in text.split("\n"):
+            if line.strip():
+                self.stream.write(line.rstrip() + "\n")
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+
+def bar(iterable: Optional[Iterable[Any]] = None, *, total: Optional[int] = None, desc: str = "", unit: str = "it",
+        enabled: bool = True, stream: Optional[TextIO] = None) -> tqdm:
+    """A tqdm over ``iterable`` (or ``total`` steps): a bar on a TTY, sparse plain lines otherwise."""
+    s = stream if stream is not None else sys.stderr
+    tty = bool(getattr(s, "isatty", lambda: False)())
+    if tty:
+        return tqdm(iterable, total=total, desc=desc, unit=unit, file=s, disable=not enabled, leave=True, dynamic_ncols=True)
+    return tqdm(iterable, total=total, desc=desc, unit=unit, file=_Lines(s), disable=not enabled, leave=True, ncols=90,
+                mininterval=PLAIN_INTERVAL, maxinterval=10 * PLAIN_INTERVAL, ascii=True)
 
 
 class Progress:
-    """Callable ``progress(i, n, claim_id)``: draws a bar on a TTY; plain text otherwise.
+    """Callable ``progress(i, n, claim_id)`` for :func:`verify.audit.run_audit`, drawn by tqdm (:func:`bar`)."""
 
-    When the stream is not a TTY it prints one line every ``plain_every`` claims (and at the
-    end), so CI logs stay short; ``enabled=False`` prints nothing.
-    """
-
-    WIDTH = 30
-
-    def __init__(self, stream: Optional[TextIO] = None, enabled: bool = True, plain_every: int = 25) -> None:
+    def __init__(self, stream: Optional[TextIO] = None, enabled: bool = True, desc: str = "verify") -> None:
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = enabled
-        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
-        self.plain_every = max(1, int(plain_every))
-        self.t0 = time.perf_counter()
+        self.desc = desc
+        self._bar: Optional[tqdm] = None
 
     def __call__(self, i: int, n: int, claim_id: str) -> None:
         if not self.enabled or n == 0:
             return
-        el = time.perf_counter() - self.t0
-        if self.tty:
-            filled = int(self.WIDTH * i / n)
-            bar = "#" * filled + "-" * (self.WIDTH - filled)
-            line = f"\r[{bar}] {i}/{n} {el:5.1f}s {claim_id[:40]:<40}"
-            self.stream.write(line)
-            if i == n:
-                self.stream.write("\n")
-            self.stream.flush()
-        elif i == n or i % self.plain_every == 0:
-            self.stream.write(f"verify: {i}/{n} claims ({el:.1f}s){' next ' + claim_id if claim_id else ''}\n")
-            self.stream.flush()
+        if self._bar is None:
+            self._bar = bar(total=n, desc=self.desc, unit="claim", stream=self.stream)
+        self._bar.update(i - self._bar.n)
+        if claim_id:
+            self._bar.set_postfix_str(claim_id[:40], refresh=False)
+        if i >= n:
+            self._bar.close()
+            self._bar = None

@@ -4,7 +4,8 @@
   on Assumptions 1-2;
 * :mod:`numerics.channel.families`: uniform, Beta, truncated normal, triangular and the
   paper's test densities D1-D4, SM5 (:func:`paper_density`);
-* :mod:`numerics.channel.from_callable`: a validated Density from a user's pdf.
+* :mod:`numerics.channel.from_callable`: a validated Density from a user's pdf;
+* :mod:`numerics.channel.from_samples`: the KDE of observed gains as a Density (:func:`from_samples`).
 
 Example
 -------
@@ -16,6 +17,7 @@ Example
 from numerics.channel.density import SMOOTH, AssumptionReport, Density
 from numerics.channel.families import PAPER_DENSITY_NAMES, beta, paper_density, triangular, truncated_normal, uniform
 from numerics.channel.from_callable import from_callable
+from numerics.channel.from_samples import KDEDensity, from_samples
 
 __all__ = [
     "Density",
@@ -25,6 +27,8 @@ __all__ = [
     "truncated_normal",
     "triangular",
     "from_callable",
+    "from_samples",
+    "KDEDensity",
     "paper_density",
     "PAPER_DENSITY_NAMES",
     "SMOOTH",

@@ -162,7 +162,8 @@ class Density:
             c2: Optional[bool] = None
         else:
             c2 = bool(self.smoothness >= 2)
-        a2 = None if c2 is None else bool(c2 and positive)
+        # rho > 0 fails -> A2 fails whatever the smoothness; undecided only when positivity holds and C^2 is unknown
+        a2 = False if not positive else (None if c2 is None else bool(c2))
         parts = []
         parts.append("A1 holds" if a1 else "A1 fails")
         if not positive:

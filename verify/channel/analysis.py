@@ -28,6 +28,7 @@ import numpy as np
 
 from verify.channel.source import KDE_S, Channel
 from verify.channel.spec import SpecError
+from verify.channel.uncertainty import DEFAULT_RESAMPLES
 
 __all__ = ["DELTA_GRID_FRACTIONS", "MU0_FRACTION", "TAU_FRACTION", "DELTA_RULE", "DEFAULT_ETA", "VARIANCE_GRID",
            "DeltaChoice", "ChannelReport", "recommend_delta", "analyze"]
@@ -106,6 +107,7 @@ class ChannelReport:
     learn: Optional[dict]
     seconds: float
     settings: dict
+    uncertainty: Optional[dict] = None
 
 
 def _enclosure(ch: Channel, ks: Any) -> dict:
@@ -204,7 +206,8 @@ def _algorithm2(rho: Any, ks: Any, c: Any, d: float, eta: float, c_sigma: str, a
 
 
 def analyze(ch: Channel, eta: float = DEFAULT_ETA, *, delta: Optional[float] = None, sigma_sq: str = "variance",
-            c_sigma: str = "variance", alg2_constants: Optional[Sequence[float]] = None) -> ChannelReport:
+            c_sigma: str = "variance", alg2_constants: Optional[Sequence[float]] = None, seed: int = 0,
+            n_resamples: int = DEFAULT_RESAMPLES) -> ChannelReport:
     """K*, its enclosure, the recommended delta, the local constants and both algorithms' parameters.
 
     ``sigma_sq``: "variance" (sup over N_delta of the exact Var[psi~], a valid sigma^2 in the proof of
@@ -212,7 +215,9 @@ def analyze(ch: Channel, eta: float = DEFAULT_ETA, *, delta: Optional[float] = N
     both parameter sets are reported, this one is the one ``learn`` runs.  ``c_sigma``: "variance"
     (measured, see _c_sigma_variance), "formula" (the leading term 2 b_max^2 ||rho||_inf / K_min^2 of
     prop:uniform-variance-bound) or "section6" (the calibrated value of section 6).
-    ``alg2_constants``: (c_R, c_1, c_h); default: section 6's.
+    ``alg2_constants``: (c_R, c_1, c_h); default: section 6's.  A channel estimated from data
+    (``ch.gains``) gets 95% intervals (:mod:`verify.channel.robust`, ``n_resamples`` bootstrap
+    resamples from ``seed``) and parameters chosen to hold over them (:data:`~verify.channel.robust.ROBUST_RULE`).
     """
     import numerics
     from numerics.validation import check_eta as _check_eta
@@ -234,8 +239,15 @@ def analyze(ch: Channel, eta: float = DEFAULT_ETA, *, delta: Optional[float] = N
         except ValueError as exc:
             raise SpecError(f"--delta: {exc}") from None
         dchoice = DeltaChoice(float(delta), d_max, True, "given by --delta", ())
+    unc = None
+    if ch.gains is not None:
+        from verify.channel.robust import robust_choice
+
+        dchoice, c, unc = robust_choice(rho, ks, dchoice, c, seed=seed, n_resamples=n_resamples, given=delta is not None)
     d = dchoice.delta
     alg1 = _algorithm1(rho, ks, c, d, eta, sigma_sq)
     alg2 = _algorithm2(rho, ks, c, d, eta, c_sigma, alg2_constants)
     settings = {"eta": eta, "sigma_sq": sigma_sq, "c_sigma": c_sigma, "s": KDE_S}
-    return ChannelReport(ch, eta, ks, enc, dchoice, c, alg1, alg2, None, time.perf_counter() - t0, settings)
+    if unc is not None:
+        settings = {**settings, "bootstrap_seed": seed, "n_resamples": n_resamples}
+    return ChannelReport(ch, eta, ks, enc, dchoice, c, alg1, alg2, None, time.perf_counter() - t0, settings, unc)

@@ -33,10 +33,6 @@ __all__ = ["Channel", "KDE_S", "build_channel"]
 
 #: smoothness exponent / kernel order used for a KDE channel and for Algorithm 2 (s = 2, the paper's D2 setting)
 KDE_S = 2
-#: the normalisation of a KDE channel on its support is computed on this many Gauss-Legendre cells
-_NORM_CELLS = 20000
-#: from_callable's normalisation check for the KDE channel: the binned KDE is accurate to 1e-6 (numerics.kde)
-_KDE_NORM_TOL = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,45 +124,30 @@ def _needs_args(fn: Any) -> bool:
 
 def _kde_channel(spec: ChannelSpec, x: np.ndarray, support: Optional[tuple[float, float]], path: str) -> Channel:
     import numerics
-    from numerics.kde import algorithm2_bandwidth, kde
 
     if support is not None and (x.min() < support[0] or x.max() > support[1]):
-        raise SpecError(f"--support [{support[0]}, {support[1]}] does not contain the gains (range [{x.min()!r}, {x.max()!r}])")
+        raise SpecError(f"--support [{support[0]}, {support[1]}] does not contain the gains (range [{x.min():.6g}, {x.max():.6g}])")
     lo, hi = support if support is not None else (float(x.min()), float(x.max()))
     if not 0.0 < lo < hi:
-        raise SpecError(f"expected a support 0 < LO < HI, got [{lo!r}, {hi!r}]")
-    h = algorithm2_bandwidth(x, KDE_S)
-    est = kde(x, h, KDE_S, support=(lo, hi))
-    g = np.linspace(lo, hi, _NORM_CELLS + 1)
-    x0, w0 = np.polynomial.legendre.leggauss(8)
-    mid, half = 0.5 * (g[1:] + g[:-1]), 0.5 * (g[1:] - g[:-1])
-    Z = float(np.sum(est.pdf(mid[:, None] + half[:, None] * x0) * w0 * half[:, None]))
-    data = np.sort(x)
-
-    def bootstrap(rng: np.random.Generator, n: int) -> np.ndarray:
-        return data[rng.integers(0, data.size, size=n)]
-
-    name = f"KDE[{Path(path).name}, n={x.size}, s={KDE_S}, h={h:.4g}]"
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # scipy.integrate.quad on a binned piecewise polynomial warns about roundoff
-        try:
-            dens = numerics.from_callable(lambda b: est.pdf(b) / Z, lo, hi, dpdf=lambda b: est.dpdf(b) / Z, smoothness=1.0,
-                                          sampler=bootstrap, name=name, norm_tol=_KDE_NORM_TOL)
-        except ValueError as exc:
-            raise _value_error(path, exc) from None
+        raise SpecError(f"expected a support 0 < LO < HI, got [{lo:.6g}, {hi:.6g}]")
+    try:
+        dens = numerics.from_samples(x, support=support, order=KDE_S, draws="bootstrap",
+                                     name=f"KDE[{Path(path).name}, n={x.size}, s={KDE_S}]")
+    except ValueError as exc:
+        raise _value_error(path, exc) from None
+    h, Z = dens.h, dens.mass
     sup_src = "--support" if support is not None else "[min, max] of the data"
     notes = (
-        f"DENSITY ESTIMATED FROM DATA: rho is the order-{KDE_S} KDE (section 4.3) of {x.size} observed gains from {path}, "
-        f"bandwidth h = stdev (log n/n)^(1/{2 * KDE_S + 1}) = {h:.6g} (Algorithm 2's rule, c_h = 1), "
-        f"restricted to {sup_src} = [{lo:.6g}, {hi:.6g}] and renormalised (mass there {Z:.6f}); every number below is "
-        "computed from this estimate, not from the unknown true channel.",
-        "The KDE with the biweight kernel is only C^1, so Assumption 2 (C^2) is reported as failing for the estimate.",
+        f"DENSITY ESTIMATED FROM DATA: rho is the order-{KDE_S} KDE (section 4.3, numerics.from_samples) of {x.size} "
+        f"observed gains, h = stdev (log n/n)^(1/{2 * KDE_S + 1}) = {h:.4g} (Algorithm 2's rule, c_h = 1), on {sup_src} "
+        f"= [{lo:.6g}, {hi:.6g}] (mass there {Z:.4f}, renormalised). Every number below is computed from this estimate; "
+        "the 95% intervals say how far the data pin it down.",
     )
-    info = {"n": int(x.size), "s": KDE_S, "h": h, "bandwidth_rule": "h = c_h * stdev(B) * (log n / n)^(1/(2s+1)), c_h = 1",
-            "support": [lo, hi], "support_source": sup_src, "mass_on_support": Z, "pdf_error_bound": est.pdf_error_bound,
+    info = {"n": int(x.size), "s": KDE_S, "h": h, "bandwidth_rule": dens.bandwidth_rule,
+            "support": [lo, hi], "support_source": sup_src, "mass_on_support": Z, "pdf_error_bound": dens.estimate.pdf_error_bound,
             "path": str(path)}
     return Channel(spec, dens, None, "no certified enclosure (not analytic / not representable): a KDE of observed gains",
-                   f"KDE of observed gains ({path})", notes, x, info)
+                   f"KDE of {x.size} observed gains ({path})", notes, x, info)
 
 
 def build_channel(spec: Optional[str], *, support: Optional[str] = None, gains_file: Optional[str] = None,

@@ -15,6 +15,7 @@ Example
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 import traceback
@@ -22,6 +23,7 @@ from typing import Any, Optional
 
 from verify.channel.analysis import DEFAULT_ETA
 from verify.channel.learning import DEFAULT_MAX_SAMPLES
+from verify.channel.uncertainty import DEFAULT_RESAMPLES
 
 __all__ = ["add_parser", "run"]
 
@@ -41,7 +43,11 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--learn", action="store_true", help="run Algorithm 1, Algorithm 2 and plug-and-solve on samples from the channel")
     p.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
     p.add_argument("--seeds", type=int, default=20, help="independent runs for --learn (default 20)")
-    p.add_argument("--k0", type=float, default=None, help="warm start in N_delta (default K* + delta/2)")
+    p.add_argument("--k0", type=float, default=None,
+                   help="start gain in N_delta (default: the centre of the stationary interval, moved into N_delta by the preliminary phase)")
+    p.add_argument("--resamples", type=int, default=DEFAULT_RESAMPLES, help=f"bootstrap resamples of --gains-file data (default {DEFAULT_RESAMPLES})")
+    p.add_argument("--figures", metavar="DIR", help="write the density, J(K) and dJ/dK, and (--learn) the learning curves as PNGs into DIR")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--max-samples", type=int, default=DEFAULT_MAX_SAMPLES, help="per-run sample cap of each algorithm")
     p.add_argument("--json", metavar="PATH", help="write the report as JSON (sorted keys)")
     p.add_argument("--markdown", metavar="PATH", help="write the report as Markdown")
@@ -54,7 +60,7 @@ def _fail(msg: str) -> int:
 
 def run(args: argparse.Namespace, parser: Optional[argparse.ArgumentParser] = None) -> int:
     """Run ``verify channel`` for the parsed ``args``: 0 on success, 2 on bad input (one-line message on stderr)."""
-    from verify.channel import ChannelReport, SpecError, analyze, build_channel, learn, summary_text, write_json, write_markdown
+    from verify.channel import SpecError, analyze, build_channel, learn, summary_text, write_json, write_markdown
 
     if not (0.0 < args.eta < 1.0):
         return _fail(f"expected --eta in (0, 1), got {args.eta!r}")
@@ -63,19 +69,28 @@ def run(args: argparse.Namespace, parser: Optional[argparse.ArgumentParser] = No
     if args.seeds < 1:
         return _fail(f"expected --seeds >= 1, got {args.seeds}")
     if args.delta is not None and not args.delta > 0:
-        return _fail(f"expected --delta > 0, got {args.delta!r}")
+        return _fail(f"expected --delta > 0, got {args.delta}")
+    if args.resamples < 20:
+        return _fail(f"expected --resamples >= 20, got {args.resamples}")
     try:
         ch = build_channel(args.spec, support=args.support, gains_file=args.gains_file, column=args.column, smoothness=args.smoothness)
-        rep = analyze(ch, args.eta, delta=args.delta, sigma_sq=args.sigma_sq, c_sigma=args.c_sigma)
+        rep = analyze(ch, args.eta, delta=args.delta, sigma_sq=args.sigma_sq, c_sigma=args.c_sigma, seed=args.seed,
+                      n_resamples=args.resamples)
         if args.learn:
-            L = learn(rep, seed=args.seed, seeds=args.seeds, k0=args.k0, max_samples=args.max_samples)
-            rep = ChannelReport(rep.channel, rep.eta, rep.k_star, rep.enclosure, rep.delta, rep.constants, rep.alg1, rep.alg2, L,
-                                rep.seconds, {**rep.settings, "seed": args.seed, "seeds": args.seeds, "max_samples": args.max_samples})
+            L = learn(rep, seed=args.seed, seeds=args.seeds, k0=args.k0, max_samples=args.max_samples, progress=not args.quiet,
+                      curves=bool(args.figures))
+            rep = dataclasses.replace(rep, learn=L, settings={**rep.settings, "seed": args.seed, "seeds": args.seeds,
+                                                              "max_samples": args.max_samples})
         print(summary_text(rep))
         if args.json:
             write_json(rep, args.json)
         if args.markdown:
             write_markdown(rep, args.markdown)
+        if args.figures:
+            from verify.channel.figures import write_figures
+
+            paths = write_figures(rep, args.figures, progress=not args.quiet)
+            print(f"figures: {', '.join(str(p) for p in paths)}")
         return 0
     except SpecError as exc:
         return _fail(str(exc))
