@@ -12,6 +12,8 @@ come from the *estimator* rather than from the channel: the biweight-type kernel
 rho_hat is C^1 whatever the channel is; Assumption 2 is then reported as *not decided* (``a2 is
 None``) with that reason, not as failing.
 
+Quadrature panels are at most h/8 long (the estimate varies on the scale h; with h/2 the PV Hessian
+of a KDE was 2e-3 off, with h/8 it agrees with the exact one-gain integrals to 1e-5).
 Bandwidth ``"rule"``: Algorithm 2's h = c_h stdev(B) (log n/n)^(1/(2s+1))
 (:func:`numerics.kde.algorithm2_bandwidth`); a float is used as h.  Support: given, or [min B, max B].
 Draws (:meth:`Density.sample`): ``draws="kde"`` inverse-cdf sampling of rho_hat (the density itself),
@@ -168,6 +170,6 @@ def from_samples(samples: Any, support: Optional[tuple[float, float]] = None, or
 
     label = name or f"KDE[n={x.size}, s={order}, h={h:.4g}]"
     base = Density(name=label, lo=lo, hi=hi, _pdf=pdf, _dpdf=dpdf, _sampler=sampler, _cdf=cdf, kinks=(), smoothness=1.0,
-                   endpoint_singular=(False, False), family="kde", params=(h,), scale=min(h / 2.0, (hi - lo) / 16.0))
+                   endpoint_singular=(False, False), family="kde", params=(h,), scale=min(h / 8.0, (hi - lo) / 16.0))
     return KDEDensity(**{f.name: getattr(base, f.name) for f in fields(Density)}, estimate=est, mass=Z,
                       bandwidth_rule=rule, support_source=sup_src)

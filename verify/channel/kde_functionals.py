@@ -14,7 +14,7 @@ phi is the influence function phi_{K*,h} of that proof.  Each one-gain integral 
 near the bump (|t_s| <= 3) by the subtraction PV int p/(t - t_s) = int (p - p(t_s))/(t - t_s) + p(t_s)
 log|(t_c - t_s)/(t_a - t_s)| with synthetic division, and int kappa log|t - t_s| by parts; otherwise
 by 16-point Gauss-Legendre (the integrand is analytic within a Bernstein ellipse of parameter > 5.8:
-error < 1e-20).  H and dH/dK are central differences of phi in K (step 1e-4 |K|: error ~ 1e-8).
+error < 1e-20).  H and dH/dK are central differences of phi in K (step 1e-5 |K|; converged to ~1e-5 relative on a C^1 KDE).
 
 Example
 -------
@@ -36,7 +36,7 @@ import numpy as np
 __all__ = ["OneGainIntegrals", "one_gain_integrals", "FD_STEP"]
 
 #: relative step of the central differences in K
-FD_STEP = 1e-4
+FD_STEP = 1e-5
 #: |t_s| at or below this: the subtraction (closed form); beyond it Gauss-Legendre
 _NEAR = 3.0
 _GL_T, _GL_W = np.polynomial.legendre.leggauss(16)

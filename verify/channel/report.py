@@ -189,7 +189,12 @@ def summary_text(rep: ChannelReport) -> str:
         L += _wrap(f"Algorithm 2: parameters unavailable: {a2['reason']}")
     if d["learn"] is not None:
         L += [""] + _learn_lines(d["learn"], rep.eta)
-    return "\n".join(L)
+    out: list[str] = []
+    for line in L:  # any line still longer than WIDTH is wrapped under its own indentation
+        ind = " " * (len(line) - len(line.lstrip()))
+        out += [line] if len(line) <= WIDTH else textwrap.wrap(line, WIDTH, initial_indent="", subsequent_indent=ind + "  ",
+                                                               break_on_hyphens=False)
+    return "\n".join(out)
 
 
 def write_markdown(rep: ChannelReport, path: str | Path) -> None:

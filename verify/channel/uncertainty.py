@@ -176,26 +176,33 @@ def bootstrap_uncertainty(rho: Any, *, k_hat: Optional[float] = None, seed: int 
                           level: float = 0.95, grid: int = GRID, estimates: Optional[tuple[float, float, float]] = None) -> Uncertainty:
     """Bootstrap and asymptotic intervals of K*, H(K*), J* for a :class:`numerics.KDEDensity` (module docstring).
 
-    ``k_hat``/``estimates`` (K*, H, J*): the point estimates (default :func:`numerics.k_star` of ``rho``);
+    ``estimates`` (K*, H, J*): the point estimates (``verify channel`` passes :func:`numerics.k_star`'s);
+    default: those of the exact KDE from the tabulated one-gain integrals (a root on a coarse grid first);
     resampling from SeedSequence([seed, 16]).
     """
-    import numerics
+    from numerics import KDEDensity
 
-    if not isinstance(rho, numerics.KDEDensity):
+    if not isinstance(rho, KDEDensity):
         raise ValueError(f"rho must be a numerics.KDEDensity (numerics.from_samples), got {type(rho).__name__}")
     if not (isinstance(n_resamples, int) and n_resamples >= 20):
         raise ValueError(f"n_resamples must be an integer >= 20, got {n_resamples!r}")
-    if estimates is None:
-        ks = numerics.k_star(rho)
-        estimates = (ks.k_star, ks.hessian, ks.j_star)
+    n = rho.samples.size
+    ones = np.ones((1, n))
+    if estimates is None and k_hat is None:  # a first root on a coarse grid over the stationary interval
+        a, b = -1.0 / rho.lo, -1.0 / rho.hi
+        coarse = one_gain_integrals(rho, np.linspace(a + 0.02 * (b - a), b - 0.02 * (b - a), 33))
+        k_hat = float(_roots(coarse, _sums(_stacked(coarse), ones), 16)[0][0])
+        if not np.isfinite(k_hat):
+            raise ValueError(f"the PV gradient of {rho.name} has no root with the pole inside the support")
     k0 = float(estimates[0] if k_hat is None else k_hat)
     d_max = min(k0 + 1.0 / rho.lo, -1.0 / rho.hi - k0)
     Kg = np.linspace(k0 - 0.9 * d_max, k0 + 0.9 * d_max, grid)
     table = one_gain_integrals(rho, Kg)
     j_hat = int(np.searchsorted(Kg, k0)) - 1
-    n = rho.samples.size
     method = "BCa" if n <= BCA_MAX_N else "percentile"
     M = _stacked(table)
+    if estimates is None:  # the exact KDE's K*, H, J* from the table (all counts 1)
+        estimates = tuple(float(v[0]) for v in _roots(table, _sums(M, ones), j_hat)[:3])  # type: ignore[assignment]
 
     def stat(idx: np.ndarray, axis: int = -1) -> np.ndarray:
         k, h, j, _ = _roots(table, _sums(M, _counts(idx, n)), j_hat)

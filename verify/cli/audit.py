@@ -57,20 +57,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar, summary counts only")
 
 
-def _write_figures(ctx: object, outdir: str) -> int:
-    """Every figure of :data:`verify.figures.FIGURES` into ``outdir``; 2 if one failed, else 0."""
-    from verify.figures import FIGURES
+def _write_figures(ctx: object, outdir: str, claim_ids: list, progress: bool) -> int:
+    """The figures of the selected claims (:func:`verify.figures.write_figures`) into ``outdir``; 2 if one failed, else 0."""
+    from verify.figures import write_figures
 
-    out = Path(outdir)
-    out.mkdir(parents=True, exist_ok=True)
-    code = 0
-    for name, fn in FIGURES:
-        try:
-            fn(ctx, out)
-        except Exception as exc:
-            print(f"verify: figure {name!r} failed: {type(exc).__name__}: {exc}", file=sys.stderr)
-            code = 2
-    return code
+    return write_figures(ctx, outdir, claim_ids, progress=progress)
 
 
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
@@ -101,7 +92,7 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             reports.write_junit(res, args.junit)
         code = res.exit_code()
         if args.figures:
-            code = max(code, _write_figures(ctx, args.figures))
+            code = max(code, _write_figures(ctx, args.figures, [c.id for c in claims] if args.claim else None, not args.quiet))
         return code
     except Exception:  # the suite itself failed
         traceback.print_exc()

@@ -90,7 +90,7 @@ def run(args: argparse.Namespace, parser: Optional[argparse.ArgumentParser] = No
             from verify.channel.figures import write_figures
 
             paths = write_figures(rep, args.figures, progress=not args.quiet)
-            print(f"figures: {', '.join(str(p) for p in paths)}")
+            print(f"figures written to {args.figures}:\n  {', '.join(p.name for p in paths)}")
         return 0
     except SpecError as exc:
         return _fail(str(exc))

@@ -19,7 +19,8 @@ import numpy as np  # noqa: E402
 
 from verify.experiments.stats import iqr_band  # noqa: E402
 
-__all__ = ["plot_variance", "plot_sgd_rate", "plot_plugin", "plot_sm_quadrature", "write_all", "FIGURE_NAMES"]
+__all__ = ["plot_variance", "plot_sgd_rate", "plot_plugin", "plot_sm_quadrature", "write_all", "writer", "FIGURE_NAMES",
+           "FIGURE_CLAIMS"]
 
 FIGURE_NAMES = ("fig_variance.png", "fig_sgd_rate.png", "fig_plugin.png", "fig_SM_quadrature.png")
 COLORS = {"D1": "tab:blue", "D2": "tab:orange", "D3": "tab:green", "D4": "tab:red"}
@@ -166,3 +167,25 @@ def write_all(ctx: Any, outdir: Path) -> list[Path]:
             plot_sgd_rate(cached_run(ctx, "sgd"), out / FIGURE_NAMES[1]),
             plot_plugin(cached_run(ctx, "plugin"), out / FIGURE_NAMES[2]),
             plot_sm_quadrature(cached_run(ctx, "sm5"), out / FIGURE_NAMES[3])]
+
+
+#: figure key -> (file name, experiment, plot function)
+_WRITERS = {"variance": (FIGURE_NAMES[0], "variance", plot_variance), "sgd_rate": (FIGURE_NAMES[1], "sgd", plot_sgd_rate),
+            "plugin": (FIGURE_NAMES[2], "plugin", plot_plugin), "sm_quadrature": (FIGURE_NAMES[3], "sm5", plot_sm_quadrature)}
+#: figure key -> the claim-id patterns it illustrates (``verify --figures`` with ``--claim``)
+FIGURE_CLAIMS = {"variance": ("fig:variance*", "sec6.variance*"), "sgd_rate": ("fig:sgd-rate*",), "plugin": ("fig:plugin*",),
+                 "sm_quadrature": ("sm5.*",)}
+
+
+def writer(key: str) -> Any:
+    """fn(ctx, outdir) writing the one figure ``key`` of :data:`FIGURE_CLAIMS` (running or reusing its experiment)."""
+    from verify.experiments import cached_run
+
+    name, exp, plot = _WRITERS[key]
+
+    def write(ctx: Any, outdir: Path) -> list[Path]:
+        out = Path(outdir)
+        out.mkdir(parents=True, exist_ok=True)
+        return [plot(cached_run(ctx, exp), out / name)]
+
+    return write
