@@ -41,10 +41,9 @@ def _q(q: QuantityInterval) -> dict:
 
 
 def robust_choice(rho: Any, ks: Any, dchoice: Any, c: Any, *, seed: int, n_resamples: int, given: bool) -> tuple[Any, Any, dict]:
-    """(DeltaChoice, constants, uncertainty dict) by :data:`ROBUST_RULE`; ``given``: delta came from --delta (kept)."""
+    """(DeltaChoice, constants, uncertainty dict) by :data:`ROBUST_RULE`; ``given``: delta came from --delta (kept).
+    ``dchoice`` is the estimate's :class:`~verify.channel.analysis.DeltaChoice`; the result is a copy with the new delta."""
     import numerics
-
-    from verify.channel.analysis import DeltaChoice
 
     u = bootstrap_uncertainty(rho, estimates=(ks.k_star, ks.hessian, ks.j_star), seed=seed, n_resamples=n_resamples)
     k0, (klo, khi) = ks.k_star, u.k_star.bootstrap
@@ -76,7 +75,7 @@ def robust_choice(rho: Any, ks: Any, dchoice: Any, c: Any, *, seed: int, n_resam
         warnings.append(f"{u.no_root} of {u.n_resamples} resamples have no PV root near K_hat (dropped from the intervals)")
     c_used = dataclasses.replace(c_est, mu0=float(mu0), L0=float(L0), cb_bar_sup=float(cb), pl_holds=bool(mu0 > 0))
     rule = dchoice.rule if given else ROBUST_RULE
-    choice = DeltaChoice(float(delta), d_max, dchoice.met, rule, dchoice.candidates)
+    choice = dataclasses.replace(dchoice, delta=float(delta), rule=rule)
     info = {"level": u.level, "method": u.method, "n_resamples": u.n_resamples, "seed": u.seed, "no_root": u.no_root,
             "held_fixed": "bandwidth h and support at their full-sample values",
             "asymptotic_method": "delta method of eq. plug-and-solve-ift: sd(K_hat) = sd(phi_{K*,h}(B))/(Z H sqrt(n))",
