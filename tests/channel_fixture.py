@@ -6,7 +6,7 @@ import numpy as np
 
 import numerics
 
-__all__ = ["beta25", "wavy_pdf", "ramp_pdf", "unnormalized_pdf", "broken", "NOT_CALLABLE"]
+__all__ = ["beta25", "wavy_pdf", "ramp_pdf", "negative_pdf", "unnormalized_pdf", "broken", "NOT_CALLABLE"]
 
 
 def beta25() -> numerics.Density:
@@ -35,3 +35,8 @@ NOT_CALLABLE = 3
 def ramp_pdf(b: np.ndarray) -> np.ndarray:
     """rho(b) = 2 (b - 1/2) on [0.5, 1.5]: a pdf that vanishes at b_min (A2 fails whatever its smoothness)."""
     return 2.0 * (np.asarray(b, dtype=float) - 0.5)
+
+
+def negative_pdf(b: np.ndarray) -> np.ndarray:
+    """Negative near b_min: from_callable refuses it (its message carries numpy floats)."""
+    return 1.5 - 2.0 * np.cos(np.pi * (np.asarray(b, dtype=float) - 0.5)) ** 8

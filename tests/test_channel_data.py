@@ -161,6 +161,12 @@ def test_callable_that_vanishes_reports_a2_fails(tmp_path: Path) -> None:
     assert "A2 fails" in r.stdout and "None" not in r.stdout
 
 
+def test_error_messages_print_plain_numbers() -> None:
+    r = _cli("tests.channel_fixture:negative_pdf", "--support", "0.5,1.5")
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+    assert "nonnegative" in r.stderr and "np." not in r.stderr and "got -0.5 at b = 0.5" in r.stderr
+
+
 def test_progress_is_sparse_without_a_tty() -> None:
     from verify.progress import Progress
 

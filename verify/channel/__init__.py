@@ -11,9 +11,15 @@ Given a gain density rho on [b_min, b_max] (section 2.1), report
   constants mu0, L0, tau, C_b, sigma_star^2 (:func:`numerics.local_constants`, sections 3.3, 4.2, 5.2);
 * the parameters of Algorithm 1 (alg:density-known-pg, section 5.2) and Algorithm 2
   (alg:density-unknown-pg, section 5.3) for a target ``--eta``;
+* for a channel estimated from data (``--gains-file``, :func:`numerics.from_samples`): 95% intervals
+  of K*, H(K*), J* and the basin constants (bootstrap and delta method, :mod:`~verify.channel.uncertainty`)
+  and parameters chosen to hold over them (:mod:`~verify.channel.robust`), with a warning when they cannot;
 * with ``--learn``: Algorithm 1, Algorithm 2 and plug-and-solve (prop:plug-and-solve-rate, section
-  5.5) run on samples from the channel, and the guarantee ratio E[J(K_hat) - J*]/eta with its 95%
-  interval (BCa bootstrap over the independent runs).
+  5.5) run on samples from the channel from a start that does not use K*
+  (:data:`~verify.channel.learning.START_RULE`): K_hat with its spread, the share of runs that
+  succeeded (and why the others failed), and the guarantee ratio E[J(K_hat) - J*]/eta with its 95%
+  interval (BCa bootstrap over the independent runs);
+* with ``--figures DIR``: the density, J(K) and dJ/dK, the learning curves (:mod:`~verify.channel.figures`).
 
 SPEC forms (:func:`parse_spec`): ``beta:2,5@0.3,1.8``; ``truncnorm:1.2,0.4@0.5,2`` (mu, sigma @ lo, hi);
 ``triangular:0.4,0.7,1.9`` (lo, apex, hi); ``uniform:0.5,1.5`` or ``uniform@0.5,1.5``; a paper name
@@ -23,7 +29,9 @@ s = 2 and Algorithm 2's bandwidth stands in for rho; ``--learn`` then resamples 
 
 Modules: :mod:`~verify.channel.spec` (SPEC strings, gains files), :mod:`~verify.channel.source`
 (the Density and its Arb twin), :mod:`~verify.channel.analysis` (K*, N_delta, the parameters),
-:mod:`~verify.channel.learning` (the runs) and :mod:`~verify.channel.report` (JSON, text, Markdown).
+:mod:`~verify.channel.learning` (the runs), :mod:`~verify.channel.kde_functionals`,
+:mod:`~verify.channel.uncertainty`, :mod:`~verify.channel.robust` (data-driven channels),
+:mod:`~verify.channel.figures` and :mod:`~verify.channel.report` (JSON, text, Markdown).
 The command itself is :mod:`verify.cli.channel`; exit status 0 success, 2 bad input (a one-line
 message, no traceback) or an internal failure.
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 import importlib
 import inspect
 import os
+import re
 import sys
 import warnings
 from dataclasses import dataclass, field
@@ -83,8 +84,20 @@ def _arb_from_density(d: Any) -> tuple[Any, str]:
     return None, "no certified enclosure (not analytic / not representable): a Python callable pdf"
 
 
+_NUMPY_REPR = re.compile(r"np\.(?:float|int|bool_?)\w*\(([^()]*)\)")
+
+
+def plain_numbers(msg: str) -> str:
+    """A message with numpy reprs replaced by the numbers: 'np.float64(0.3035)' -> '0.3035'.
+
+    >>> plain_numbers("got np.float64(-0.5) at b = np.float64(0.75)")
+    'got -0.5 at b = 0.75'
+    """
+    return _NUMPY_REPR.sub(r"\1", msg)
+
+
 def _value_error(spec: str, exc: Exception) -> SpecError:
-    msg = " ".join(str(exc).split())
+    msg = plain_numbers(" ".join(str(exc).split()))
     return SpecError(f"invalid channel {spec!r}: {msg}")
 
 

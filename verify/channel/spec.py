@@ -177,7 +177,7 @@ def load_gains(path: str | Path, column: Optional[str] = None) -> np.ndarray:
     if out.size < MIN_GAINS:
         raise SpecError(f"--gains-file {str(p)!r} has {out.size} gains; expected at least {MIN_GAINS}")
     if not np.ptp(out) > 0:
-        raise SpecError(f"--gains-file {str(p)!r}: all {out.size} gains equal {out[0]!r}; expected a non-degenerate sample")
+        raise SpecError(f"--gains-file {str(p)!r}: all {out.size} gains equal {float(out[0])!r}; expected a non-degenerate sample")
     return out
 
 

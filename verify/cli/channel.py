@@ -54,7 +54,9 @@ def add_parser(subparsers: Any) -> None:
 
 
 def _fail(msg: str) -> int:
-    print(f"verify channel: error: {msg}", file=sys.stderr)
+    from verify.channel.source import plain_numbers
+
+    print(f"verify channel: error: {plain_numbers(msg)}", file=sys.stderr)
     return 2
 
 
