@@ -29,7 +29,7 @@ from verify.channel.uncertainty import bootstrap_uncertainty
 ROOT = Path(__file__).resolve().parents[1]
 BETA = (2.0, 5.0, 0.3, 1.8)
 #: coverage test: data sets, gains per set, resamples per set, K grid
-COVERAGE_SETS, COVERAGE_N, COVERAGE_RESAMPLES, COVERAGE_GRID = 200, 200, 100, 33
+COVERAGE_SETS, COVERAGE_N, COVERAGE_RESAMPLES, COVERAGE_GRID = 200, 300, 100, 33
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:

@@ -128,7 +128,8 @@ def learn(rep: ChannelReport, *, seed: int = 0, seeds: int = 20, k0: Optional[fl
     SeedSequence([seed, j]) spawned into ``seeds`` runs (numerics.streams.DirectStream).  A KDE
     channel's sampler resamples the observed gains (bootstrap).  Start: :data:`START_RULE` (never K*;
     the preliminary phase uses SeedSequence([seed, 0])) unless ``k0`` is given.  ``progress``: a tqdm
-    bar over the phases (verify.progress.bar).  Gaps J(K) - J* by numerics.cost under the channel's density; "final" is the
+    bar over the runs (verify.progress.bar); the runs are executed one by one, each on its own child
+    stream, with the numbers of the batched run.  Gaps J(K) - J* by numerics.cost under the channel's density; "final" is the
     algorithm's output K^(n*), "tail" the mean of the last half of the iterates (what section 6 reports).
     """
     from numerics.algorithms import Algorithm2Constants, algorithm1, algorithm2, nbhd, plug_and_solve
@@ -138,62 +139,78 @@ def learn(rep: ChannelReport, *, seed: int = 0, seeds: int = 20, k0: Optional[fl
 
     rho, ks, c, d, eta = rep.channel.density, rep.k_star, rep.constants, rep.delta.delta, rep.eta
     interval = nbhd(ks.k_star, d)  # N_delta: the algorithms' projection set, an input of Algorithms 1 and 2
-    pbar = bar(total=4, desc="verify channel --learn", unit="phase", enabled=progress)
+    pbar = bar(total=1 + 3 * seeds, desc="verify channel --learn", unit="run", enabled=progress)
     pbar.set_postfix_str("start", refresh=True)
     if k0 is None:
         K0, start = start_gains(rho, interval, seeds, seed)
     else:
         if not interval[0] <= float(k0) <= interval[1]:
-            raise SpecError(f"expected --k0 inside N_delta = [{interval[0]:.6g}, {interval[1]:.6g}], got {k0!r}")
+            raise SpecError(f"expected --k0 inside N_delta = [{interval[0]:.6g}, {interval[1]:.6g}], got {k0}")
         K0, start = np.full(seeds, float(k0)), {"rule": f"K0 = {float(k0):.6g} given by --k0", "k0_mean": float(k0), "prelim_samples": 0}
     pbar.update(1)
     out: dict = {"seed": seed, "seeds": seeds, "k0": float(np.mean(K0)), "start": start, "samples": "bootstrap resampling of the observed gains"
                  if rep.channel.gains is not None else "i.i.d. draws from the channel density (DirectStream)"}
     js = float(ks.j_star)
     cur: dict = {}
-    pbar.set_postfix_str("Algorithm 1", refresh=True)
+
+    def runs(family: int, label: str, one: Any) -> list:
+        """one(stream, k0) for each run r: stream r of SeedSequence([seed, family]).spawn(seeds) (what a batched
+        DirectStream(..., n_seeds=seeds) gives run r), so the numbers do not depend on running them one by one."""
+        res = []
+        for r, (child, k) in enumerate(zip(np.random.SeedSequence([seed, family]).spawn(seeds), K0)):
+            pbar.set_postfix_str(f"{label} {r + 1}/{seeds}", refresh=False)
+            res.append(one(DirectStream(rho, child), float(k)))
+            pbar.update(1)
+        return res
+
+    def cat(res: list, name: str) -> np.ndarray:
+        return np.concatenate([np.atleast_1d(getattr(r, name)) for r in res])
+
+    def curves_of(res: list) -> Optional[np.ndarray]:
+        return _gap_curves(rho, np.vstack([r.iterates for r in res]), js) if curves else None
+
+    t = time.perf_counter()
     if rep.alg1.get("available"):
-        t = time.perf_counter()
         try:
-            st = DirectStream(rho, np.random.SeedSequence([seed, 1]), n_seeds=seeds)
-            r1 = algorithm1(rho, eta, st, delta=d, k0=K0, constants=c, sigma_sq=rep.alg1["sigma_sq"],
-                         sigma_sq_source=rep.alg1["sigma_sq_source"], max_samples=max_samples, record=curves)
-            cur["algorithm1"] = _gap_curves(rho, r1.iterates, js)
-            out["algorithm1"] = {"final": _gap_row(rho, eta, r1.k_hat, js, seed + 11), "tail": _gap_row(rho, eta, r1.k_tail_average, js, seed + 12),
-                                 "samples_per_run": int(r1.samples_used), "seconds": time.perf_counter() - t,
-                                 "success": _success(rho, eta, r1.k_hat, js)}
+            r1 = runs(1, "Algorithm 1", lambda st, k: algorithm1(rho, eta, st, delta=d, k0=k, constants=c, sigma_sq=rep.alg1["sigma_sq"],
+                                                                 sigma_sq_source=rep.alg1["sigma_sq_source"], max_samples=max_samples,
+                                                                 record=curves))
+            cur["algorithm1"] = curves_of(r1)
+            kh = cat(r1, "k_hat")
+            out["algorithm1"] = {"final": _gap_row(rho, eta, kh, js, seed + 11), "tail": _gap_row(rho, eta, cat(r1, "k_tail_average"), js, seed + 12),
+                                 "samples_per_run": int(r1[0].samples_used), "seconds": time.perf_counter() - t,
+                                 "success": _success(rho, eta, kh, js)}
             out["algorithm1"]["verdict"] = _verdict(out["algorithm1"]["final"], True)
         except ValueError as exc:
             out["algorithm1"] = {"skipped": " ".join(str(exc).split())}
     else:
         out["algorithm1"] = {"skipped": rep.alg1.get("reason", "parameters unavailable")}
-    pbar.update(1)
-    pbar.set_postfix_str("Algorithm 2", refresh=True)
+    pbar.n = 1 + seeds
     if rep.alg2.get("available"):
         a2 = rep.alg2
         t = time.perf_counter()
         try:
-            st = DirectStream(rho, np.random.SeedSequence([seed, 2]), n_seeds=seeds)
             alg2_setup = Algorithm2Constants(s=KDE_S, support=rho.support, delta=d, k_center=ks.k_star, c_R=a2["c_R"], c_1=a2["c_1"],
                                              c_h=a2["c_h"], C_sigma=a2["C_sigma"], mu0=c.mu0, L0=c.L0, cb_bar=a2["cb_bar"], tau=a2["tau"])
-            r2 = algorithm2(eta, st, alg2_setup, k0=K0, max_samples=max_samples, record=curves)
-            cur["algorithm2"] = _gap_curves(rho, r2.iterates, js)
-            out["algorithm2"] = {"final": _gap_row(rho, eta, r2.k_hat, js, seed + 21), "tail": _gap_row(rho, eta, r2.k_tail_average, js, seed + 22),
-                                 "samples_per_run": int(r2.samples_used), "h_mean": float(np.mean(r2.h)), "seconds": time.perf_counter() - t,
-                                 "success": _success(rho, eta, r2.k_hat, js)}
+            r2 = runs(2, "Algorithm 2", lambda st, k: algorithm2(eta, st, alg2_setup, k0=k, max_samples=max_samples, record=curves))
+            cur["algorithm2"] = curves_of(r2)
+            kh = cat(r2, "k_hat")
+            out["algorithm2"] = {"final": _gap_row(rho, eta, kh, js, seed + 21), "tail": _gap_row(rho, eta, cat(r2, "k_tail_average"), js, seed + 22),
+                                 "samples_per_run": int(r2[0].samples_used), "h_mean": float(np.mean(cat(r2, "h"))),
+                                 "seconds": time.perf_counter() - t, "success": _success(rho, eta, kh, js)}
             out["algorithm2"]["verdict"] = _verdict(out["algorithm2"]["final"], True)
         except ValueError as exc:
             out["algorithm2"] = {"skipped": " ".join(str(exc).split())}
-        pbar.update(1)
-        pbar.set_postfix_str("plug-and-solve", refresh=True)
+        pbar.n = 1 + 2 * seeds
         t = time.perf_counter()
         try:
-            st = DirectStream(rho, np.random.SeedSequence([seed, 3]), n_seeds=seeds)
-            x = st.draw(int(a2["n1"]))
-            r3 = plug_and_solve(x, KDE_S, rho.support, K0, search_interval=interval, c_h=a2["c_h"])
-            out["plug_and_solve"] = {"final": _gap_row(rho, eta, r3.k_hat, js, seed + 31), "n1": int(r3.n1),
-                                     "roots_found": int(np.sum(r3.found)), "seconds": time.perf_counter() - t,
-                                     "success": _success(rho, eta, r3.k_hat, js, r3.found)}
+            n1 = int(a2["n1"])
+            r3 = runs(3, "plug-and-solve", lambda st, k: plug_and_solve(st.draw(n1), KDE_S, rho.support, k, search_interval=interval,
+                                                                        c_h=a2["c_h"]))
+            kh, found = cat(r3, "k_hat"), cat(r3, "found")
+            out["plug_and_solve"] = {"final": _gap_row(rho, eta, kh, js, seed + 31), "n1": int(r3[0].n1),
+                                     "roots_found": int(np.sum(found)), "seconds": time.perf_counter() - t,
+                                     "success": _success(rho, eta, kh, js, found)}
             out["plug_and_solve"]["verdict"] = _verdict(out["plug_and_solve"]["final"], False)
         except ValueError as exc:
             out["plug_and_solve"] = {"skipped": " ".join(str(exc).split())}
@@ -201,8 +218,7 @@ def learn(rep: ChannelReport, *, seed: int = 0, seeds: int = 20, k0: Optional[fl
         why = rep.alg2.get("reason", "parameters unavailable")
         out["algorithm2"] = {"skipped": why}
         out["plug_and_solve"] = {"skipped": why}
-        pbar.update(1)
-    pbar.update(1)
+    pbar.n = 1 + 3 * seeds
     pbar.close()
     out["_curves"] = cur
     return out

@@ -83,9 +83,9 @@ def _g(x: Any, n: int = 4) -> str:
         v = float(x)
     except (TypeError, ValueError):
         return str(x)
-    if v == int(v) and abs(v) < 1e15 and isinstance(x, (int, np.integer)):
-        return str(int(v))
-    return f"{v:.{n}g}"
+    if isinstance(x, (int, np.integer)):
+        return str(int(x))
+    return repr(v) if n >= 17 else f"{v:.{n}g}"  # 17 digits: the shortest repr that round-trips
 
 
 def _ci(pair: Any, n: int = 4) -> str:
