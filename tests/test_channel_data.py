@@ -136,7 +136,7 @@ def test_learner_start_never_uses_kstar(monkeypatch: pytest.MonkeyPatch) -> None
 def test_gains_file_cli_output_and_json(tmp_path: Path) -> None:
     csvf = _gains_csv(tmp_path, n=1000)
     j, figs = tmp_path / "r.json", tmp_path / "figs"
-    r = _cli("--gains-file", str(csvf), "--column", "B", "--learn", "--seeds", "4", "--resamples", "100",
+    r = _cli("--gains-file", str(csvf), "--column", "B", "--eta", "0.05", "--learn", "--seeds", "4", "--resamples", "100",
              "--json", str(j), "--figures", str(figs))
     assert r.returncode == 0, r.stderr
     out = r.stdout
