@@ -210,9 +210,11 @@ def write_markdown(rep: ChannelReport, path: str | Path) -> None:
         val = k["value"] if key == "k_star" else k[key]
         ball = f"{e[key + '_mid']} ± {_g(e[key + '_rad'], 3)}" if e["certified"] else "-"
         iv = "" if d["uncertainty"] is None else f" (95% CI {_ci(d['uncertainty'][key]['bootstrap'])})"
-        out.append(f"| {q} | {_g(val, 17)}{iv} | {ball} |")
+        out.append(f"| {q} | {_g(val, 17 if e['certified'] else (5 if d['uncertainty'] else 10))}{iv} | {ball} |")
     if not e["certified"]:
         out += ["", e["reason"]]
+    for w in ([] if d["uncertainty"] is None else d["uncertainty"]["warnings"]):
+        out += ["", f"> **Warning:** {w}"]
     dd = d["delta"]
     out += ["", "## Basin and local constants", "", f"delta = {_g(dd['chosen'])} ({dd['rule']}; rule met: {dd['rule_met']}).", "",
             "| constant | value |", "|---|---|"]
