@@ -125,3 +125,13 @@ def test_subcommands():
     assert r.returncode == 2 and r.stderr.strip() == "verify channel: error: unrecognized arguments: --bogus (see verify channel --help)"
     r = run("list", "--claim", "no.such.claim*")
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and r.stderr.startswith("verify list: error:") and "matches no claim id" in r.stderr
+
+
+def test_channel_report_into_a_missing_folder_is_one_line_before_the_analysis():
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "verify", "channel", "D2", "--json", "/no/such/folder/x.json"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert r.stderr.strip().count("\n") == 0 and "/no/such/folder" in r.stderr and r.stdout == ""

@@ -25,7 +25,6 @@ from __future__ import annotations
 import argparse
 import sys
 import traceback
-from pathlib import Path
 
 from verify.cli import listing
 from verify.cli._paths import add_output, check_outputs

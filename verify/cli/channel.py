@@ -74,6 +74,14 @@ def run(args: argparse.Namespace, parser: Optional[argparse.ArgumentParser] = No
         return _fail(f"expected --delta > 0, got {args.delta}")
     if args.resamples < 20:
         return _fail(f"expected --resamples >= 20, got {args.resamples}")
+    from verify.cli._paths import check_output
+
+    try:  # before the analysis: a report path that cannot be written is bad input
+        for flag, path, folder in (("--json", args.json, False), ("--markdown", args.markdown, False), ("--figures", args.figures, True)):
+            if path:
+                check_output(path, flag, folder)
+    except ValueError as exc:
+        return _fail(str(exc))
     try:
         ch = build_channel(args.spec, support=args.support, gains_file=args.gains_file, column=args.column, smoothness=args.smoothness)
         rep = analyze(ch, args.eta, delta=args.delta, sigma_sq=args.sigma_sq, c_sigma=args.c_sigma, seed=args.seed,
