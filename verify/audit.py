@@ -24,6 +24,7 @@ import traceback
 from dataclasses import dataclass
 from typing import Any, Callable, Optional, Sequence
 
+from verify.certify import certify
 from verify.findings import SEVERITIES, classify
 from verify.judges import judge
 from verify.model import VERDICTS, AuditContext, CheckNotFound, Claim, Outcome
@@ -76,7 +77,7 @@ def run_claim(claim: Claim, ctx: AuditContext) -> Outcome:
         o = Outcome(claim, "error", f"Check could not run: {type(exc).__name__}: {exc}", None)
         tb = traceback.format_exc(limit=6)
     dt = time.perf_counter() - t0
-    return classify(dataclasses.replace(o, seconds=dt, traceback=tb))
+    return certify(classify(dataclasses.replace(o, seconds=dt, traceback=tb)), ctx)
 
 
 def run_audit(

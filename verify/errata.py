@@ -93,7 +93,10 @@ def evidence_text(o: Outcome) -> str:
         parts.append(f"95 % interval [{short(r.interval[0])}, {short(r.interval[1])}]")
     if getattr(o, "certified", None):
         lo, hi = o.enclosure or (None, None)
-        parts.append(f"certified enclosure [{lo!r}, {hi!r}]")
+        parts.append(f"CERTIFIED (Arb) enclosure [{lo!r}, {hi!r}], disjoint from the printed interval" if o.verdict == "discrepancy"
+                     else f"CERTIFIED (Arb) enclosure [{lo!r}, {hi!r}]")
+    elif getattr(o, "certified", None) is False and o.severity == "value":
+        parts.append(f"not certified: {getattr(o, 'certified_reason', None) or 'no enclosure'}")
     return "; ".join(parts) if parts else o.detail
 
 

@@ -242,7 +242,8 @@ class Outcome:
     For a discrepancy, :mod:`verify.findings` sets ``severity`` (one of
     :data:`verify.findings.SEVERITIES`), ``correction`` (what a referee can paste) and ``cause`` (an id
     shared by every claim that follows from the same error of the paper); ``certified`` and
-    ``enclosure`` carry a rigorous Arb enclosure of the recomputed value where one exists."""
+    ``enclosure`` carry a rigorous Arb enclosure of the recomputed value where one exists, and
+    ``certified_reason`` says what it was compared with or why there is none (:mod:`verify.certify`)."""
 
     claim: Claim
     verdict: str
@@ -256,3 +257,4 @@ class Outcome:
     cause: Optional[str] = None
     certified: Optional[bool] = None
     enclosure: Optional[tuple[float, float]] = None
+    certified_reason: Optional[str] = None

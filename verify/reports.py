@@ -51,6 +51,7 @@ def _outcome_dict(o: Outcome) -> dict[str, Any]:
         "cause": o.cause,
         "certified": o.certified,
         "enclosure": None if o.enclosure is None else [json_scalar(o.enclosure[0]), json_scalar(o.enclosure[1])],
+        "certified_reason": o.certified_reason,
         "recomputed": None if r is None else {
             "value": json_scalar(r.value),
             "methods": {str(k): json_scalar(v) for k, v in r.methods.items()},
