@@ -65,8 +65,10 @@ def range_enclosure(f: SeriesFn, u: arb, v: arb) -> arb:
     m, r = box.mid(), box.rad()
     cm = f(m, 2).coeffs()
     c2 = f(box, 3).coeffs()[2]
-    dev = arb(0, r)
-    return cm[0] + cm[1] * dev + c2 * arb(r * r / 2, r * r / 2)
+    dev = arb(0, r)  # x - m in [-r, r] (the radius is rounded up)
+    half = (r * r / 2).upper()  # an exact point >= r^2/2
+    sq = arb(half, half)  # contains [0, r^2], the range of (x - m)^2
+    return cm[0] + cm[1] * dev + c2 * sq
 
 
 def extreme(f: SeriesFn, lo: arb, hi: arb, kind: str = "min", tol: float = 1e-12, pieces: int = 16) -> Extreme:
