@@ -118,6 +118,14 @@ def float64_value(cid: str) -> tuple[float, float]:
         delta = float(cid.rsplit("delta", 1)[-1])
         lo, hi = _basin(delta)
         return _extreme64(_h("D2"), lo, hi, "max") / _extreme64(_h("D2"), lo, hi, "min"), 2 * BASIN_RTOL
+    if cid in ("fig:variance.naive_slope.D4", "sm6.d4.variance_slope"):
+        from verify.experiments.stats import loglog_slope
+        from verify.experiments.variance import FIT_RANGE, variance_settings
+
+        rho, k = numerics.paper_density("D4"), _kstar("D4")
+        eps = np.array(variance_settings(CTX.mode).eps)
+        var = np.array([float(numerics.estimator_moments("naive", rho, k, e).variance) for e in eps])
+        return loglog_slope(eps, var, FIT_RANGE).slope, 1e-12  # the float64 moments are within ~4e-14
     raise KeyError(cid)
 
 
@@ -183,12 +191,32 @@ def test_an_enclosure_straddling_an_end_of_the_printed_interval_is_not_certified
 
 @pytest.mark.parametrize("cid", ["sec6.setup.hessian.D4", "rem:A3-generic.hessian.D4", "sm6.kink.H4", "sm6.kink.g_left",
                                  "sec6.setup.tau_basin.D2", "sec6.setup.cbar_sup.D2", "sm6.basin.ratio.delta0.05",
-                                 "sm6.basin.ratio.delta0.20"])
+                                 "sm6.basin.ratio.delta0.20", "fig:variance.naive_slope.D4", "sm6.d4.variance_slope"])
 def test_the_value_discrepancies_are_certified(cid):
     o = certify(_outcome(cid, "discrepancy"), CTX)
     assert o.certified is True and "disjoint" in o.certified_reason
     lo, hi = o.enclosure
     assert lo <= hi and hi - lo < 1e-12 * max(1.0, abs(lo))
+
+
+def test_the_exact_variance_slope_never_contradicts_a_monte_carlo_verdict_by_name():
+    """A Monte-Carlo 'confirmed' with an exact slope outside the printed interval: not certified, and said so."""
+    o = certify(_outcome("sm6.d4.variance_slope", "confirmed"), CTX)
+    assert o.certified is False and "Monte-Carlo verdict" in o.certified_reason and "exact-variance slope" in o.certified_reason
+
+
+def test_exact_naive_variance_matches_numerics_moments():
+    from proofs_checks.certified.variance import naive_variance
+    from proofs_checks.references.arb import enclosures
+
+    for name in ("D1", "D2", "D4"):
+        rho, k = numerics.paper_density(name), _kstar(name)
+        with flint.ctx.workprec(PREC):
+            ks = enclosures(name).k_star
+            for e in (1e-1, 1e-4, 1e-7):
+                v = naive_variance(arb_density(name), ks, arb(e))
+                ref = float(numerics.estimator_moments("naive", rho, k, e).variance)
+                assert abs(float(v.mid()) / ref - 1) < 1e-13 and float(v.rad()) < 1e-20 * ref
 
 
 def test_an_uncertifiable_value_discrepancy_says_why():

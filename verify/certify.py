@@ -54,6 +54,7 @@ class Certificate:
 
     ball: object
     method: str
+    exact_of: str = ""  # set when the ball encloses the exact counterpart of a Monte-Carlo headline value
 
 
 _K = "certified root of the PV gradient (Arb closed forms / contour; proofs_checks.references.arb)"
@@ -141,6 +142,32 @@ def _kink(side: str) -> Callable[[AuditContext], Certificate]:
     return fn
 
 
+def _variance_slope(name: str) -> Callable[[AuditContext], Certificate]:
+    """The least-squares slope of log Var[psi] (exact moments, proofs_checks.certified.variance) on the
+    eps grid and fit range of verify.experiments.variance, at the certified K*."""
+
+    def fn(ctx: AuditContext) -> Certificate:
+        import flint
+        from flint import arb
+
+        from proofs_checks.certified import polynomial_density
+        from proofs_checks.certified.variance import loglog_slope, naive_variance
+        from proofs_checks.references.arb import PREC
+        from verify.experiments.variance import FIT_RANGE, variance_settings
+
+        lo, hi = FIT_RANGE
+        grid = [e for e in variance_settings(ctx.mode).eps if lo * (1 - 1e-9) <= e <= hi * (1 + 1e-9)]
+        dens, ks = polynomial_density(name), _arb_ball(ctx, name).k_star
+        with flint.ctx.workprec(PREC):
+            xs = [arb(e) for e in grid]
+            slope = loglog_slope(xs, [naive_variance(dens, ks, x) for x in xs])
+        return Certificate(slope, f"least-squares slope of log Var[psi] of {name} over the {len(grid)} grid points eps in "
+                                  f"[{lo:g}, {hi:g}] of fig:variance(a), Var[psi] in closed form (Arb) at the certified K*",
+                           exact_of="the exact-variance slope (the verdict reads the Monte-Carlo slope)")
+
+    return fn
+
+
 def _registry() -> dict[str, Callable[[AuditContext], Certificate]]:
     out: dict[str, Callable[[AuditContext], Certificate]] = {}
     for d in ("D1", "D2", "D3", "D4"):
@@ -164,6 +191,8 @@ def _registry() -> dict[str, Callable[[AuditContext], Certificate]]:
         "sec6.setup.tau_basin.D2": _tau("basin"),
         "sec6.setup.cbar.D2": _cbar("kstar"),
         "sec6.setup.cbar_sup.D2": _cbar("sup"),
+        "fig:variance.naive_slope.D4": _variance_slope("D4"),
+        "sm6.d4.variance_slope": _variance_slope("D4"),
     })
     return out
 
@@ -181,10 +210,6 @@ NOT_CERTIFIABLE: tuple[tuple[str, str], ...] = (
     ("sm5.sweep.parity_shell", "a float64 round-off figure: the largest error of one float64 implementation over a pole sweep "
                                "depends on its rounding, not on mathematics, so it has no exact value to enclose (the exact "
                                "gradients it is measured against are well-defined; its error is not)"),
-    ("fig:variance.naive_slope.*", "a least-squares slope of Monte-Carlo log Var[psi] over an eps grid; the exact-variance "
-                                   "slope (Var[psi] at each eps as an acb.integral) is not enclosed yet"),
-    ("sm6.d4.variance_slope", "a least-squares slope of Monte-Carlo log Var[psi] over an eps grid; the exact-variance "
-                              "slope (Var[psi] at each eps as an acb.integral) is not enclosed yet"),
     ("fig:*", _MC),
     ("sec5.1.*", _MC),
     ("sm6.tail.*", _MC),
@@ -215,7 +240,7 @@ def printed_set(claim: Claim) -> Optional[tuple[Optional[Fraction], Optional[Fra
     >>> printed_set(c)[4]
     '[12.955, 12.965]'
     """
-    if claim.rule == "value" and claim.printed is not None:
+    if claim.rule in ("value", "rate") and claim.printed is not None:
         p = _exact(claim.printed)
         if p is None:
             return None
@@ -293,8 +318,10 @@ def certify(o: Outcome, ctx: AuditContext) -> Outcome:
     want = "outside" if o.verdict == "discrepancy" else "inside"
     ok = pos == want
     rel = {"outside": "disjoint from", "inside": "inside", "straddles": "straddling an end of"}[pos]
-    text = f"Arb ball {_ball_text(cert.ball)} ({cert.method}) is {rel} the printed set {s[4]}"
+    what = f" of {cert.exact_of}" if cert.exact_of else ""
+    text = f"Arb ball{what} {_ball_text(cert.ball)} ({cert.method}) is {rel} the printed set {s[4]}"
     if not ok:
         text += ("; the float64 verdict is not certified" if pos == "straddles" else
+                 f"; the exact value disagrees with the Monte-Carlo verdict {o.verdict!r}" if cert.exact_of else
                  f"; this CONTRADICTS the float64 verdict {o.verdict!r}")
     return dataclasses.replace(o, certified=ok, enclosure=enc, certified_reason=text)

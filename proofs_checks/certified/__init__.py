@@ -5,7 +5,9 @@ r"""Certified (Arb) enclosures beyond K*, H* and J*: Taylor series in K, interva
 * :mod:`~.extremes`  -- range enclosures (monotone hull or second-order Taylor form), branch and
   bound for min / max, certified positivity and sign changes;
 * :mod:`~.constants` -- the paper's mu0, L0, L0/mu0 on N_delta, tau over N_delta, sup C_b, the sign
-  change of mu0(delta) (SM6) and D4's kink values g(1-), g(1+).
+  change of mu0(delta) (SM6) and D4's kink values g(1-), g(1+);
+* :mod:`~.variance`  -- Var[psi] of the naive estimator in closed form (acb) and its log-log slope
+  (fig:variance(a), SM6 'Necessity of Assumption 2').
 
 Nothing here imports :mod:`numerics` (independence of the reference), like
 :mod:`proofs_checks.references.arb`, on which it builds.
@@ -32,6 +34,7 @@ from proofs_checks.certified.constants import (
 )
 from proofs_checks.certified.extremes import Extreme, extreme, positive_on, range_enclosure, sign_change
 from proofs_checks.certified.series import cbar_series, hessian_at, hessian_series
+from proofs_checks.certified.variance import loglog_slope, naive_moments, naive_variance
 
 __all__ = [
     "EXTREME_TOL",
@@ -46,7 +49,10 @@ __all__ = [
     "hessian_extremes",
     "hessian_series",
     "kink_g",
+    "loglog_slope",
     "mu0_zero_crossing",
+    "naive_moments",
+    "naive_variance",
     "polynomial_density",
     "positive_on",
     "range_enclosure",
