@@ -126,6 +126,11 @@ def float64_value(cid: str) -> tuple[float, float]:
         eps = np.array(variance_settings(CTX.mode).eps)
         var = np.array([float(numerics.estimator_moments("naive", rho, k, e).variance) for e in eps])
         return loglog_slope(eps, var, FIT_RANGE).slope, 1e-12  # the float64 moments are within ~4e-14
+    if cid.startswith("fig:variance.leading_constant."):
+        rho, k, e = numerics.paper_density(name), _kstar(name), 1e-5
+        c = math.pi * float(rho.pdf(-1.0 / k)) / (2 * abs(k) ** 3)
+        v = float(numerics.estimator_moments("naive", rho, k, e).variance)
+        return abs(e * v / c - 1.0), 1e-13  # absolute: eps Var/C - 1 cancels to ~4e-5
     raise KeyError(cid)
 
 
@@ -203,6 +208,14 @@ def test_the_exact_variance_slope_never_contradicts_a_monte_carlo_verdict_by_nam
     """A Monte-Carlo 'confirmed' with an exact slope outside the printed interval: not certified, and said so."""
     o = certify(_outcome("sm6.d4.variance_slope", "confirmed"), CTX)
     assert o.certified is False and "Monte-Carlo verdict" in o.certified_reason and "exact-variance slope" in o.certified_reason
+
+
+@pytest.mark.parametrize("name", ["D1", "D2", "D4"])
+def test_an_inconclusive_monte_carlo_verdict_gets_the_exact_enclosure_but_no_certificate(name):
+    cid = f"fig:variance.leading_constant.{name}"
+    o = certify(_outcome(cid, "inconclusive"), CTX)
+    assert o.certified is None and o.enclosure is not None
+    assert "inconclusive, not certified" in o.certified_reason and "inside the printed set" in o.certified_reason
 
 
 def test_exact_naive_variance_matches_numerics_moments():

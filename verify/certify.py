@@ -19,7 +19,10 @@ and sets ``certified``:
 * anything else (the enclosure straddles an end; a Monte-Carlo or round-off figure with no exact
   value; a quantity without an enclosure yet) gives ``certified = False`` with the reason in
   ``certified_reason`` -- for every discrepancy of severity ``value``, and for every claim that
-  has a certifier.  Other claims keep ``certified = None``.
+  has a certifier.  Other claims keep ``certified = None``;
+* an **inconclusive** Monte-Carlo verdict with an exact counterpart (Var[psi] in closed form) keeps
+  ``certified = None`` but carries the enclosure of the exact value and its position against the
+  printed set in ``certified_reason``.
 
 ``enclosure`` is ``(lo, hi)`` in floats rounded outward (``lo <= every point of the ball <= hi``).
 Every enclosure here costs milliseconds (the K* balls are shared with the claims through the
@@ -168,6 +171,28 @@ def _variance_slope(name: str) -> Callable[[AuditContext], Certificate]:
     return fn
 
 
+def _leading(name: str) -> Callable[[AuditContext], Certificate]:
+    """|eps Var[psi]/C - 1| at eps = EPS_REF with C = pi rho(b*)/(2|K*|^3) (exact moments, certified K*)."""
+
+    def fn(ctx: AuditContext) -> Certificate:
+        import flint
+        from flint import arb
+
+        from proofs_checks.certified import naive_variance, polynomial_density
+        from proofs_checks.references.arb import PREC
+        from verify.experiments.variance import EPS_REF
+
+        dens, ks = polynomial_density(name), _arb_ball(ctx, name).k_star
+        with flint.ctx.workprec(PREC):
+            e = arb(EPS_REF)
+            c = arb.pi() * dens.rho_at(-1 / ks) / (2 * abs(ks) ** 3)
+            dev = abs(e * naive_variance(dens, ks, e) / c - 1)
+        return Certificate(dev, f"|eps Var[psi]/C - 1| of {name} at eps = {EPS_REF:g}, C = pi rho(b*)/(2|K*|^3), Var[psi] in "
+                                "closed form (Arb) at the certified K*", exact_of="the exact deviation (the verdict reads the Monte-Carlo estimate)")
+
+    return fn
+
+
 def _registry() -> dict[str, Callable[[AuditContext], Certificate]]:
     out: dict[str, Callable[[AuditContext], Certificate]] = {}
     for d in ("D1", "D2", "D3", "D4"):
@@ -194,6 +219,8 @@ def _registry() -> dict[str, Callable[[AuditContext], Certificate]]:
         "fig:variance.naive_slope.D4": _variance_slope("D4"),
         "sm6.d4.variance_slope": _variance_slope("D4"),
     })
+    for d in ("D1", "D2", "D4"):  # piecewise polynomials: closed-form moments (D3 would need a contour)
+        out[f"fig:variance.leading_constant.{d}"] = _leading(d)
     return out
 
 
@@ -297,9 +324,11 @@ def _ball_text(ball) -> str:
 def certify(o: Outcome, ctx: AuditContext) -> Outcome:
     """``o`` with ``certified``, ``enclosure`` and ``certified_reason`` set (see the module docstring)."""
     cid = o.claim.id
+    fn = CERTIFIERS.get(cid)
+    if o.verdict == "inconclusive" and fn is not None:
+        return _exact_for_inconclusive(o, ctx, fn)
     if o.verdict not in ("confirmed", "discrepancy"):
         return o
-    fn = CERTIFIERS.get(cid)
     if fn is None or (ctx.quick and cid in FULL_ONLY):
         if o.verdict == "discrepancy" and o.severity == "value":
             why = _reason(cid) if fn is None else "the enclosure runs in --full only"
@@ -325,3 +354,19 @@ def certify(o: Outcome, ctx: AuditContext) -> Outcome:
                  f"; the exact value disagrees with the Monte-Carlo verdict {o.verdict!r}" if cert.exact_of else
                  f"; this CONTRADICTS the float64 verdict {o.verdict!r}")
     return dataclasses.replace(o, certified=ok, enclosure=enc, certified_reason=text)
+
+
+def _exact_for_inconclusive(o: Outcome, ctx: AuditContext, fn: Callable[[AuditContext], Certificate]) -> Outcome:
+    """An inconclusive Monte-Carlo verdict keeps ``certified = None``; the enclosure of the exact
+    counterpart and its position against the printed set are reported alongside."""
+    try:
+        cert = ctx.cached(("certify", o.claim.id), lambda: fn(ctx))
+    except Exception as exc:
+        return dataclasses.replace(o, certified_reason=f"enclosure failed: {type(exc).__name__}: {exc}")
+    s = printed_set(o.claim)
+    pos = "no printed set" if s is None else {"outside": "disjoint from", "inside": "inside",
+                                              "straddles": "straddling an end of"}[_position(cert.ball, s)] + f" the printed set {s[4]}"
+    what = f" of {cert.exact_of}" if cert.exact_of else ""
+    return dataclasses.replace(o, enclosure=enclosure_of(cert.ball),
+                               certified_reason=f"verdict inconclusive, not certified; Arb ball{what} {_ball_text(cert.ball)} "
+                                                f"({cert.method}) is {pos}")
