@@ -131,6 +131,12 @@ def float64_value(cid: str) -> tuple[float, float]:
         c = math.pi * float(rho.pdf(-1.0 / k)) / (2 * abs(k) ** 3)
         v = float(numerics.estimator_moments("naive", rho, k, e).variance)
         return abs(e * v / c - 1.0), 1e-13  # absolute: eps Var/C - 1 cancels to ~4e-5
+    if cid.startswith(("fig:variance.paired_plateau.", "fig:variance.reduction.")):
+        rho, k, e = numerics.paper_density(name), _kstar(name), 1e-5
+        vp = float(numerics.estimator_moments("paired", rho, k, e).variance)
+        if "plateau" in cid:
+            return vp, 1e-13
+        return float(numerics.estimator_moments("naive", rho, k, e).variance) / vp, 1e-12
     raise KeyError(cid)
 
 
@@ -308,3 +314,23 @@ def test_basin_constants_and_the_sign_change_of_mu0():
     h = _h("D2")
     d0 = float(z.delta_lo.mid())
     assert h(k + d0 - 1e-9) > 0 > h(k + d0 + 1e-9)
+
+
+@pytest.mark.parametrize("cid", ["fig:variance.paired_plateau.D1", "fig:variance.paired_plateau.D2",
+                                 "fig:variance.paired_plateau.D4", "fig:variance.reduction.D1"])
+def test_printed_monte_carlo_figures_with_an_exact_counterpart_are_certified_confirmations(cid):
+    o = certify(_outcome(cid, "confirmed"), CTX)
+    assert o.certified is True and "exact Var" in o.certified_reason and "inside the printed set" in o.certified_reason
+
+
+def test_paired_variance_across_the_kink_of_d4_is_continuous_in_the_gain():
+    """The kink sliver of D4 is handled by a bound, not by a guess: nearby gains give nearby balls."""
+    from proofs_checks.certified.variance import paired_variance
+    from proofs_checks.references.arb import enclosures
+
+    d4 = arb_density("D4")
+    with flint.ctx.workprec(PREC):
+        k = enclosures("D4").k_star
+        v0 = paired_variance(d4, k, arb("1e-3"))
+        v1 = paired_variance(d4, k + arb("1e-9"), arb("1e-3"))
+    assert abs(float((v1 - v0).mid())) < 1e-5 and float(v0.rad()) < 1e-12

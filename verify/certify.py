@@ -193,6 +193,30 @@ def _leading(name: str) -> Callable[[AuditContext], Certificate]:
     return fn
 
 
+def _paired(name: str, what: str) -> Callable[[AuditContext], Certificate]:
+    """Var[psi~] (``"plateau"``) or Var[psi]/Var[psi~] (``"reduction"``) at eps = EPS_REF, exact, at the certified K*."""
+
+    def fn(ctx: AuditContext) -> Certificate:
+        import flint
+        from flint import arb
+
+        from proofs_checks.certified import naive_variance, polynomial_density
+        from proofs_checks.certified.variance import paired_variance
+        from proofs_checks.references.arb import PREC
+        from verify.experiments.variance import EPS_REF
+
+        dens, ks = polynomial_density(name), _arb_ball(ctx, name).k_star
+        with flint.ctx.workprec(PREC):
+            e = arb(EPS_REF)
+            vp = paired_variance(dens, ks, e)
+            ball = vp if what == "plateau" else naive_variance(dens, ks, e) / vp
+        label = "Var[psi~]" if what == "plateau" else "Var[psi]/Var[psi~]"
+        return Certificate(ball, f"{label} of {name} at eps = {EPS_REF:g} (closed form off S_K, acb.integral on S_K) at the certified K*",
+                           exact_of=f"the exact {label} (the verdict reads the Monte-Carlo estimate)")
+
+    return fn
+
+
 def _registry() -> dict[str, Callable[[AuditContext], Certificate]]:
     out: dict[str, Callable[[AuditContext], Certificate]] = {}
     for d in ("D1", "D2", "D3", "D4"):
@@ -221,6 +245,8 @@ def _registry() -> dict[str, Callable[[AuditContext], Certificate]]:
     })
     for d in ("D1", "D2", "D4"):  # piecewise polynomials: closed-form moments (D3 would need a contour)
         out[f"fig:variance.leading_constant.{d}"] = _leading(d)
+        out[f"fig:variance.paired_plateau.{d}"] = _paired(d, "plateau")
+    out["fig:variance.reduction.D1"] = _paired("D1", "reduction")
     return out
 
 
@@ -267,7 +293,7 @@ def printed_set(claim: Claim) -> Optional[tuple[Optional[Fraction], Optional[Fra
     >>> printed_set(c)[4]
     '[12.955, 12.965]'
     """
-    if claim.rule in ("value", "rate") and claim.printed is not None:
+    if claim.rule in ("value", "rate", "value.monte_carlo") and claim.printed is not None:
         p = _exact(claim.printed)
         if p is None:
             return None

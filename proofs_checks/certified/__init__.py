@@ -7,7 +7,8 @@ r"""Certified (Arb) enclosures beyond K*, H* and J*: Taylor series in K, interva
 * :mod:`~.constants` -- the paper's mu0, L0, L0/mu0 on N_delta, tau over N_delta, sup C_b, the sign
   change of mu0(delta) (SM6) and D4's kink values g(1-), g(1+);
 * :mod:`~.variance`  -- Var[psi] of the naive estimator in closed form (acb) and its log-log slope
-  (fig:variance(a), SM6 'Necessity of Assumption 2').
+  (fig:variance(a), SM6 'Necessity of Assumption 2'); Var[psi~] of the pairing estimator (closed form
+  off the pairing zone, ``acb.integral`` on it; fig:variance(b)).
 
 Nothing here imports :mod:`numerics` (independence of the reference), like
 :mod:`proofs_checks.references.arb`, on which it builds.
@@ -34,7 +35,7 @@ from proofs_checks.certified.constants import (
 )
 from proofs_checks.certified.extremes import Extreme, extreme, positive_on, range_enclosure, sign_change
 from proofs_checks.certified.series import cbar_series, hessian_at, hessian_series
-from proofs_checks.certified.variance import loglog_slope, naive_moments, naive_variance
+from proofs_checks.certified.variance import loglog_slope, naive_moments, naive_variance, paired_variance
 
 __all__ = [
     "EXTREME_TOL",
@@ -53,6 +54,7 @@ __all__ = [
     "mu0_zero_crossing",
     "naive_moments",
     "naive_variance",
+    "paired_variance",
     "polynomial_density",
     "positive_on",
     "range_enclosure",

@@ -16,6 +16,20 @@ closed forms in ``acb``: division by :math:`b - z` and a Taylor shift at :math:`
 :func:`naive_variance` encloses Var[psi]; :func:`loglog_slope` the least-squares slope of
 :math:`\log \mathrm{Var}` against :math:`\log\varepsilon` on given grid points (fig:variance(a)).
 
+:func:`paired_variance` encloses Var[psi~] of the symmetric-pairing estimator
+(def:symmetric-pairing-estimator; fig:variance(b)): with :math:`b_s = -1/K`,
+:math:`\delta_K = \min(b_s - b_{\min}, b_{\max} - b_s)`, :math:`\rho_\pm = \rho(b_s \pm s)`,
+:math:`\psi_\pm = \psi(b_s \pm s)`, the estimator is :math:`\psi` off :math:`S_K = [b_s - \delta_K, b_s + \delta_K]`
+and :math:`(\rho_+\psi_+ + \rho_-\psi_-)/(\rho_+ + \rho_-)` (the same at :math:`b_s \pm s`) on it, so
+:math:`E\tilde\psi = E\psi` exactly and
+
+.. math:: E\tilde\psi^2 = \int_{A_K}\rho\,\psi^2\,db + \int_0^{\delta_K}
+          \frac{(\rho_+\psi_+ + \rho_-\psi_-)^2}{\rho_+ + \rho_-}\,ds ,
+
+the first in closed form (the pieces cut to :math:`A_K`), the second by ``acb.integral`` (a rational
+integrand, analytic on a neighbourhood of the segment except at the complex poles
+:math:`s = \pm i\varepsilon/|K|`, which the adaptive bisection resolves; split at a kink).
+
 >>> import flint
 >>> from flint import arb
 >>> from proofs_checks.references.arb import arb_density
@@ -33,7 +47,7 @@ from flint import acb, arb
 
 from proofs_checks.references.arb.densities import PiecewisePolynomialDensity
 
-__all__ = ["naive_moments", "naive_variance", "loglog_slope"]
+__all__ = ["naive_moments", "naive_variance", "paired_variance", "loglog_slope"]
 
 
 def _c(x: object) -> acb:
@@ -118,3 +132,79 @@ def loglog_slope(xs: Sequence[arb], ys: Sequence[arb]) -> arb:
     num = sum(((x - mx) * (y - my) for x, y in zip(lx, ly)), arb(0))
     den = sum(((x - mx) ** 2 for x in lx), arb(0))
     return num / den
+
+
+def _second_on(dens: PiecewisePolynomialDensity, z: acb, K: arb, eps: arb, lo: arb, hi: arb) -> arb:
+    """int_lo^hi rho psi^2 db (closed form on the pieces cut to [lo, hi]; the cuts must be certified)."""
+    s1, s2 = acb(0), acb(0)
+    for a, c, p in dens.pieces:
+        aa, cc = arb(a), arb(c)
+        if not (cc > lo and aa < hi):
+            if cc <= lo or aa >= hi:
+                continue
+            raise ArithmeticError(f"cannot place the piece [{a}, {c}] against [{lo}, {hi}]")
+        u = lo if lo > aa else (aa if aa >= lo else None)
+        v = hi if hi < cc else (cc if cc <= hi else None)
+        if u is None or v is None:
+            raise ArithmeticError(f"cannot cut the piece [{a}, {c}] to [{lo}, {hi}]")
+        s1 += _int_over(_times_b(p, 2), u, v, z)
+        s2 += _int_over_sq(_times_b(p, 2), u, v, z)
+    return (s2 / (K * K)).real / 2 + (s1 / K).imag / (2 * eps)
+
+
+def _piece_poly(dens: PiecewisePolynomialDensity, b: arb) -> tuple:
+    for a, c, p in dens.pieces:
+        if b > arb(a) and b < arb(c):
+            return p
+    raise ArithmeticError(f"point {b} is not certified inside one piece of {dens.name}")
+
+
+def paired_variance(dens: PiecewisePolynomialDensity, K: arb, eps: arb) -> arb:
+    """Var[psi~] of def:symmetric-pairing-estimator under B ~ rho (K < 0 with the pole inside the support)."""
+    mean, _ = naive_moments(dens, K, eps)
+    lo, hi = arb(dens.lo), arb(dens.hi)
+    bs = -1 / K
+    if not (bs > lo and bs < hi):
+        raise ValueError(f"the pole b_s = {bs} must lie inside ({dens.lo}, {dens.hi})")
+    if bs - lo < hi - bs:
+        delta, a_lo, a_hi = bs - lo, 2 * bs - lo, hi
+    elif hi - bs < bs - lo:
+        delta, a_lo, a_hi = hi - bs, lo, 2 * bs - hi
+    else:
+        raise ArithmeticError("the pole is not certified off the support's midpoint")
+    z = acb(-1, eps) / acb(K)
+    outside = _second_on(dens, z, K, eps, a_lo, a_hi)
+    # s-breaks where b_s + s or b_s - s crosses a kink: a ball beta; [beta.lower, beta.upper] is a sliver
+    # on which either piece may hold, bounded by (width) x (the union of both integrands on the sliver)
+    betas = [abs(arb(a) - bs) for a, _, _ in dens.pieces[1:]]
+    betas = sorted((b for b in betas if b > 0 and b < delta), key=lambda b: float(b.mid()))
+    kc, ec = acb(K), acb(eps) ** 2
+
+    def integrand(pp: tuple, pm: tuple):
+        def f(s, analytic):
+            bp, bm = acb(bs) + s, acb(bs) - s
+            rp = sum((acb(arb(c)) * bp ** k for k, c in enumerate(pp)), acb(0))
+            rm = sum((acb(arb(c)) * bm ** k for k, c in enumerate(pm)), acb(0))
+            den = kc * kc * s * s + ec
+            return (rp * bp - rm * bm) ** 2 * (kc * s / den) ** 2 / (rp + rm)
+
+        return f
+
+    cuts = [arb(0)]
+    for b in betas:
+        cuts += [b.lower(), b.upper()]
+    cuts.append(delta)
+    inner = arb(0)
+    for j, (u, v) in enumerate(zip(cuts[:-1], cuts[1:])):
+        if j % 2 == 1:  # a sliver around a kink
+            sl = u.union(v)
+            f_lo = integrand(_piece_poly(dens, bs + (cuts[j - 1] + u) / 2), _piece_poly(dens, bs - (cuts[j - 1] + u) / 2))
+            nxt = cuts[j + 2]
+            f_hi = integrand(_piece_poly(dens, bs + (v + nxt) / 2), _piece_poly(dens, bs - (v + nxt) / 2))
+            val = f_lo(acb(sl), False).real.union(f_hi(acb(sl), False).real)
+            inner += val * (v - u)
+            continue
+        m = (u + v) / 2
+        f = integrand(_piece_poly(dens, bs + m), _piece_poly(dens, bs - m))
+        inner += acb.integral(f, acb(u), acb(v)).real
+    return outside + inner - mean * mean
