@@ -54,6 +54,7 @@ def _outcome_dict(o: Outcome) -> dict[str, Any]:
         "quote": c.quote,
         "quote_pick": c.quote_pick,
         "quote_note": c.quote_note,
+        "certified_reason": o.certified_reason,
         "recomputed": None if r is None else {
             "value": json_scalar(r.value),
             "methods": {str(k): json_scalar(v) for k, v in r.methods.items()},
