@@ -8,6 +8,8 @@
 * :mod:`verify.claims.checks` -- one claim per check of the proofs_checks suites
 * :mod:`verify.claims.beyond` -- section 5.1 comparisons beyond the paper (zeroth-order methods)
 * :mod:`verify.claims.regularization` -- section 1.2 risk-sensitive family, section 5.6 "Why this regularization"
+* :mod:`verify.claims.coverage_intro`, ``coverage_theory``, ``coverage_algorithms``, ``coverage_prelim``, ``coverage_supplement`` --
+  the remaining checkable sentences (issue 13; each claim quotes its sentence, tests/data/coverage.tsv maps the rows)
 """
 
 from __future__ import annotations
@@ -15,12 +17,14 @@ from __future__ import annotations
 from types import ModuleType
 
 from verify.claims import algorithms, beyond, checks, rates, regularization, sec6_numerics, supplement_numerics, theory
+from verify.claims import coverage_algorithms, coverage_intro, coverage_prelim, coverage_supplement, coverage_theory
 from verify.model import Claim
 
 __all__ = ["MODULES", "collect"]
 
 #: the claim modules, in the order their claims are collected (verify.selection then sorts by section)
-MODULES: tuple[ModuleType, ...] = (sec6_numerics, supplement_numerics, theory, rates, algorithms, checks, beyond, regularization)
+MODULES: tuple[ModuleType, ...] = (sec6_numerics, supplement_numerics, theory, rates, algorithms, checks, beyond, regularization,
+                                   coverage_intro, coverage_theory, coverage_algorithms, coverage_prelim, coverage_supplement)
 
 
 def collect() -> list[Claim]:

@@ -81,7 +81,9 @@ def _recovery(name: str):
 
 def _growth_rate(name: str):
     def recompute(ctx: AuditContext) -> Recomputed:
-        T, seeds = (20_000, 16) if ctx.quick else (400_000, 48)
+        if ctx.quick:  # a 95% interval over a few seeds would decide an exact (SLLN) identity by chance 1 time in 20
+            return Recomputed(inconclusive_reason="under-resolved in quick mode; run --full", detail="--full: 400000 steps x 48 seeds.")
+        T, seeds = 400_000, 48
         k = float(src.kstar(ctx, name).k_star)
         b = _gains(ctx, name, T * seeds, 3).reshape(seeds, T)
         res = closed_loop_from_gains(b, a=A_GROWTH, K=k)
