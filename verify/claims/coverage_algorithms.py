@@ -195,6 +195,26 @@ def _w_smooth(ctx: AuditContext) -> Recomputed:
                              "What the proof needs is the continuity of the PV pairing rho -> PV int w rho on C^1(I), a different statement.")
 
 
+def _pns_unique(ctx: AuditContext) -> Recomputed:
+    from numerics.algorithms.plugin import plugin_pv_gradient, plugin_pv_hessian
+    from numerics.kde import kde
+
+    c, rho = _consts(ctx), src.density(ctx, "D2")
+    k = float(c.k_star)
+    x = np.asarray(rho.sample(np.random.default_rng(np.random.SeedSequence([ctx.seed, 5501])), 20000))
+    est = kde(x, algorithm2_bandwidth(x, 2), 2)
+    dom = est.estimate_support
+    Ks = np.linspace(k - c.delta, k + c.delta, 57)
+    F = np.asarray(plugin_pv_gradient(est, Ks, dom))
+    dF = np.asarray(plugin_pv_hessian(est, Ks, dom))
+    roots = int(np.sum(np.diff(np.sign(F)) != 0))
+    mono = bool(np.all(np.diff(F) > 0))
+    ok = mono and roots == 1 and bool(np.all(dF > 0))
+    return Recomputed(value=ok, methods={"min dF/dK on N_delta (plug-in Hadamard Hessian)": float(dF.min()), "sign changes of F on N_delta": float(roots),
+                                         "F strictly increasing on the grid": float(mono)}, passed=ok,
+                      detail="D2, one KDE from n1 = 20000 samples: K -> F(K, rho_hat) is strictly increasing on N_delta with one root (localization and uniqueness).")
+
+
 def _bias(name: str):
     def recompute(ctx: AuditContext) -> Recomputed:
         return bias_slopes(ctx, name)
@@ -259,6 +279,10 @@ def claims() -> list:
               statement="w(b) = b/(1 + b K*) is C^inf on I.", quote=r"and $w \in C^\infty(I)$ via the parity-shell representation of the PV integral",
               recompute=_w_smooth),
     ]
+    out.append(claim(id="prop:plug-and-solve-rate.uniqueness.D2", ref=S55 + " (proof, Localization and uniqueness)", section="sec5", kind="assumption",
+                     paper_value="holds", statement="On the KDE event, K -> F(K, rho_hat) is strictly increasing on N_delta and has one root there (D2, n1 = 20000).",
+                     quote=r"the map $K \mapsto F(K, \tilde\rho)$ is strictly increasing on $\mathcal{N}_\delta$ and has at most one root there",
+                     recompute=_pns_unique))
     q_bias = r"\emph{(Bias)} $\mathbb{E}[F(K^*, \hat\rho_{n_1,h})] - F(K^*, \rho) = \mathrm{PV}\!\int w(b)\,(\mathbb{E}[\hat\rho_{n_1,h}] - \rho)(b)\,db = O(h^s)$"
     for n in ("D1", "D2"):
         out.append(claim(id=f"prop:plug-and-solve-rate.bias_order.{n}", ref=S55 + " (proof, Bias)", section="sec5", kind="rate", paper_value=2.0, printed="2",

@@ -150,6 +150,24 @@ def _small_delta(ctx: AuditContext) -> Recomputed:
                              "only when |argmin J_1 - K*| < delta (or from the side that crosses it).")
 
 
+def _psi1_bounded(ctx: AuditContext) -> Recomputed:
+    import sympy
+
+    v = sympy.Symbol("v", real=True)
+    crit = sympy.solve(sympy.diff(v / (v**2 + 1), v), v)
+    vmax = max(sympy.Abs(v / (v**2 + 1)).subs(v, c) for c in crit)  # sup |v/(v^2+1)| = 1/2
+    worst = 0.0
+    for n in src.DENSITIES:
+        rho = src.density(ctx, n)
+        b = np.linspace(rho.lo, rho.hi, 401)[:, None]
+        K = np.linspace(_k_lo(rho) + 1e-3, -1e-3, 401)[None, :]
+        psi = np.abs(numerics.naive_psi(b, K, 1.0)) / (rho.hi * float(vmax))
+        worst = max(worst, float(psi.max()))
+    return Recomputed(value=worst, methods={"sympy sup |v/(v^2+1)|": float(vmax), "max |psi(b;K,1)| / (b_max/2) over supp x K_stab (numerics)": worst},
+                      passed=bool(vmax == sympy.Rational(1, 2)) and worst <= 1 + 1e-12,
+                      detail="|psi(B;K,1)| = |B| |v|/(v^2 + 1) <= b_max/2 for every K: bounded without pairing at eps = 1.")
+
+
 def claims() -> list:
     q_basin = r"local constants are computed on $\mathcal{N}_\delta = [K^* - 0.14, K^* + 0.14]$"
     out = [
@@ -177,6 +195,10 @@ def claims() -> list:
               quote=r"drives any compact-subset initialization $K^{(0)} \in \mathcal{K}_0 \subset \mathcal{K}_{\rm stab}$ into $\mathcal{N}_\delta$",
               recompute=_small_delta),
     ]
+    out.append(claim(id="sm2.prelim.psi1_bounded", ref=SM2 + " (proof)", section="SM2", kind="identity",
+                     statement="psi(B; K, 1) is uniformly bounded on K_0 x supp(rho) (|psi| <= b_max/2): no pairing needed at eps = 1.",
+                     quote=r"is uniformly bounded on $\mathcal{K}_0 \times \mathrm{supp}(\rho)$ (no parity cancellation needed at $\varepsilon = 1$, since the cusp is absent)",
+                     recompute=_psi1_bounded))
     for n in src.DENSITIES:
         out += [
             claim(id=f"sm2.prelim.enters_N_delta.{n}", ref=SM2, section="SM2", kind="assumption", paper_value="holds",

@@ -19,6 +19,7 @@ from proofs_checks import kernels as pk
 from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims.coverage_quote import claim
+from verify.experiments.coverage_stats import kde_sup_slopes
 from verify.model import AuditContext, Recomputed
 from verify.tolerances import IDENTITY_RTOL
 
@@ -33,7 +34,7 @@ EPS_LIST = (1.0, 1e-1, 1e-3, 1e-6)
 def _eps_inverse(ctx: AuditContext) -> Recomputed:
     K, R, e, s = sympy.symbols("K R epsilon s", positive=True)
     half = sympy.log(1 + K**2 * R**2 / e**2) / (2 * K)  # int_0^R Ks/(K^2 s^2 + eps^2) ds: one side, no odd cancellation
-    assert sympy.simplify(sympy.diff(half, R) - K * R / (K**2 * R**2 + e**2)) == 0 and half.subs(R, 0) == 0  # antiderivative checked back
+    assert sympy.cancel(sympy.diff(half, R) - K * R / (K**2 * R**2 + e**2)) == 0 and half.subs(R, 0) == 0  # antiderivative checked back
     u = sympy.Symbol("u", positive=True)  # u = -log(eps) -> +inf
     lam = (sympy.diff(half, e) * e / half).subs(e, sympy.exp(-u))
     expo = sympy.limit(lam.subs({K: 1, R: 1}), u, sympy.oo)  # d log(piece)/d log(eps) as eps -> 0 (K R = 1: the limit is free of K R)
@@ -202,6 +203,12 @@ def claims() -> list:
               statement="For K in N_delta and |B - b_sing(K)| <= R <= tau/2, the reflection 2 b_sing(K) - B lies in I = [b_min + tau/2, b_max - tau/2] (D2).",
               kind="identity", quote=r"also lies in \(I\) once \(R \leq \tau/2\)", recompute=_reflection),
     ]
+    q_kde = r"For the minimal smoothness $s = 2$, the rates are $\nu_{n_1} = O((\log n_1/n_1)^{2/5})$ and $\nu_{n_1}' = O((\log n_1/n_1)^{1/5})$"
+    for which, pick in (("nu", 4), ("nu_prime", 8)):
+        out.append(claim(id=f"lem:uniform-kde-rates.empirical.{which}.s2.D2", ref="lem:uniform-kde-rates", section="sec4", kind="rate",
+                         statement=f"Measured: the sup-norm KDE error {which} on I (D2, s = 2, h = (log n1/n1)^(1/5)) decays with exponent "
+                                   f"{'2/5' if which == 'nu' else '1/5'} in log n1/n1 (slope of the median over seeds).",
+                         quote=q_kde, pick=pick, value_from_quote=True, recompute=lambda ctx, w=which: kde_sup_slopes(ctx, w)))
     for n in src.DENSITIES:
         out += [
             claim(id=f"prop:properties-J-epsilon.b.pointwise.{n}", ref="prop:properties-J-epsilon(b)", section="sec3",
