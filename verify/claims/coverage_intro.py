@@ -82,19 +82,27 @@ def _recovery(name: str):
 def _growth_rate(name: str):
     def recompute(ctx: AuditContext) -> Recomputed:
         if ctx.quick:  # a 95% interval over a few seeds would decide an exact (SLLN) identity by chance 1 time in 20
-            return Recomputed(inconclusive_reason="under-resolved in quick mode; run --full", detail="--full: 400000 steps x 48 seeds.")
-        T, seeds = 400_000, 48
+            return Recomputed(inconclusive_reason="under-resolved in quick mode; run --full", detail="--full: 200000 steps x 32 seeds.")
+        T, seeds = 200_000, 32
         k = float(src.kstar(ctx, name).k_star)
+        rho = src.density(ctx, name)
         b = _gains(ctx, name, T * seeds, 3).reshape(seeds, T)
         res = closed_loop_from_gains(b, a=A_GROWTH, K=k)
         rates = np.asarray(res.log_abs_x)[..., -1] / T
         lim = float(pcl.mp_growth_rate(name, A_GROWTH, k, dps=ctx.mp_dps))
-        d = rates - lim
-        ci = scipy.stats.t.interval(0.95, seeds - 1, loc=d.mean(), scale=d.std(ddof=1) / math.sqrt(seeds))
+        # control variate with the exactly known E[B]: removes the part of each seed's error explained by its sample mean of B
+        # (the same draws drive both); unbiased, and the interval is still a t-interval over seeds
+        xb = b.mean(axis=1) - float(rho.mean())
+        beta = float(np.cov(rates, xb)[0, 1] / np.var(xb, ddof=1))
+        d = rates - beta * xb - lim
+        d_plain = rates - lim
+        ci = scipy.stats.t.interval(0.95, seeds - 2, loc=d.mean(), scale=d.std(ddof=2) / math.sqrt(seeds))
         return Recomputed(value=float(d.mean()), interval=(float(ci[0]), float(ci[1])),
-                          methods={"(1/T) log|X_T| - (log|a| + J) over seeds (numerics.closed_loop)": float(d.mean()),
-                                   "log|a| + J(K*) (mpmath)": lim, "log|a| + J(K*) (numerics.cost)": math.log(A_GROWTH) + float(numerics.cost(src.density(ctx, name), k))},
-                          detail=f"T = {T} steps x {seeds} seeds at a = {A_GROWTH}, K = K*.", settings={"T": T, "seeds": seeds})
+                          methods={"(1/T) log|X_T| - (log|a| + J), control variate E[B] (numerics.closed_loop)": float(d.mean()),
+                                   "the same without the control variate": float(d_plain.mean()),
+                                   "log|a| + J(K*) (mpmath)": lim, "log|a| + J(K*) (numerics.cost)": math.log(A_GROWTH) + float(numerics.cost(rho, k))},
+                          detail=f"T = {T} steps x {seeds} seeds at a = {A_GROWTH}, K = K*; plain mean {d_plain.mean():+.2e} "
+                                 f"(standard error {d_plain.std(ddof=1) / math.sqrt(seeds):.1e}).", settings={"T": T, "seeds": seeds})
 
     return recompute
 
