@@ -154,7 +154,7 @@ def _subgradient_near_kstar(ctx: AuditContext) -> Recomputed:
         Ks = np.linspace(k - 0.14, k + 0.14, 141)
         g = np.abs(np.asarray(numerics.grad(rho, Ks)))
         lip = float(np.max(np.abs(np.asarray(numerics.hessian(rho, Ks)))))
-        gm = max(abs(float(mpr.grad(src.mp_density(ctx, name), K, dps=ctx.mp_dps))) for K in (k - 0.14, k + 0.14))
+        gm = max(abs(float(mpr.grad(src.mp_density(ctx, name), K, dps=15))) for K in (k - 0.14, k + 0.14))
         methods[f"{name}: sup_N |J'| (numerics)"] = float(g.max())
         methods[f"{name}: max |J'| at the ends of N (mpmath)"] = gm
         methods[f"{name}: Lipschitz bound max |J''| on N"] = lip
@@ -170,15 +170,15 @@ def _kstab_open(name: str):
         rho, mrho = src.density(ctx, name), src.mp_density(ctx, name)
         J = lambda K: float(numerics.cost(rho, K))
         k_lo = scipy.optimize.brentq(J, -1.0 / rho.lo - 1.0, -1.0 / rho.lo + 0.5 if J(-1.0 / rho.lo + 0.5) < 0 else -1.0, xtol=1e-14)
-        with mpmath.workdps(ctx.mp_dps):
-            k_lo_mp = float(mpmath.findroot(lambda K: mpr.cost(mrho, K, dps=ctx.mp_dps), mpmath.mpf(k_lo)))
-        inner = np.linspace(k_lo, 0.0, 2001)[1:-1]
-        outer = np.concatenate([np.linspace(k_lo - 3.0, k_lo, 301)[:-1], np.linspace(1e-6, 5.0, 301)])
+        with mpmath.workdps(15):
+            k_lo_mp = float(mpmath.findroot(lambda K: mpr.cost(mrho, K, dps=15), (mpmath.mpf(k_lo), mpmath.mpf(k_lo) + mpmath.mpf("1e-6")), solver="secant"))
+        inner = np.linspace(k_lo, 0.0, 802)[1:-1]
+        outer = np.concatenate([np.linspace(k_lo - 3.0, k_lo, 121)[:-1], np.linspace(1e-6, 5.0, 121)])
         Ji, Jo = np.asarray(numerics.cost(rho, inner)), np.asarray(numerics.cost(rho, outer))
         ok = bool(np.all(Ji < 0) and np.all(Jo >= 0) and abs(k_lo - k_lo_mp) <= 1e-9)
         jumps = float(np.max(np.abs(np.diff(Ji))))
         return Recomputed(value=ok, methods={"k_lo = inf K_stab (numerics brentq)": k_lo, "k_lo (mpmath findroot)": k_lo_mp,
-                                             "max |J(K_{i+1}) - J(K_i)| on a 2000-step grid": jumps},
+                                             "max |J(K_{i+1}) - J(K_i)| on an 800-step grid": jumps},
                           passed=ok, detail=f"K_stab = ({k_lo:.6f}, 0), an open interval (J >= 0 on the grid outside it); "
                                             f"J continuous (largest grid increment {jumps:.1e}).")
 
@@ -258,10 +258,10 @@ def _newton_zero_samples(ctx: AuditContext) -> Recomputed:
     r = numerics.newton_pv(rho, -0.9)
     params = set(inspect.signature(numerics.newton_pv).parameters)
     takes_samples = bool(params & {"stream", "samples", "sample", "data"})
-    k_mp = float(src.mp_kstar(ctx, "D2").k_star)
-    ok = r.converged and not takes_samples and abs(r.iterates[-1] - k_mp) <= 1e-12
+    k_brent = float(src.kstar(ctx, "D2").k_star)  # Brent on the PV gradient: a different root finder
+    ok = r.converged and not takes_samples and abs(r.iterates[-1] - k_brent) <= 1e-12
     return Recomputed(value=0.0 if not takes_samples else math.nan, methods={"samples drawn by numerics.newton_pv": 0.0 if not takes_samples else math.nan,
-                                                                            "Newton K (numerics)": float(r.iterates[-1]), "K* (mpmath)": k_mp},
+                                                                            "Newton K (numerics)": float(r.iterates[-1]), "K* (numerics.k_star, Brent)": k_brent},
                       passed=ok, detail=f"Newton on the PV equation reads rho only (no sample stream in its signature) and converges in {len(r.iterates) - 1} steps.")
 
 

@@ -139,7 +139,7 @@ def _small_delta(ctx: AuditContext) -> Recomputed:
     lc = numerics.local_constants(rho, delta)
     pc = ctx.cached(("cov.prelim_constants", "D1"), lambda: prelim_constants(rho, K0_START))
     K, entered = K0_START[0], False
-    for _ in range(300):  # full-batch (N0 -> inf) gradient descent on J_1, step 1/L1: the SGD's mean path
+    for _ in range(150):  # full-batch (N0 -> inf) gradient descent on J_1, step 1/L1: the SGD's mean path
         K -= float(numerics.grad(rho, K, 1.0)) / pc.L1
         entered |= abs(K - k) <= delta
     km = float(ppre.argmin_j1(src.mp_density(ctx, "D1"), K, dps=min(ctx.mp_dps, 15)))

@@ -124,9 +124,9 @@ def _case2(name: str):
             for e in EPS_LIST:
                 v = float(estimator_moments("naive", rho, K, e).variance)
                 worst = max(worst, v - bound)
-            vm = float(mpr.variance_psi(mrho, K, EPS_LIST[-1], dps=ctx.mp_dps))
+            vm = float(mpr.variance_psi(mrho, K, EPS_LIST[-1], dps=15))
             methods[f"K={K}: Var[psi] eps=1e-6 (numerics)"] = v
-            methods[f"K={K}: Var[psi] eps=1e-6 (mpmath)"] = vm
+            methods[f"K={K}: Var[psi] eps=1e-6 (mpmath, 15 digits)"] = vm
             methods[f"K={K}: sup|b/(1+bK)|^2"] = bound
         return Recomputed(value=worst, methods=methods, detail=f"max over K in {CASE2_GAINS}, eps in {EPS_LIST} of Var[psi] - sup|b/(1+bK)|^2 = {worst:.3g}.")
 

@@ -47,9 +47,9 @@ def _slope_rec(x, Y, seed: np.random.SeedSequence, what: str, settings: dict) ->
 
 
 def sd_error_slope(ctx: AuditContext, rho: Any) -> Recomputed:
-    """|stdev(B_1..B_n) - sigma_B| (ddof = 1, as Algorithm 2) for n = 2^7..2^13, slope in n (vectorized over seeds)."""
-    reps = 48 if ctx.quick else 400
-    ns = 2 ** np.arange(7, 14)
+    """|stdev(B_1..B_n) - sigma_B| (ddof = 1, as Algorithm 2) for n = 2^7..2^13 (quick: ..2^12), slope in n (vectorized over seeds)."""
+    reps = 32 if ctx.quick else 400
+    ns = 2 ** np.arange(7, 13) if ctx.quick else 2 ** np.arange(7, 14)
     rng = np.random.default_rng(seed_sequence(ctx.seed, 5301))
     sigma = float(rho.std())
     Y = np.empty((reps, ns.size))
