@@ -12,13 +12,12 @@ from pathlib import Path
 import pytest
 
 from verify.claims import coverage_algorithms, coverage_intro, coverage_prelim, coverage_supplement, coverage_theory
-from verify.claims.coverage_quote import PAPER_PATH, number_tokens, occurrences, printed_token
+from verify.claims.coverage_quote import number_tokens, occurrences, printed_token
 from verify.selection import all_claims
 
 TSV = Path(__file__).resolve().parent / "data" / "coverage.tsv"
 SHARED = Path("/work/shared/coverage/unregistered_claims.tsv")
 COVERAGE_MODULES = (coverage_intro, coverage_theory, coverage_algorithms, coverage_prelim, coverage_supplement)
-needs_paper = pytest.mark.skipif(not PAPER_PATH.exists(), reason="the paper source is not on this machine")
 
 
 def _rows() -> list[dict[str, str]]:
@@ -65,7 +64,6 @@ def test_every_coverage_claim_is_mapped(coverage_claims):
     assert not unmapped, f"coverage claims no row of coverage.tsv lists: {unmapped}"
 
 
-@needs_paper
 def test_every_quote_occurs_exactly_once(coverage_claims):
     bad = [(c.id, occurrences(c.quote)) for c in coverage_claims if not c.quote or occurrences(c.quote) != 1]
     assert not bad, f"quotes that are missing or not unique in the paper (id, occurrences): {bad}"

@@ -22,7 +22,7 @@ def test_every_claim_has_a_quote_found_exactly_once():
     assert not missing
     bad = [(c.id, count_quote(c.quote, paper)) for c in claims if count_quote(c.quote, paper) != 1]
     assert not bad, bad
-    assert set(anchors.anchors()) == {c.id for c in claims}  # no anchor for a claim that does not exist
+    assert set(anchors.anchors()) <= {c.id for c in claims}  # no anchor for a claim that does not exist (newer claims carry quote= inline)
 
 
 def test_printed_values_come_from_the_quote_and_equal_the_registry_values():

@@ -228,12 +228,12 @@ def _mle(ctx: AuditContext) -> Recomputed:
 
 def claims() -> list:
     q = {
-        "eps": r"Set $\varepsilon \gets \eta/(3\bar C_b)$", "N": r"Set $N \gets \lceil 3\sigma_\star^2(\mathcal{N}_\delta)/(2\mu_0\eta)\rceil$",
+        "eps": r"\STATE Set $\varepsilon \gets \eta/(3\bar C_b)$ \STATE Set $N", "N": r"Set $N \gets \lceil 3\sigma_\star^2(\mathcal{N}_\delta)/(2\mu_0\eta)\rceil$",
         "n_star": r"Set $n^\star \gets \lceil(L_0/\mu_0)\log(3 L_0\delta^2/(2\eta))\rceil$", "step": r"\COMMENT{constant step $1/L_0$ throughout}",
         "delta_bar": r"\hfill\COMMENT{computable upper bound on $\Delta_{\rm init}\le L_0\delta^2/2$}",
     }
     q2 = {
-        "R": r"Set $R \gets \min(c_R\,\eta^{1/(2s)}, \tau/2)$", "eps": r"Set $\varepsilon \gets \eta/(4\bar C_b)$",
+        "R": r"Set $R \gets \min(c_R\,\eta^{1/(2s)}, \tau/2)$", "eps": r"\STATE Set $\varepsilon \gets \eta/(4\bar C_b)$ \STATE Set $n_1",
         "n1": r"Set $n_1 \gets \lceil c_1\,\eta^{-(2s+1)/(2s)}\rceil$", "N": r"Set $N \gets \lceil 2C_\sigma/(\mu_0 R\eta)\rceil$",
         "n_star": r"Set $n^\star \gets \lceil (L_0/\mu_0)\log(4\bar\Delta/\eta)\rceil$",
         "step": r"followed by the projected update \begin{equation}\label{eq:alg2_K} K^{(n+1)} := \Pi_{\mathcal{N}_\delta}\!\left[\,K^{(n)} - \frac{1}{L_0}\,\hat g^{(n)}\,\right]",

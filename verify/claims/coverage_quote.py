@@ -2,8 +2,11 @@ r"""Quotes for the coverage claims: the paper's words, and the printed value rea
 
 Every claim of the ``coverage_*`` modules carries ``quote=`` (a verbatim, whitespace-normalized
 substring of the paper's LaTeX source, unique in it) and ``quote_pick=``.  A claim whose paper value
-is a number takes it from its quote through :func:`printed_token`, so no printed number is typed
-twice.
+is a number printed in its quote is built with ``printed=FROM_QUOTE`` (or ``paper_value=FROM_QUOTE``
+for a bound), so :mod:`verify.anchors` reads it from the audited paper (``verify --paper``) with the
+grammar of :mod:`verify.paper`; :func:`claim` finds that token from the value this module's grammar
+(below) reads at ``pick``.  A value the paper's grammar does not hold as one token (an exponent
+written as a formula, ``(\log n_1/n_1)^{2/5}``) is derived here from the quote and kept.
 
 Number grammar (what a "number token" of a quote is)
 ----------------------------------------------------
@@ -22,40 +25,24 @@ Example
 (2.6e-14, '2.6e-14')
 >>> printed_token(r"$O_p(n_1^{-1/2})$", 1)
 (-0.5, '-0.5')
->>> normalize("a  \n b")
-'a b'
 """
 
 from __future__ import annotations
 
-import functools
 import re
 from fractions import Fraction
-from pathlib import Path
-from typing import Any
+from typing import Any, Optional
 
-from verify.model import Claim
+from verify.model import FROM_QUOTE, Claim
+from verify.paper import count_quote, normalize, shipped_paper
+from verify.paper import number_tokens as paper_number_tokens
 
-__all__ = ["PAPER_PATH", "normalize", "paper_text", "number_tokens", "printed_token", "occurrences", "claim"]
-
-#: the paper's LaTeX source (main text and supplement), the specification
-PAPER_PATH = Path("/work/shared/paper/000_e1962966d6c7504e.txt")
+__all__ = ["normalize", "number_tokens", "printed_token", "occurrences", "claim"]
 
 _TOKEN = re.compile(
     r"(?P<m>[-\u2212]?\d+(?:\.\d+)?(?:/\d+)?)"
     r"(?:\s*(?:\\[!,])?\s*\\(?:cdot|times)\s*(?:\\[!,])?\s*10\^\{?(?P<e>[-\u2212]?\d+)\}?)?"
 )
-
-
-def normalize(text: str) -> str:
-    """Collapse every run of whitespace to one space and strip the ends."""
-    return " ".join(text.split())
-
-
-@functools.lru_cache(maxsize=1)
-def paper_text() -> str:
-    """The whitespace-normalized paper source (read once)."""
-    return normalize(PAPER_PATH.read_text(encoding="utf-8"))
 
 
 def number_tokens(quote: str) -> list[str]:
@@ -83,28 +70,44 @@ def printed_token(quote: str, pick: int) -> tuple[float, str]:
 
 
 def occurrences(quote: str) -> int:
-    """How many times the normalized ``quote`` occurs in the normalized paper."""
-    q, t = normalize(quote), paper_text()
-    n, i = 0, t.find(q)
-    while i >= 0:
-        n += 1
-        i = t.find(q, i + 1)
-    return n
+    """How many times ``quote`` occurs in the shipped paper (its numbers as wildcards, :func:`verify.paper.count_quote`)."""
+    return count_quote(quote, shipped_paper())
+
+
+def _paper_pick(quote: str, value: float) -> Optional[int]:
+    """The index of the token of :func:`verify.paper.number_tokens` that reads ``value``, if one does."""
+    for i, t in enumerate(paper_number_tokens(quote)):
+        if t.value == value:
+            return i
+    return None
+
+
+_PRINTED_RULES = ("value", "value.approx", "value.monte_carlo")
 
 
 def claim(*, quote: str, pick: int = 0, value_from_quote: bool = False, **fields: Any) -> Claim:
     """A :class:`~verify.model.Claim` with ``quote``/``quote_pick``; with ``value_from_quote`` its
-    ``paper_value`` and ``printed`` are the ``pick``-th number token of the quote (never typed twice).
+    paper value is the ``pick``-th number token of the quote (never typed twice): read from the audited
+    paper (``FROM_QUOTE``) when the paper's grammar holds it as one token, else derived here.
 
     >>> c = claim(id="x", ref="r", statement="s", kind="rate", section="sec6", quote="slope $-0.79$",
     ...           value_from_quote=True, recompute=lambda ctx: None)
-    >>> (c.paper_value, c.printed, c.quote_pick)
-    (-0.79, '-0.79', 0)
+    >>> (c.printed is FROM_QUOTE, c.quote_pick)
+    (True, 0)
     """
     q = normalize(quote)
     if value_from_quote:
         val, lit = printed_token(q, pick)
-        fields["paper_value"] = val
-        if fields.get("rule", fields.get("kind")) in ("value", "value.approx", "value.monte_carlo") or fields.get("kind") == "rate":
-            fields.setdefault("printed", lit)
+        printed_rule = fields.get("rule", fields.get("kind")) in _PRINTED_RULES or fields.get("kind") == "rate"
+        qp = _paper_pick(q, val)
+        if qp is not None:
+            pick = qp
+            if printed_rule:
+                fields["printed"] = FROM_QUOTE
+            else:
+                fields["paper_value"] = FROM_QUOTE
+        else:
+            fields["paper_value"] = val
+            if printed_rule:
+                fields.setdefault("printed", lit)
     return Claim(quote=q, quote_pick=pick, **fields)

@@ -302,7 +302,7 @@ def claims() -> list:
               quote=r"$\log(1+1/t^2) = \log(1+it) + \log(1-it) - 2\log|t|$", recompute=_sm3_log),
         claim(id="sm5.sweep.cutoff_band", ref="fig:SM-quadrature(a) caption", section="SM5", kind="inequality",
               statement="The symmetric-cutoff scheme (h = 1e-3) returns errors of order 1e-2 to 1e-4 over the D2 pole sweep.",
-              quote=r"returns errors of order $10^{-2}$--$10^{-4}$", recompute=_sm5("cutoff")),
+              quote=r"with a fixed tolerance $h = 10^{-3}$ returns errors of order $10^{-2}$--$10^{-4}$", recompute=_sm5("cutoff")),
         claim(id="sm5.sweep.quadpack_band", ref="fig:SM-quadrature(a) caption", section="SM5", kind="inequality",
               statement="Black-box QUADPACK returns errors of order 1e1 to 1e2 uniformly over the D2 pole sweep.",
               quote=r"returns errors of order $10^1$--$10^2$ uniformly", recompute=_sm5("quadpack")),
