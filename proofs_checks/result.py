@@ -23,6 +23,8 @@ class CheckResult:
     tolerance: the agreement demanded, with ``reason``.
     passed: whether ``error <= tolerance`` (or the identity simplified to 0).
     method: how ``reference`` was obtained.
+    undecided: set when a failure does not decide the paper's claim (it is measured at a constant the
+        paper leaves free, so a larger one could meet it): the claim is then inconclusive with this reason.
     """
 
     name: str
@@ -36,6 +38,7 @@ class CheckResult:
     reason: str = ""
     error_kind: str = "abs"
     detail: str = ""
+    undecided: str = ""
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)

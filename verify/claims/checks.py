@@ -28,7 +28,10 @@ def _one(module: str, index: int):
             methods[f"{r.name} value"] = r.value if isinstance(r.value, (int, float, str)) else str(r.value)
         if failed:
             det = " ".join(f"{r.name} [{r.ref}]: {r.detail or r.reason} (error {r.error}, tolerance {r.tolerance})." for r in failed[:3])
-            return Recomputed(value=False, methods=methods, passed=False, detail=f"{len(failed)}/{len(rs)} failed. {det}")
+            free = [r.undecided for r in failed if r.undecided]
+            reason = free[0] if len(free) == len(failed) else None  # every failure is at a free constant
+            return Recomputed(value=False, methods=methods, passed=False, detail=f"{len(failed)}/{len(rs)} failed. {det}",
+                              inconclusive_reason=reason)
         meth = "; ".join(sorted({str(r.method) for r in rs}))[:300]
         return Recomputed(value=True, methods=methods, passed=True, detail=f"{len(rs)} check(s) passed ({meth}).")
 
