@@ -223,7 +223,7 @@ CAUSES: tuple[Cause, ...] = (
        "fig:sgd-rate(b); sec. 6 'SGD rate'",
        "A reproducibility request: this suite's reimplementation gives a median slope over D1-D4 of {value} (95 % interval "
        "{interval}) under every reading of N(eta) it evaluates; please define N(eta) and the eta grid so that the printed slope can be reproduced.",
-       ("fig:sgd-rate.*",)),
+       ("fig:sgd-rate.sample_complexity.*", "fig:sgd-rate.gap_slope.*", "fig:sgd-rate.regularization_bias")),
     _c("fig-plugin", "value", "Figure 3 (density-unknown): gap ratios and slopes differ from the printed ones at this implementation's constants",
        "fig:plugin caption; sec. 6 'Density-unknown rates'",
        "A reproducibility request: this suite's run with the constants section 6 states (c_R, c1, c_h, C_sigma and the D2 "
@@ -234,6 +234,57 @@ CAUSES: tuple[Cause, ...] = (
        correction_of={"fig:plugin.naive_no_improvement": "The naive-psi trace does improve, slowly (gap slope {value} over the "
                       "budget range, 95 % interval {interval}), far less than the oracle's: 'improves far "
                       "less than the oracle' rather than 'does not improve'."}),
+    _c("subgradient-near-kstar", "interpretation", "J's subgradient is bounded near K*: it is the channel-edge gains where J' and J'' blow up",
+       "sec. 1.2 (J not weakly convex)",
+       "J is C^1 with d2J/dK2 in [mu0, L0] on N_delta (lem:uniform-PL-constant at eps = 0), so its subgradient near K* is "
+       "{{J'(K)}}, bounded. J is still not weakly convex on K_stab, because J' and J'' blow up at the channel-edge gains "
+       "-1/b_min and -1/b_max: replace 'near K*' by 'near the channel-edge gains'.",
+       ("sec1.2.subgradient_unbounded_near_kstar",)),
+    _c("zero-extension", "proof", "The zero extension of rho is not C^1 (not even continuous) on the real line under Assumption 2",
+       "prop:non-lebesgue-gradient (b), proof; Lemma SM1.1",
+       "Assumption 2 gives rho(b_min) > 0, so extending rho by zero makes it jump at b_min and Lemma SM1.1's hypothesis "
+       "rho in C^1(R) fails; restate the lemma for rho in L^1 with compact support and C^1 near b0 = -1/K, which is all "
+       "its proof uses. The conclusion stands.",
+       ("prop:non-lebesgue-gradient.b.zero_extension_C1",)),
+    _c("eps-inverse-remark", "interpretation", "Without the odd cancellation the piece would grow like log(1/eps), not eps^-1",
+       "sec. 3.3 (uniform-in-eps smoothness remark)",
+       "Without the cancellation the one-sided piece is (2K)^-1 log(1 + K^2 R^2/eps^2) = Theta(log 1/eps); only a crude "
+       "sup-norm bound gives R/eps. The conclusion (no eps-uniform L0 without it) stands.",
+       ("sec3.3.without_vanishing_eps_inverse",)),
+    _c("plug-and-solve-w", "proof", "w = b/(1 + bK*) has a pole inside I, so w is not in C^infinity(I)",
+       "prop:plug-and-solve-rate (proof, Bias)",
+       "b_sing(K*) lies inside I = [b_min + tau/2, b_max - tau/2], where w has a simple pole: the bias step needs another "
+       "argument (e.g. bias = int kappa(t)[G(ht) - G(0)] dt with G(t) = PV int w(b) rho(b - t) db, giving O(h^s log(1/h)); "
+       "a C^1(I) bound gives only O(h^(s-1))).",
+       ("prop:plug-and-solve-rate.w_smooth",)),
+    _c("prelim-j1", "statement", "The preliminary phase on J_1: J_1 is not convex on every compact set away from the channel-edge gains, and SGD on it need not enter N_delta",
+       "prop:preliminary-phase-sample-cost-eta; SM2; par:prelim-phase-pointer; L3",
+       "SGD on J_1 converges to argmin J_1, which is not K*: the phase enters N_delta only if delta > |argmin J_1 - K*| "
+       "(state it, or add an eps-continuation). J_1's Hessian does not degenerate at the channel-edge gains (that is J's, "
+       "at eps = 0) but it is negative on compact sets bounded away from them, so 'convex on any compact subset' must be "
+       "replaced by a gradient-domination condition, and the 'any compact-subset initialization' claims restated.",
+       ("sm2.prelim.enters_small_delta.*", "sm2.prelim.convex_away_from_edges.*", "sm2.prelim.hessian_degenerates_at_edges",
+        "sec7.L3.mu1_scaling"),
+       severity_of={"sm2.prelim.hessian_degenerates_at_edges": "proof", "sm2.prelim.convex_away_from_edges.*": "proof"},
+       correction_of={"sm2.prelim.enters_small_delta.*": "For this density and delta, argmin J_1 lies outside N_delta, so SGD on "
+                      "J_1 never enters it: the proposition needs delta > |argmin J_1 - K*|.",
+                      "sm2.prelim.hessian_degenerates_at_edges": "J_1's Hessian at the channel-edge gains is positive (it "
+                      "vanishes elsewhere: beyond -1/b_min and as K -> 0-): the degeneracy belongs to J (eps = 0), not to J_1.",
+                      "sm2.prelim.convex_away_from_edges.*": "J_1's Hessian is negative (recomputed {value}) on a compact set "
+                      "bounded away from the channel-edge gains: continuity and positivity at the minimizer do not give "
+                      "convexity there; use gradient domination instead.",
+                      "sec7.L3.mu1_scaling": "With L3's d0 (distance to the boundary of K_stab) the curvature mu_1 of J_1 is not "
+                      "positive (recomputed {value}), so mu_1 = Omega(d0^2) fails; L3's d0 also disagrees with sec. 5.6 and SM2."}),
+    _c("alg2-R-cap", "typo", "Theorem 5.2's R has no tau/2 cap, while Algorithm 2 and section 6 use min(c_R eta^(1/(2s)), tau/2)",
+       "thm:total-sample-complexity-pl-basin vs alg:density-unknown-pg and sec. 6",
+       "Put the cap R = min(c_R eta^(1/(2s)), tau/2) into the theorem (the variance bound needs R <= tau/2); with section 6's "
+       "constants the two differ on part of the plotted eta range.",
+       ("sec6.alg2_R_is_theorem_R",)),
+    _c("bias-noise-floor", "interpretation", "C_b eps is not below the SGD noise floor at the plotted iterates; the figure is unaffected for another reason",
+       "fig:sgd-rate; sec. 6",
+       "C_b eps exceeds sigma^2/(2 mu0 n) over the plotted n (recomputed ratio {value}); the figure is unaffected because "
+       "the gap only sees the shift of the minimizer K_eps* - K*, which is O(eps^2)-small in the gap.",
+       ("fig:sgd-rate.bias_below_noise_floor",)),
     _c("alg2-measured", "interpretation", "Algorithm 2 at this implementation's constants misses its guarantee or its rate",
        "thm:total-sample-complexity-pl-basin; sec. 5.1",
        "A reproduction note, not an error of the theorem (whose constants come from its proof): with section 6's constants "

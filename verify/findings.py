@@ -69,6 +69,8 @@ def severity_of(claim_id: str) -> Optional[str]:
 
 
 def _fmt(x: object) -> str:
+    if isinstance(x, bool) or x is None:
+        return "yes" if x else "no"
     try:
         return f"{float(x):.4g}"  # type: ignore[arg-type]
     except (TypeError, ValueError):
