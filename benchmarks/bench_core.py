@@ -80,33 +80,39 @@ def timed(fn, *args, repeat=3):
     return best, out
 
 
+def run(gains: int = 10_000, baseline_gains: int = 2_000, seed: int = 0, repeat: tuple[int, int] = (15, 3)) -> list[tuple]:
+    """[(density, quantity, vectorized us/gain, loop us/gain, ratio, max rel diff)], D1-D4 x (grad, hessian)."""
+    rows = []
+    for name in ("D1", "D2", "D3", "D4"):
+        rho = numerics.paper_density(name)
+        rng = np.random.default_rng(np.random.SeedSequence(seed))
+        L = rho.hi - rho.lo
+        poles = rng.uniform(rho.lo + 1e-3 * L, rho.hi - 1e-3 * L, gains)
+        for c in rho.kinks:  # keep poles off the kink (no finite-part Hessian there)
+            poles = np.where(np.abs(poles - c) < 1e-6, poles + 2e-6, poles)
+        K = -1.0 / poles
+        Kb = K[:baseline_gains]
+        for qty, vec, base in (("grad", numerics.grad, baseline_grad), ("hessian", numerics.hessian, baseline_hessian)):
+            tv, yv = timed(vec, rho, K, repeat=repeat[0])
+            tb, yb = timed(base, rho, name, Kb, repeat=repeat[1])
+            per_v = tv / K.size * 1e6
+            per_b = tb / Kb.size * 1e6
+            diff = float(np.max(np.abs(yv[: Kb.size] - yb) / np.maximum(1.0, np.abs(yb))))
+            rows.append((name, qty, per_v, per_b, per_b / per_v, diff))
+    return rows
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--gains", type=int, default=10_000)
     ap.add_argument("--baseline-gains", type=int, default=2_000, help="gains for the (slow) QUADPACK loop; its time is per gain")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
+    rows = run(args.gains, args.baseline_gains, args.seed)
     print(f"{'density':8s} {'quantity':9s} {'vectorized us/gain':>19s} {'quad loop us/gain':>18s} {'ratio':>7s} {'max |diff|':>11s}")
-    worst = math.inf
-    for name in ("D1", "D2", "D3", "D4"):
-        rho = numerics.paper_density(name)
-        rng = np.random.default_rng(np.random.SeedSequence(args.seed))
-        L = rho.hi - rho.lo
-        poles = rng.uniform(rho.lo + 1e-3 * L, rho.hi - 1e-3 * L, args.gains)
-        for c in rho.kinks:  # keep poles off the kink (no finite-part Hessian there)
-            poles = np.where(np.abs(poles - c) < 1e-6, poles + 2e-6, poles)
-        K = -1.0 / poles
-        Kb = K[: args.baseline_gains]
-        for qty, vec, base in (("grad", numerics.grad, baseline_grad), ("hessian", numerics.hessian, baseline_hessian)):
-            tv, yv = timed(vec, rho, K, repeat=15)
-            tb, yb = timed(base, rho, name, Kb, repeat=3)
-            per_v = tv / K.size * 1e6
-            per_b = tb / Kb.size * 1e6
-            diff = float(np.max(np.abs(yv[: Kb.size] - yb) / np.maximum(1.0, np.abs(yb))))
-            ratio = per_b / per_v
-            worst = min(worst, ratio)
-            print(f"{name:8s} {qty:9s} {per_v:19.3f} {per_b:18.3f} {ratio:7.1f} {diff:11.2e}")
-    print(f"minimum ratio over D1-D4: {worst:.1f} (target >= 20)")
+    for name, qty, per_v, per_b, ratio, diff in rows:
+        print(f"{name:8s} {qty:9s} {per_v:19.3f} {per_b:18.3f} {ratio:7.1f} {diff:11.2e}")
+    print(f"minimum ratio over D1-D4: {min(r[4] for r in rows):.1f} (target >= 50)")
     return 0
 
 

@@ -42,12 +42,14 @@ def _naive(est, q: np.ndarray) -> np.ndarray:
     return out
 
 
-def run(orders: tuple[int, ...], n_queries: int, seed: int = 2026) -> list[dict]:
+def run(orders: tuple[int, ...], n_queries: int, seed: int = 2026, sizes: tuple[int, ...] = SIZES) -> list[dict]:
     rows = []
     d2 = paper_density("D2")
     root = np.random.SeedSequence(seed)
     for s in orders:
         for n1, child in zip(SIZES, root.spawn(len(SIZES))):
+            if n1 not in sizes:
+                continue
             rng = np.random.default_rng(child)
             x = d2.sample(rng, n1)
             h = algorithm2_bandwidth(x, s)

@@ -2,8 +2,10 @@
 
 :func:`uniform`, :func:`beta`, :func:`truncated_normal` and :func:`triangular` build a
 :class:`~numerics.channel.density.Density` from closed-form numpy pdfs (fast, vectorized);
-the samplers, cdfs and normalizing constants come from ``scipy.stats`` / ``scipy.special``,
-and the tests hold every pdf against ``scipy.stats``' own.  :func:`paper_density` gives
+the cdfs and normalizing constants come from ``scipy.stats`` / ``scipy.special``, the samplers
+from :mod:`numerics.channel.sampling` (exact inverse cdfs for the uniform and triangular laws,
+and the truncated normal, UNU.RAN's PINV at u-error <= 1e-12 for the Beta), and the tests hold
+every pdf against ``scipy.stats``' own and every sampler against the exact cdf.  :func:`paper_density` gives
 D1-D4 of section 6 and the narrow SM5 channel by name.
 
 Example
@@ -25,23 +27,38 @@ import scipy.special
 import scipy.stats
 
 from numerics.channel.density import SMOOTH, ArrayFn, Density, check_support
+from numerics.channel.sampling import Sampler, pinv_sampler, triangular_sampler, truncnorm_sampler, uniform_sampler
 from numerics.validation import check_finite_array, check_positive
 
 __all__ = ["uniform", "beta", "truncated_normal", "triangular", "paper_density", "PAPER_DENSITY_NAMES"]
 
 
-def _from_scipy(dist: Any, *, name: str, lo: float, hi: float, pdf: ArrayFn, dpdf: ArrayFn, **fields: Any) -> Density:
-    """A Density whose sampler and cdf are those of the frozen ``scipy.stats`` distribution ``dist``."""
+def _from_scipy(dist: Any, *, name: str, lo: float, hi: float, pdf: ArrayFn, dpdf: ArrayFn, sampler: Sampler,
+                **fields: Any) -> Density:
+    """A Density whose cdf is that of the frozen ``scipy.stats`` distribution ``dist``."""
     return Density(
         name=name,
         lo=lo,
         hi=hi,
         _pdf=pdf,
         _dpdf=dpdf,
-        _sampler=lambda rng, n: dist.rvs(size=n, random_state=rng),
+        _sampler=sampler,
         _cdf=lambda x: dist.cdf(x),
         **fields,
     )
+
+
+#: PINV samplers by (family, parameters): the paper densities are rebuilt often, their table once
+_PINV_CACHE: dict[tuple, Sampler] = {}
+
+
+def _pinv_cached(key: tuple, pdf: ArrayFn, lo: float, hi: float, center: Optional[float]) -> Sampler:
+    """The PINV sampler of ``pdf`` on [lo, hi], one per ``key`` (its table is built on the first draw)."""
+    if key not in _PINV_CACHE:
+        if len(_PINV_CACHE) > 256:
+            _PINV_CACHE.clear()
+        _PINV_CACHE[key] = pinv_sampler(pdf, lo, hi, center=center)
+    return _PINV_CACHE[key]
 
 
 def uniform(lo: float, hi: float, name: Optional[str] = None) -> Density:
@@ -56,6 +73,7 @@ def uniform(lo: float, hi: float, name: Optional[str] = None) -> Density:
         hi=hi,
         pdf=lambda b: np.full_like(b, c),
         dpdf=lambda b: np.zeros_like(b),
+        sampler=uniform_sampler(lo, hi),
         family="uniform",
         params=(),
         scale=hi - lo,
@@ -128,6 +146,7 @@ def beta(a: float, b: float, lo: float, hi: float, name: Optional[str] = None) -
         hi=hi,
         pdf=pdf,
         dpdf=dpdf,
+        sampler=_pinv_cached(("beta", a, b, lo, hi), pdf, lo, hi, lo + L * (a - 1.0) / (a + b - 2.0) if a + b > 2.0 else None),
         smoothness=sm,
         endpoint_singular=(not float(a - 1.0).is_integer(), not float(b - 1.0).is_integer()),
         family="beta",
@@ -162,6 +181,7 @@ def truncated_normal(mu: float, sigma: float, lo: float, hi: float, name: Option
         hi=hi,
         pdf=pdf,
         dpdf=dpdf,
+        sampler=truncnorm_sampler(mu, sigma, lo, hi),
         family="truncnorm",
         params=(mu, sigma),
         scale=min(hi - lo, 1.5 * sigma),
@@ -205,6 +225,7 @@ def triangular(lo: float, apex: float, hi: float, name: Optional[str] = None) ->
         hi=hi,
         pdf=pdf,
         dpdf=dpdf,
+        sampler=triangular_sampler(lo, apex, hi),
         kinks=(apex,) if interior else (),
         smoothness=0.0 if interior else SMOOTH,
         family="triangular",

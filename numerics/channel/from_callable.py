@@ -2,7 +2,9 @@
 
 :func:`from_callable` checks that the pdf is finite, nonnegative and normalized on the
 support, and supplies what the user leaves out: rho' by a Richardson-extrapolated central
-difference, the cdf and an inverse-cdf sampler from a fine Gauss--Legendre table.
+difference, the cdf from a fine Gauss--Legendre table, and a sampler by numerical inversion
+(UNU.RAN's PINV, :func:`numerics.channel.sampling.pinv_sampler`, u-error <= 1e-12; should PINV
+fail to set up on an unusual pdf, the first draw falls back to interpolating the cdf table).
 
 Example
 -------
@@ -26,6 +28,7 @@ import numpy as np
 import scipy.integrate
 
 from numerics.channel.density import ArrayFn, Density, check_support
+from numerics.channel.sampling import pinv_sampler
 
 __all__ = ["from_callable"]
 
@@ -132,8 +135,9 @@ def from_callable(
     The pdf must be finite and nonnegative on ``[lo, hi]`` and integrate to 1
     within ``norm_tol`` (adaptive quadrature split at the kinks).  Without
     ``dpdf`` the derivative is a Richardson-extrapolated central difference
-    (about 1e-10 relative).  Without ``sampler``, draws are by inverse-cdf
-    interpolation on a 2^14-point grid.  Without ``smoothness`` the C^2 part of
+    (about 1e-10 relative).  Without ``sampler``, draws are by numerical inversion
+    (PINV, u-error <= 1e-12; inverse-cdf interpolation on a 2^14-point grid if PINV
+    cannot be set up).  Without ``smoothness`` the C^2 part of
     Assumption 2 is reported as unverified (``None``).
     """
     lo, hi = check_support(lo, hi)
@@ -149,9 +153,16 @@ def from_callable(
     def cdf(x: np.ndarray) -> np.ndarray:
         return np.interp(x, cgrid, cum)
 
+    pinv = pinv_sampler(f, lo, hi, center=float(cgrid[np.argmax(np.diff(cum))]))
+    use_table = []
+
     def default_sampler(rng: np.random.Generator, n: int) -> np.ndarray:
-        u = rng.random(n)
-        return np.interp(u, cum, cgrid)
+        if not use_table:
+            try:
+                return pinv(rng, n)
+            except Exception:  # UNU.RAN could not set up PINV on this pdf: interpolate the cdf table
+                use_table.append(True)
+        return np.interp(rng.random(n), cum, cgrid)
 
     return Density(
         name=name,
