@@ -55,6 +55,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--junit", metavar="PATH", help="write a JUnit XML report (one testcase per claim)")
     p.add_argument("--figures", metavar="DIR", help="write the figures of verify.figures.FIGURES into DIR")
     p.add_argument("--quiet", action="store_true", help="no progress bar, summary counts only")
+    p.add_argument("--profile", action="store_true", help="also print the ten slowest claims and each section's share of the wall time")
 
 
 def _write_figures(ctx: object, outdir: str) -> int:
@@ -93,6 +94,10 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             print(f"verify: {len(res.outcomes)} claims: " + ", ".join(f"{k} {v}" for k, v in c.items()))
         else:
             print(reports.summary_text(res))
+        if args.profile:
+            from verify.profile import profile_text
+
+            print(profile_text(res.outcomes, res.seconds))
         if args.json:
             reports.write_json(res, args.json)
         if args.markdown:
