@@ -7,8 +7,10 @@ geometric grid:
   over 12 seeds); per run the sample variance (ddof = 1) of the naive psi(B; K*, eps)
   (numerics.estimators.naive_psi) and of the density-aware paired psi~(B; K*, eps)
   (numerics.estimators.paired_psi) on the SAME draws; the estimate is the mean over runs.
-  One draw of shape (n_seeds, M) per density serves every eps (the estimators are evaluated in
-  seed chunks to bound memory).
+  One draw of shape (n_seeds, M) per density serves every eps: the eps-free parts of both
+  estimators (1 + BK, the pairing weights rho(B), rho(B_bar)) are computed once per draw and every
+  eps of the grid is evaluated at once as an (eps, sample) array, in seed chunks that bound memory
+  (:func:`mc_moments`; the same values as naive_psi / paired_psi eps by eps).
 * Quadrature: the exact variances by graded Gauss-Legendre (numerics.estimators.estimator_moments),
   a deterministic second method.
 * Theory: the leading term pi rho(b_sing(K*)) / (2 |K*|^3 eps) of thm:variance-scaling-naive-estimator.
@@ -39,7 +41,9 @@ from typing import Any, Optional
 import numpy as np
 
 import numerics
-from numerics.estimators import estimator_moments, naive_psi, paired_psi
+from numerics.estimators import estimator_moments
+from numerics.estimators.checks import density_fn
+from numerics.estimators.pairing import odd_weight
 from numerics.streams import DirectStream
 from verify.experiments.stats import ScalarEstimate, SlopeEstimate, bootstrap_slope, bootstrap_statistic, loglog_slope, seed_sequence
 
@@ -58,6 +62,7 @@ __all__ = [
     "paired_plateau",
     "reduction_factor",
     "paired_unbiasedness",
+    "mc_moments",
 ]
 
 DENSITIES = ("D1", "D2", "D3", "D4")
@@ -70,8 +75,8 @@ EPS_REF = 1e-5
 FIT_RANGE = (1e-5, 1e-2)
 #: ranges shown to document how the fitted slope depends on the (unstated) range
 ALT_FIT_RANGES = ((1e-5, 1e-2), (1e-5, 1e-1), (1e-4, 1e-1), (1e-7, 1e-1), (1e-7, 1e-4), (1e-6, 1e-3))
-#: rows of (n_seeds, M) evaluated at once: bounds the estimators' temporaries to ~ 1.2e6 doubles each
-CHUNK_ROWS = 3
+#: elements (seeds x eps x samples) of one block of :func:`mc_moments`: bounds each temporary to 128 MiB
+CHUNK_ELEMENTS = 2**24
 
 
 @dataclass(frozen=True)
@@ -171,7 +176,8 @@ def run_variance(mode: str = "quick", seed: int = 0, *, n_seeds: int | None = No
     g_e = np.empty((nd, eps_p.size))
     ks = np.empty(nd)
     lead = np.empty(nd)
-    rows = CHUNK_ROWS if vectorized else 1
+    per_row = m * max(eps.size, eps_p.size)
+    rows = max(1, CHUNK_ELEMENTS // per_row) if vectorized else 1
     for i, name in enumerate(densities):
         rho = numerics.paper_density(name)
         kr = numerics.k_star(rho)
@@ -179,14 +185,9 @@ def run_variance(mode: str = "quick", seed: int = 0, *, n_seeds: int | None = No
         ks[i] = k
         lead[i] = math.pi * float(rho.pdf(kr.b_sing)) / (2.0 * abs(k) ** 3)
         B = DirectStream(rho, seed_sequence(seed, EXPERIMENT_KEY, i), n_seeds=ns).draw(m)
-        for r0 in range(0, ns, rows):
-            blk = B[r0:r0 + rows]
-            for j, e in enumerate(eps):
-                mc_n[i, r0:r0 + rows, j] = np.var(naive_psi(blk, k, e), axis=1, ddof=1)
-            for j, e in enumerate(eps_p):
-                p = paired_psi(blk, k, e, rho)
-                mc_p[i, r0:r0 + rows, j] = np.var(p, axis=1, ddof=1)
-                mc_pm[i, r0:r0 + rows, j] = np.mean(p, axis=1)
+        for r0 in range(0, ns, rows):  # memory chunks of seeds (all seeds at once in quick mode)
+            sl = slice(r0, r0 + rows)
+            mc_n[i, sl], mc_p[i, sl], mc_pm[i, sl] = mc_moments(B[sl], k, eps, eps_p, rho)
         del B
         for j, e in enumerate(eps):
             q_n[i, j] = estimator_moments("naive", rho, k, e).variance
@@ -196,6 +197,44 @@ def run_variance(mode: str = "quick", seed: int = 0, *, n_seeds: int | None = No
             g_e[i, j] = float(numerics.grad(rho, k, e))
     return VarianceResult(st, tuple(densities), int(seed), eps, eps_p, ks, lead, mc_n, mc_p, mc_pm, q_n, q_p, q_pg, g_e,
                           time.perf_counter() - t0)
+
+
+def mc_moments(B: np.ndarray, k: float, eps: np.ndarray, eps_p: np.ndarray, rho: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per run (rows of ``B``): the sample variances (ddof = 1) of psi(B; k, eps) for every ``eps`` and
+    of psi~(B; k, eps) for every ``eps_p``, and the sample means of psi~ -- shapes (rows, n_eps).
+
+    The same operations, in the same order, as ``naive_psi`` and ``paired_psi`` eps by eps (so the
+    same values): psi = B u/(u^2 + eps^2), u = 1 + Bk; psi~ = (k s^2 - s D)/((ks)^2 + eps^2) on the
+    pairing zone |s| <= delta_K (s = B - b_s, D the odd weight of rho), (b_s + s) ks/((ks)^2 + eps^2)
+    off it.  The eps-free numerators and rho are evaluated once; eps is the middle axis.
+
+    >>> import numpy as np, numerics
+    >>> from numerics.estimators import naive_psi, paired_psi
+    >>> d2 = numerics.paper_density("D2"); B = d2.sample(np.random.default_rng(0), (2, 1000)); e = np.array([1e-1, 1e-4])
+    >>> vn, vp, mp = mc_moments(B, -0.93, e, e, d2)
+    >>> bool(np.array_equal(vn[:, 1], np.var(naive_psi(B, -0.93, 1e-4), axis=1, ddof=1)))
+    True
+    >>> bool(np.array_equal(mp[:, 0], np.mean(paired_psi(B, -0.93, 1e-1, d2), axis=1)))
+    True
+    """
+    e2 = (np.asarray(eps, dtype=float) ** 2)[None, :, None]
+    e2p = (np.asarray(eps_p, dtype=float) ** 2)[None, :, None]
+    u = 1.0 + B * k
+    var_n = np.var((B * u)[:, None, :] / ((u * u)[:, None, :] + e2), axis=2, ddof=1)
+    lo, hi = rho.lo, rho.hi
+    bs = -1.0 / k
+    delta = min(bs - lo, hi - bs) if lo < bs < hi else 0.0
+    s = B - bs
+    v = k * s
+    num = (bs + s) * v
+    pair = (delta > 0.0) & (np.abs(s) <= delta)
+    if np.any(pair):
+        dens = density_fn(rho, "rho")
+        sp = s[pair]
+        D = odd_weight(dens(np.clip(bs + sp, lo, hi)), dens(np.clip(bs - sp, lo, hi)))
+        num[pair] = k * sp * sp - sp * D
+    psi_p = num[:, None, :] / ((v * v)[:, None, :] + e2p)
+    return var_n, np.var(psi_p, axis=2, ddof=1), np.mean(psi_p, axis=2)
 
 
 # ------------------------------------------------------------------ derived numbers
