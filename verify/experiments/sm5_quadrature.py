@@ -77,8 +77,20 @@ NEWTON_ITERS = 12  # "residual fixed near 1e1 for twelve iterations"
 
 
 def _f(rho: numerics.Density):
-    """b -> b rho(b) as a numpy float64, so that a node ON the pole gives IEEE inf, not an exception."""
-    return lambda b: np.float64(b) * np.float64(rho.pdf(np.array(b)))
+    """b -> b rho(b) as a numpy float64, so that a node ON the pole gives IEEE inf, not an exception.
+
+    The scalar form of ``rho.pdf`` (zero outside the support, ``pdf_inside`` on a one-point array
+    inside it: the same value, without the array masking QUADPACK would pay at every node)."""
+    lo, hi, inside = rho.lo, rho.hi, rho.pdf_inside
+    zero = np.float64(0.0)
+
+    def f(b: float) -> np.float64:
+        x = np.float64(b)
+        if lo <= x <= hi:
+            return x * np.float64(inside(np.array([x]))[0])
+        return x * zero
+
+    return f
 
 
 def grad_quadpack(rho: numerics.Density, K: float) -> float:
