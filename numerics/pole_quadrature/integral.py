@@ -58,6 +58,7 @@ import numpy as np
 from numerics.pole_quadrature.distance import one_plus_cK, pole_distances
 from numerics.pole_quadrature.kernels import KERNELS, KernelName
 from numerics.pole_quadrature.pv_fast import pv_inside_fast
+from numerics.pole_quadrature.pv_poly import MAX_DEGREE, pv_inside_poly
 from numerics.pole_quadrature.rules import DEFAULT_RULE, REFINED_RULE, T_FLOOR, Rule, composite_rule
 from numerics.pole_quadrature.slots import Phi, PhiFor, integrand, near_cut, segment
 
@@ -109,7 +110,10 @@ def _shell_geometry(d_lo: np.ndarray, d_hi: np.ndarray) -> tuple[np.ndarray, np.
 
 
 def _inside_fast(p: _Problem, K: np.ndarray, bs: np.ndarray, d_lo: np.ndarray, d_hi: np.ndarray) -> np.ndarray:
-    """Pole inside, Cauchy kernel, eps = 0, f analytic up to the endpoints."""
+    """Pole inside, Cauchy kernel, eps = 0, f analytic up to the endpoints (closed form for a low-degree
+    polynomial with the default rule)."""
+    if p.poly_degree is not None and p.poly_degree <= MAX_DEGREE and p.rule is DEFAULT_RULE:
+        return pv_inside_poly(p.f, K, p.lo, p.hi, p.kinks, p.poly_degree, d_lo, d_hi)
     r, D, side = _shell_geometry(d_lo, d_hi)
     if p.poly_degree is None or not p.rule.exact_polynomials:
         m_fast, log_panel = p.rule.panel_nodes, p.rule.log_panel
