@@ -44,6 +44,11 @@ TARGETS = (
 )
 
 
+#: the binned KDE's bound target: the default 1e-6 leaves the derivative ~1.5e-8 off the exact sum at
+#: n1 = 1e6; 6e-8 (M ~ 37000 points per bandwidth) brings both errors under the 1e-9 of the target
+KDE_RTOL = 6e-8
+
+
 def _pv() -> float:
     print("== principal-value gradient / Hessian vs QUADPACK weight='cauchy' (bench_core)")
     rows = bench_core.run(gains=10_000, baseline_gains=1_000, repeat=(9, 2))
@@ -56,13 +61,13 @@ def _pv() -> float:
 
 
 def _kde() -> float:
-    print("== binned KDE, n1 = 1e6, 1e6 pdf + dpdf queries (bench_kde)")
+    print(f"== binned KDE, n1 = 1e6, 1e6 pdf + dpdf queries, rtol = {KDE_RTOL:g} (bench_kde)")
     best = 0.0
     for _ in range(3):
-        (r,) = bench_kde.run((2,), 1_000_000, sizes=(1_000_000,))
+        (r,) = bench_kde.run((2,), 1_000_000, sizes=(1_000_000,), rtol=KDE_RTOL)
         best = max(best, 1.0 / r["binned_per_query_s"])
         print(f"   {r['binned_per_query_s'] * 1e9:7.1f} ns/query, setup {r['setup_s']:.3f} s, "
-              f"error vs exact: pdf {r['pdf_rel_err']:.1e}, dpdf {r['dpdf_rel_err']:.1e} (relative to the max)")
+              f"M = {r['M']}, error vs exact: pdf {r['pdf_rel_err']:.1e}, dpdf {r['dpdf_rel_err']:.1e} (relative to the max; target <= 1e-9)")
     return best
 
 

@@ -42,7 +42,7 @@ def _naive(est, q: np.ndarray) -> np.ndarray:
     return out
 
 
-def run(orders: tuple[int, ...], n_queries: int, seed: int = 2026, sizes: tuple[int, ...] = SIZES) -> list[dict]:
+def run(orders: tuple[int, ...], n_queries: int, seed: int = 2026, sizes: tuple[int, ...] = SIZES, rtol: float = 1e-6) -> list[dict]:
     rows = []
     d2 = paper_density("D2")
     root = np.random.SeedSequence(seed)
@@ -54,7 +54,7 @@ def run(orders: tuple[int, ...], n_queries: int, seed: int = 2026, sizes: tuple[
             x = d2.sample(rng, n1)
             h = algorithm2_bandwidth(x, s)
             t0 = time.perf_counter()
-            est = kde(x, h, s)
+            est = kde(x, h, s, rtol=rtol)
             t_setup = time.perf_counter() - t0
             q = rng.uniform(d2.lo, d2.hi, n_queries)
             t0 = time.perf_counter()

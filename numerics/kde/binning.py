@@ -11,9 +11,12 @@ polynomial of degree s + 2 in the cell offset u, with coefficients
 query costs one Horner evaluation.  The only approximation left is the linear binning.  Binning
 replaces each sample's contribution B -> kappa((b - B)/h) by its piecewise-linear interpolant on the
 grid; on the two cells that contain the kernel's breakpoints b -+ h that interpolant has an
-O(Delta) error for the derivative (kappa' has a kink there), so those (O(1) expected) samples are
-corrected exactly at query time, found in O(1) from a cell index.  The rest satisfy the
-interpolation bound, which gives the a-posteriori guarantee
+O(Delta) error for the derivative (kappa' has a kink there), so for rho_tilde' those (O(1)
+expected) samples are corrected exactly at query time, found in O(1) from a cell index.  kappa
+itself is C^1 with a bounded second derivative (kappa = p(t^2)(1 - t^2)^2: kappa'(+-1) = 0), so
+its linear interpolant obeys the Delta^2/8 sup|kappa''| bound on every cell, the breakpoint cells
+included, and rho_tilde needs no correction.  Everything then satisfies the interpolation bound,
+which gives the a-posteriori guarantee
 
     |rho_tilde - rho_hat| <= Delta^2/8 * sup|kappa''|  * N / (n1 h^3),
     |rho_tilde' - rho_hat'| <= Delta^2/8 * sup|kappa'''| * N / (n1 h^4),
@@ -120,7 +123,8 @@ class BinnedGrid:
             k = np.clip(np.floor(qq).astype(np.int64), 0, self.n_cells - 1)
             u = qq - k
             val = _cell_polynomial(self.table[k], u, deriv, self.spacing)
-            val = val + self._kink_correction(qq, k, u, deriv)
+            if deriv:  # kappa is C^1 with bounded kappa'': the pdf needs no breakpoint correction
+                val = val + self._kink_correction(qq, k, u, deriv)
             res = np.zeros(qb.size)
             res[idx_in] = val
             out[c0 : c0 + qb.size] = res
@@ -147,9 +151,11 @@ class BinnedGrid:
         ui = x - j
         pos = qq[qi]
         kk = k[qi] + u[qi]  # == pos up to rounding; the table is built in these index units
-        f = self.kernel.derivative if deriv else self.kernel
-        exact = f((pos - x) / M)
-        binned = (1.0 - ui) * f((kk - j) / M) + ui * f((kk - j - 1.0) / M)
+        # kappa (or kappa') at the exact offsets and at the two grid nodes of the binned sample, in one call
+        m = x.size
+        vals = self.kernel._eval_near(np.concatenate([pos - x, kk - j, kk - j - 1.0]) / M, deriv)
+        exact, left, right = vals[:m], vals[m : 2 * m], vals[2 * m :]
+        binned = (1.0 - ui) * left + ui * right
         n1, h = self.xpos.size, self.h
         scale = 1.0 / (n1 * h * h) if deriv else 1.0 / (n1 * h)
         return np.bincount(qi, weights=(exact - binned) * scale, minlength=k.size)
