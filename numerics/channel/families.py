@@ -52,13 +52,23 @@ def _from_scipy(dist: Any, *, name: str, lo: float, hi: float, pdf: ArrayFn, dpd
 _PINV_CACHE: dict[tuple, Sampler] = {}
 
 
-def _pinv_cached(key: tuple, pdf: ArrayFn, lo: float, hi: float, center: Optional[float]) -> Sampler:
+def _pinv_cached(key: tuple, pdf: ArrayFn, lo: float, hi: float, center: Optional[float], scalar_pdf=None) -> Sampler:
     """The PINV sampler of ``pdf`` on [lo, hi], one per ``key`` (its table is built on the first draw)."""
     if key not in _PINV_CACHE:
         if len(_PINV_CACHE) > 256:
             _PINV_CACHE.clear()
-        _PINV_CACHE[key] = pinv_sampler(pdf, lo, hi, center=center)
+        _PINV_CACHE[key] = pinv_sampler(pdf, lo, hi, center=center, scalar_pdf=scalar_pdf)
     return _PINV_CACHE[key]
+
+
+def _beta_scalar_pdf(ia: float, ib: float, lo: float, L: float):
+    """x -> t^ia (1 - t)^ib, t = (x - lo)/L clipped to [0, 1] (unnormalized, in floats: PINV's setup)."""
+
+    def f(x: float) -> float:
+        t = min(max((x - lo) / L, 0.0), 1.0)
+        return (t**ia if ia else 1.0) * ((1.0 - t) ** ib if ib else 1.0)
+
+    return f
 
 
 def uniform(lo: float, hi: float, name: Optional[str] = None) -> Density:
@@ -146,7 +156,8 @@ def beta(a: float, b: float, lo: float, hi: float, name: Optional[str] = None) -
         hi=hi,
         pdf=pdf,
         dpdf=dpdf,
-        sampler=_pinv_cached(("beta", a, b, lo, hi), pdf, lo, hi, lo + L * (a - 1.0) / (a + b - 2.0) if a + b > 2.0 else None),
+        sampler=_pinv_cached(("beta", a, b, lo, hi), pdf, lo, hi, lo + L * (a - 1.0) / (a + b - 2.0) if a + b > 2.0 else None,
+                             _beta_scalar_pdf(ia, ib, lo, L)),
         smoothness=sm,
         endpoint_singular=(not float(a - 1.0).is_integer(), not float(b - 1.0).is_integer()),
         family="beta",

@@ -96,12 +96,13 @@ def truncnorm_sampler(mu: float, sigma: float, lo: float, hi: float) -> Sampler:
 
 
 class _Dist:
-    """The pdf (and, if given, its derivative) as UNU.RAN's scalar callbacks."""
+    """The pdf as UNU.RAN's scalar callback: ``scalar_pdf`` if given (a float -> float function, fast
+    for PINV's setup), else the vectorized ``pdf`` on a one-point array."""
 
-    def __init__(self, pdf: Callable[[np.ndarray], np.ndarray], dpdf: Optional[Callable[[np.ndarray], np.ndarray]]):
+    def __init__(self, pdf: Callable[[np.ndarray], np.ndarray], scalar_pdf: Optional[Callable[[float], float]] = None):
         self._pdf = pdf
-        if dpdf is not None:
-            self.dpdf = lambda x: float(np.asarray(dpdf(np.asarray([x], dtype=float))).reshape(-1)[0])
+        if scalar_pdf is not None:
+            self.pdf = scalar_pdf  # type: ignore[method-assign]
 
     def pdf(self, x: float) -> float:
         return float(np.asarray(self._pdf(np.asarray([x], dtype=float))).reshape(-1)[0])
@@ -111,8 +112,9 @@ class PinvSampler:
     """``(rng, n) -> draws`` by ``NumericalInversePolynomial`` on ``[lo, hi]`` (built on first use)."""
 
     def __init__(self, pdf: Callable[[np.ndarray], np.ndarray], lo: float, hi: float, *,
-                 center: Optional[float] = None, u_resolution: float = U_RESOLUTION) -> None:
-        self._pdf, self.lo, self.hi = pdf, float(lo), float(hi)
+                 center: Optional[float] = None, u_resolution: float = U_RESOLUTION,
+                 scalar_pdf: Optional[Callable[[float], float]] = None) -> None:
+        self._pdf, self._scalar_pdf, self.lo, self.hi = pdf, scalar_pdf, float(lo), float(hi)
         c = 0.5 * (lo + hi) if center is None else float(center)
         self.center = min(max(c, lo + 1e-6 * (hi - lo)), hi - 1e-6 * (hi - lo))
         self.u_resolution = float(u_resolution)
@@ -132,7 +134,7 @@ class PinvSampler:
                     with warnings.catch_warnings():  # UNU.RAN's notes on its own choices (e.g. moving the center)
                         warnings.simplefilter("ignore", RuntimeWarning)
                         self._gen = NumericalInversePolynomial(
-                            _Dist(self._pdf, None), domain=(self.lo, self.hi), center=self.center,
+                            _Dist(self._pdf, self._scalar_pdf), domain=(self.lo, self.hi), center=self.center,
                             u_resolution=self.u_resolution, random_state=np.random.default_rng(0))
         return self._gen
 
@@ -150,14 +152,15 @@ class PinvSampler:
 
 
 def pinv_sampler(pdf: Callable[[np.ndarray], np.ndarray], lo: float, hi: float, *, center: Optional[float] = None,
-                 u_resolution: float = U_RESOLUTION) -> PinvSampler:
+                 u_resolution: float = U_RESOLUTION, scalar_pdf: Optional[Callable[[float], float]] = None) -> PinvSampler:
     """A :class:`PinvSampler` for the (possibly unnormalized) vectorized ``pdf`` on ``[lo, hi]``.
 
     ``center``: a point where the pdf is clearly positive (default the midpoint).  ``u_resolution``
-    must lie in [1e-15, 1e-5] (UNU.RAN's range).
+    must lie in [1e-15, 1e-5] (UNU.RAN's range).  ``scalar_pdf``: the same pdf (up to a constant)
+    as a float -> float function, to speed up the setup (thousands of scalar calls).
     """
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise ValueError(f"need finite lo < hi, got lo = {lo!r}, hi = {hi!r}")
     if not 1e-15 <= u_resolution <= 1e-5:
         raise ValueError(f"u_resolution must lie in [1e-15, 1e-5], got {u_resolution!r}")
-    return PinvSampler(pdf, lo, hi, center=center, u_resolution=u_resolution)
+    return PinvSampler(pdf, lo, hi, center=center, u_resolution=u_resolution, scalar_pdf=scalar_pdf)
