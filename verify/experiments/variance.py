@@ -101,9 +101,9 @@ def variance_settings(mode: str) -> VarianceSettings:
     eps = tuple(float(10.0 ** (-k / 2)) for k in range(2, 15))  # 1e-1 ... 1e-7
     if mode == "full":
         return VarianceSettings(mode, 12, 400_000, eps, tuple(float(10.0 ** -k) for k in range(1, 8)),
-                                "paper scale: M = 4e5 samples per seed, 12 seeds")
+                                "paper scale: M = 4e5 samples per seed, 12 seeds; one set of draws per seed serves every eps of the grid")
     return VarianceSettings(mode, 8, 50_000, eps, (1e-1, 1e-3, 1e-5),
-                            "quick: M = 5e4 per seed, 8 seeds, paired at 3 eps values")
+                            "quick: M = 5e4 per seed, 8 seeds, paired at 3 eps values; one set of draws per seed serves every eps of the grid")
 
 
 @dataclass(frozen=True)
