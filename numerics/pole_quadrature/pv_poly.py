@@ -69,15 +69,18 @@ def pv_inside_poly(f, K: np.ndarray, lo: float, hi: float, kinks: tuple[float, .
         dp, dq = dist[j], dist[j + 1]
         tau = -0.5 * (dp + dq) / w  # (b_sing - m)/w
         # Taylor shift: e[k] w^k = coefficients of F(tau + u) in u (Horner, column-wise over gains)
-        e = [np.full(K.shape, ak) for ak in a]
+        e: list = [float(ak) for ak in a]
         for i in range(deg):
             for k in range(deg - 1, i - 1, -1):
                 e[k] = e[k] + tau * e[k + 1]
         log_coef[j + 1] += e[0]
         log_coef[j] -= e[0]
         pq, pp = dq / w, dp / w  # distances in units of w
+        qk, pk = pq, pp
         for k in range(1, deg + 1):
-            total += e[k] * (pq**k - pp**k) / k
+            if k > 1:
+                qk, pk = qk * pq, pk * pp
+            total += e[k] * ((qk - pk) / k)
     with np.errstate(divide="ignore", invalid="ignore"):
         for c, d in zip(log_coef, dist):
             total += np.where(d == 0.0, 0.0, c * np.log(np.abs(d)))
