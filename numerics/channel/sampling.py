@@ -81,11 +81,10 @@ def truncnorm_sampler(mu: float, sigma: float, lo: float, hi: float) -> Sampler:
     if not z >= 1e-3:
         return pinv_sampler(lambda x: np.exp(-0.5 * ((x - mu) / sigma) ** 2), lo, hi, center=min(max(mu, lo), hi))
     scale = sgn * sigma
+    pb = pa + z
 
     def draw(rng: np.random.Generator, n: int) -> np.ndarray:
-        x = rng.random(n)
-        x *= z
-        x += pa
+        x = rng.uniform(pa, pb, n)  # pa + (pb - pa) U in one pass
         scipy.special.ndtri(x, out=x)
         x *= scale
         x += mu
