@@ -64,6 +64,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_output(p, "--errata", "write the errata list (Markdown): every discrepancy by cause, most serious first")
     add_output(p, "--figures", "write the figures of verify.figures.FIGURES into DIR", metavar="DIR", directory=True)
     p.add_argument("--quiet", action="store_true", help="no progress bar, summary counts only")
+    p.add_argument("--profile", action="store_true", help="also print the ten slowest claims and each section's share of the wall time")
 
 
 def _write_figures(ctx: object, outdir: str, claim_ids: list, progress: bool) -> int:
@@ -108,6 +109,10 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             print(f"verify: {len(res.outcomes)} claims: " + ", ".join(f"{k} {v}" for k, v in c.items()))
         else:
             print(reports.summary_text(res))
+        if args.profile:
+            from verify.profile import profile_text
+
+            print(profile_text(res.outcomes, res.seconds))
         try:
             if args.json:
                 reports.write_json(res, args.json)
