@@ -162,8 +162,37 @@ SUITES: dict[str, tuple[Callable[..., Any], ...]] = {
     ),
 }
 
-#: densities on which per-density checks run: the quick audit (60 s budget) takes D2 only
-SUITE_DENSITIES = {"quick": ("D2",), "full": ("D1", "D2", "D3")}
+#: densities on which per-density checks run in full mode, and in quick mode for every check not in
+#: :data:`QUICK_D2_ONLY`
+SUITE_DENSITIES = {"quick": ("D1", "D2", "D3"), "full": ("D1", "D2", "D3")}
+#: per-density checks too slow for the quick audit's budget on D1-D3 (measured: >= 0.5 s on D2 alone,
+#: 60 s together on D1 + D3): quick mode runs them on D2 only, and a pass there is *undecided*
+#: (:func:`quick_undecided`): a check that passes on D2 may fail on D1 or D3 (measured:
+#: asymptotics.variance_endpoint_growth and proof_steps.pvar_unpaired_bound did), so a D2-only pass
+#: must not be reported as confirmed when the full run covers D1-D3.
+QUICK_D2_ONLY = frozenset({
+    "check_pas_mse", "check_unbiased_split", "check_nonlebesgue_log_slope", "check_hessian_parts_numerics",
+    "check_hessian_identity", "check_persistence_gap", "check_persistence_ck_bound", "check_persistence_gradient",
+    "check_bias_at_kstar", "check_hessian_eps_rate", "check_variance_leading", "check_bias_at_optimum",
+})
+
+
+def densities_for(fn: Callable[..., Any], mode: str) -> tuple[str, ...]:
+    """The densities a per-density check runs on in ``mode``."""
+    if mode == "quick" and getattr(fn, "__name__", "") in QUICK_D2_ONLY:
+        return ("D2",)
+    return SUITE_DENSITIES[mode]
+
+
+def quick_undecided(suite: str, index: int, mode: str) -> bool:
+    """Whether check ``index`` of ``suite`` covers fewer densities in ``mode`` than in full mode (a pass
+    there does not decide the check).
+
+    >>> quick_undecided("asymptotics", 0, "full")
+    False
+    """
+    fn = SUITES[suite][index]
+    return _takes_density(fn) and len(densities_for(fn, mode)) < len(SUITE_DENSITIES["full"])
 
 
 def _takes_density(fn: Callable[..., Any]) -> bool:
@@ -181,8 +210,8 @@ def run_suite(suite: str, mode: str = "quick") -> list[Any]:
     for fn in SUITES[suite]:
         try:
             if _takes_density(fn):
-                # per-density checks: D2 in the quick audit, D1-D3 in full
-                out.append([fn(name) for name in SUITE_DENSITIES[mode]])
+                # per-density checks: D1-D3 (the slow ones: D2 only in the quick audit)
+                out.append([fn(name) for name in densities_for(fn, mode)])
             else:
                 out.append(fn())
         except Exception as exc:  # the check could not run

@@ -105,6 +105,7 @@ def _slope(method: str, density: str):
                   f"({raw.prescribed:.3g} with logs); max E[gap]/eta = {float(g.ratio.max()):.3g}.")
         if any(capped):
             detail += f" The radius is capped at delta/2 at {sum(capped)} of {len(capped)} eta (constant-radius regime)."
+        rcap: list[bool] = []
         if method == "algorithm2":
             cR = r.settings.alg2_constants[0]
             rcap = [bool(q.R < cR * q.eta ** (1.0 / (2 * q.s)) * (1 - 1e-12)) for q in p]
@@ -122,6 +123,16 @@ def _slope(method: str, density: str):
                 n1 = float(fo.samples[np.isclose(fo.etas, e, rtol=1e-12)][0])
                 settings[f"N zeroth / N first-order at eta = {e:g}"] = nz / n1
                 detail += f" At eta = {e:g}: {nz:.3g} transitions against Algorithm 1's {n1:.3g} ({nz / n1:.3g}x)."
+        regime = []
+        if any(capped):
+            regime.append(f"the zeroth-order radius is capped at delta/2 at {sum(capped)} of {len(capped)} eta")
+        if method == "algorithm2" and any(rcap):
+            regime.append(f"Algorithm 2's R is capped at tau/2 at {sum(rcap)} of {len(rcap)} eta")
+        if regime:
+            from verify.readings import outside_regime
+
+            return Recomputed(value=s.slope, methods=methods, interval=s.ci if s.informative else None, detail=detail, settings=settings,
+                              inconclusive_reason=outside_regime("; ".join(regime)))
         if not s.informative:
             return Recomputed(value=s.slope, methods=methods, interval=None, detail=detail, settings=settings,
                               inconclusive_reason=(f"at {run.n_seeds} seeds the bootstrap interval of the achieved-gap slope "

@@ -8,7 +8,7 @@ background process when possible, see :func:`verify.claims._sources.prefetch`).
 
 from __future__ import annotations
 
-from proofs_checks.suites import SUITES
+from proofs_checks.suites import SUITES, quick_undecided
 from verify.claims import _sources as src
 from verify.model import AuditContext, Claim, Recomputed
 
@@ -30,7 +30,12 @@ def _one(module: str, index: int):
             det = " ".join(f"{r.name} [{r.ref}]: {r.detail or r.reason} (error {r.error}, tolerance {r.tolerance})." for r in failed[:3])
             return Recomputed(value=False, methods=methods, passed=False, detail=f"{len(failed)}/{len(rs)} failed. {det}")
         meth = "; ".join(sorted({str(r.method) for r in rs}))[:300]
-        return Recomputed(value=True, methods=methods, passed=True, detail=f"{len(rs)} check(s) passed ({meth}).")
+        reason = None
+        if quick_undecided(module, index, ctx.mode):
+            from verify.readings import QUICK_UNDER_RESOLVED
+
+            reason = f"{QUICK_UNDER_RESOLVED} (this check ran on D2 only; the full audit runs it on D1-D3)"
+        return Recomputed(value=True, methods=methods, passed=True, detail=f"{len(rs)} check(s) passed ({meth}).", inconclusive_reason=reason)
 
     return recompute
 

@@ -42,7 +42,8 @@ import numerics
 from numerics.algorithms import SECTION6_ALG2_CONSTANTS, Algorithm2Constants, algorithm1, algorithm2, naive_pg, plug_and_solve
 from numerics.estimators import sup_paired_variance
 from numerics.streams import DirectStream
-from verify.experiments.stats import ScalarEstimate, SlopeEstimate, _bootstrap_ci, loglog_slope, seed_sequence
+from verify.experiments.stats import ScalarEstimate, SlopeEstimate, _bootstrap_ci, jackknife_t_ci, loglog_slope, seed_sequence
+from verify.readings import outside_regime
 
 __all__ = ["SCHEMES", "PluginSettings", "PluginResult", "plugin_settings", "run_plugin", "scheme_slope", "gap_ratio",
            "budget_offset", "THEORY_SLOPES"]
@@ -203,7 +204,7 @@ def run_plugin(mode: str = "quick", seed: int = 0, *, n_seeds: Optional[int] = N
 
 # ------------------------------------------------------------------ derived numbers
 def scheme_slope(r: PluginResult, scheme: str, last_decade: bool = False, quadratic: bool = False) -> SlopeEstimate:
-    """Slope of log E[gap] (mean over seeds) vs log budget; CI: bootstrap over seeds."""
+    """Slope of log E[gap] (mean over seeds) vs log budget; CI: jackknife t-interval over seeds."""
     if scheme not in r.gap:
         raise ValueError(f"scheme must be one of {tuple(r.gap)}, got {scheme!r}")
     x = r.budget[scheme]
@@ -215,7 +216,7 @@ def scheme_slope(r: PluginResult, scheme: str, last_decade: bool = False, quadra
     xm, Gm = x[m], np.maximum(G[m], 1e-300)
     fit = loglog_slope(xm, Gm.mean(axis=1))
     stat = lambda idx: float(np.polyfit(np.log10(xm), np.log10(Gm[:, idx].mean(axis=1)), 1)[0])  # noqa: E731
-    ci = _bootstrap_ci(G.shape[1], stat, seed_sequence(r.seed, EXPERIMENT_KEY, 100 + SCHEMES.index(scheme), int(last_decade)), 2000)
+    ci = jackknife_t_ci(G.shape[1], stat, fit.slope)  # the slope of a mean: smooth, jackknife t (stats.jackknife_t_ci)
     return SlopeEstimate(fit.slope, ci, fit.x_range, fit.n_points, G.shape[1], "mean")
 
 
@@ -255,13 +256,35 @@ def budget_offset(r: PluginResult) -> dict[str, float]:
 
 
 # ------------------------------------------------------------------ registry hooks
+def regime_reason(r: PluginResult, scheme: Optional[str] = None) -> Optional[str]:
+    """Why a fig:plugin claim is measured outside the paper's regime, or None.
+
+    Quick mode runs 3 eta values on [2e-3, 5e-2] instead of the paper's 10 on [9e-5, 5e-2] (another
+    range, either for a slope or for a min/max "over the plotted range"); Algorithm 2's last-decade
+    slope is asymptotic, so an eta of its fit where R is capped at tau/2 is outside its regime.
+    """
+    paper = plugin_settings("full").etas
+    if len(r.settings.etas) != len(paper) or not np.allclose(r.settings.etas, paper, rtol=1e-12):
+        return outside_regime(f"{r.settings.mode} mode runs {len(r.settings.etas)} eta values on [{min(r.settings.etas):.3g}, "
+                              f"{max(r.settings.etas):.3g}], the paper {len(paper)} on [{min(paper):.3g}, {max(paper):.3g}]; run --full")
+    if scheme == "alg2":
+        cR = r.settings.alg2_constants[0]
+        x = r.budget["alg2"]
+        fit = x >= x.max() / 10 * (1 - 1e-9)
+        capped = [bool(p["R"] < cR * p["eta"] ** (1.0 / (2 * S)) * (1 - 1e-12)) for p, f in zip(r.params["alg2"], fit) if f]
+        if any(capped):
+            return outside_regime(f"R = tau/2 (capped) at {sum(capped)} of {len(capped)} eta of the last-decade fit")
+    return None
+
+
 def _settings(r: PluginResult, **more: Any) -> dict[str, Any]:
     st = r.settings
     out: dict[str, Any] = {"mode": st.mode, "n_seeds": st.n_seeds, "etas": [f"{e:.3g}" for e in st.etas], "plug-and-solve n1": list(st.pns_n1),
                            "(c_R, c_1, c_h, C_sigma)": list(st.alg2_constants), "constants": "numerics.local_constants(D2, 0.14)",
                            "oracle": "Algorithm 1 schedule with sigma^2 = sup_{N_delta} exact Var[psi~] (literal sigma_star^2 infeasible)",
                            "naive": "same eps, N, n*, step as the oracle, with psi", "K reported": "tail average of the last half (PG schemes)",
-                           "E[.]": "mean over seeds; 95% percentile bootstrap over seeds", "note": st.note}
+                           "E[.]": "mean over seeds; slopes: 95% jackknife t-interval over seeds; min/max ratios: percentile bootstrap",
+                           "note": st.note}
     out.update(more)
     return out
 
@@ -278,7 +301,7 @@ def hook_plugin_slope(ctx: Any, scheme: str) -> Any:
     detail = (f"{scheme}: slope {est.slope:.3f} [{est.ci[0]:.3f}, {est.ci[1]:.3f}] over budgets [{est.x_range[0]:.3g}, {est.x_range[1]:.3g}]"
               + (f"; over the whole range {whole.slope:.3f} [{whole.ci[0]:.3f}, {whole.ci[1]:.3f}]" if last else "")
               + f"; mean gaps {', '.join(f'{g:.2g}' for g in r.gap[scheme].mean(axis=1))}.")
-    reason = None
+    reason = regime_reason(r, scheme)
     if scheme == "naive":
         detail += (f" The naive schedule (same eps, N, n* as the oracle) is this suite's choice; the gap falls by a factor "
                    f"{r.gap[scheme].mean(axis=1)[0] / r.gap[scheme].mean(axis=1)[-1]:.2g} over the budget range, against "
@@ -296,7 +319,7 @@ def hook_gap_ratio(ctx: Any, which: str) -> Any:
     est, per = gap_ratio(r, which)
     q, _ = gap_ratio(r, which, quadratic=True)
     return Recomputed(value=est.value, interval=est.ci, methods={"exact gap": est.value, "quadratic gap": q.value}, settings=_settings(r),
-                      detail="E[J(K^)-J*]/eta per eta: " + ", ".join(f"{e:.2g}: {v:.3f}" for e, v in zip(r.etas, per)) + ".")
+                      inconclusive_reason=regime_reason(r), detail="E[J(K^)-J*]/eta per eta: " + ", ".join(f"{e:.2g}: {v:.3f}" for e, v in zip(r.etas, per)) + ".")
 
 
 def hook_budget_offset(ctx: Any) -> Any:
@@ -308,4 +331,5 @@ def hook_budget_offset(ctx: Any) -> Any:
     # "sits one decade below the policy-gradient trace at any fixed budget": the vertical offset
     return Recomputed(value=off["gap"], methods={"gap ratio at equal budget": off["gap"], "budget ratio at equal gap": off["budget"]},
                       settings=_settings(r, offset="geometric means over the overlapping range (log-log interpolation)"),
+                      inconclusive_reason=regime_reason(r),
                       detail=f"Alg. 2 needs {off['budget']:.3g}x the plug-and-solve budget at equal gap; at equal budget its gap is {off['gap']:.3g}x larger.")

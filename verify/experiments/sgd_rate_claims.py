@@ -22,6 +22,8 @@ import numpy as np
 
 from verify.experiments.sgd_rate import (
     ETA_DECADES,
+    SENSITIVITY_VARIANTS,
+    sgd_settings,
     N_ETA,
     STEP_OFFSET,
     SGDResult,
@@ -34,8 +36,37 @@ from verify.experiments.sgd_rate import (
     tail_vs_raw_factor,
 )
 
+from verify.model import Recomputed
+from verify.readings import ReadingFamily, judge_family, outside_regime, reproduced
+
 __all__ = ["hook_gap_slope", "hook_gap_slope_median", "hook_sample_complexity_slope", "hook_sample_complexity_slope_median",
-           "hook_tail_vs_raw"]
+           "hook_tail_vs_raw", "N_OF_ETA_FAMILY", "AVERAGE_RANGE_FAMILY", "PAPER_FIT_RANGE"]
+
+
+def _label(agg: str, env: bool, dec: float) -> str:
+    return f"{agg}/{'envelope' if env else 'first-passage'}/{dec:g} decades"
+
+
+#: the open setting "N(eta)" (fig:sgd-rate(b), SM6 D4), shared by every sample-complexity claim
+N_OF_ETA_FAMILY = ReadingFamily(
+    "the definition of N(eta)", tuple(_label(*v) for v in SENSITIVITY_VARIANTS), _label("median", True, ETA_DECADES),
+    "natural: the paper's words -- a 'running-envelope estimator' of the median gap plotted in fig:sgd-rate, over "
+    "'two and a half decades of tolerance'; the others take the mean, the first passage, or 2 / 3 decades")
+#: the open setting "on average over which n" of SM6's tail-averaging factor
+AVERAGE_RANGE_FAMILY = ReadingFamily(
+    "the range of n of the tail-averaging factor", ("last decade", "n >= 1e3 (1e2 quick)"), "last decade",
+    "natural: the last decade of n, where fig:sgd-rate reads its slopes; the other is the whole run after the transient")
+#: the paper's fit range of fig:sgd-rate: the last decade of n <= 1.2e5
+PAPER_FIT_RANGE = sgd_settings("full").fit_range
+
+
+def _regime_reason(r: SGDResult) -> Optional[str]:
+    """Quick mode fits another range than the paper's last decade: inconclusive in that mode."""
+    fr = tuple(float(v) for v in r.settings.fit_range)
+    if fr != tuple(float(v) for v in PAPER_FIT_RANGE):
+        return outside_regime(f"{r.settings.mode} mode fits n in [{fr[0]:g}, {fr[1]:g}], the paper's last decade is "
+                              f"[{PAPER_FIT_RANGE[0]:g}, {PAPER_FIT_RANGE[1]:g}]; run --full")
+    return None
 
 
 def _settings(r: SGDResult, **more) -> dict:
@@ -44,7 +75,7 @@ def _settings(r: SGDResult, **more) -> dict:
            "step": f"2/(mu0 (n + {STEP_OFFSET}))", "N_delta": f"[K* - {st.delta}, K* + {st.delta}]",
            "mu0 (numerics.local_constants(rho, 0.14).mu0)": {d: float(r.mu0[i]) for i, d in enumerate(r.densities)},
            "fit range (n)": list(st.fit_range), "gap": "(H/2)(K - K*)^2 (paper); exact J(K) - J* as second method",
-           "aggregate": "median over seeds", "interval": "95% percentile bootstrap over seeds", "note": st.note}
+           "aggregate": "median over seeds", "interval": "95% percentile bootstrap over seeds (median: not smooth, no jackknife)", "note": st.note}
     out.update(more)
     return out
 
@@ -58,7 +89,7 @@ def hook_gap_slope(ctx, density: str, averaging: str):
     ex = gap_slope(r, density, averaging, gap="exact")
     agree = gap_definition_agreement(r, density)
     return Recomputed(value=est.slope, interval=est.ci, methods={"quadratic gap (H/2)(K-K*)^2": est.slope, "exact gap J(K)-J* (numerics.cost)": ex.slope},
-                      settings=_settings(r, averaging=averaging),
+                      settings=_settings(r, averaging=averaging), inconclusive_reason=_regime_reason(r),
                       detail=f"{averaging} slope on n in [{est.x_range[0]:g}, {est.x_range[1]:g}]: {est.slope:.3f} [{est.ci[0]:.3f}, {est.ci[1]:.3f}] "
                              f"(exact-gap slope {ex.slope:.3f}); median quadratic vs exact gap differ by <= {agree[averaging]:.2%} for n >= 100 "
                              f"({agree[averaging + '_n1']:.1%} at n = 1, |K - K*| = 0.05).")
@@ -74,25 +105,23 @@ def hook_gap_slope_median(ctx):
     per_ex = {d: gap_slope(r, d, gap="exact").slope for d in r.densities}
     return Recomputed(value=est.value, interval=est.ci,
                       methods={"median of quadratic-gap slopes": est.value, "median of exact-gap slopes": float(np.median(list(per_ex.values())))},
-                      settings=_settings(r), detail="Per density: " + ", ".join(f"{d} {v:.3f}" for d, v in per.items()) + ".")
+                      settings=_settings(r), detail="Per density: " + ", ".join(f"{d} {v:.3f}" for d, v in per.items()) + ".",
+                      inconclusive_reason=_regime_reason(r))
 
 
 def hook_sample_complexity_slope(ctx, density: str, paper_value: Optional[float] = None):
     """fig:sgd-rate(b) per density: slope of log N(eta) vs log eta, inconclusive when the (undefined)
     N(eta) decides whether ``paper_value`` lies in the 95% interval."""
-    from verify.experiments import cached_run, covers
-    from verify.model import Recomputed
+    from verify.experiments import cached_run
 
     r = cached_run(ctx, "sgd")
     est = sample_complexity_slope(r, density)
     sens = sample_complexity_sensitivity(r, density, n_resamples=300 if r.settings.mode == "full" else 100)
     pv = paper_value
-    verdicts = {covers(e.ci, pv) for e in sens.values()}
+    ok = {k: pv is not None and reproduced("rate", pv, Recomputed(value=e.slope, interval=e.ci)) for k, e in sens.items()}
+    fam = judge_family(N_OF_ETA_FAMILY, ok, {k: f"{e.slope:.3f} [{e.ci[0]:.3f}, {e.ci[1]:.3f}]" for k, e in sens.items()})
     mean_est = sens["mean/envelope/2.5 decades"]
-    reason = None
-    if len(verdicts) > 1:
-        reason = ("N(eta) is not defined in the paper ('running-envelope estimator'), and the verdict changes with the definition: "
-                  "slopes " + ", ".join(f"{k}: {e.slope:.3f} [{e.ci[0]:.3f}, {e.ci[1]:.3f}]" for k, e in sens.items()))
+    reason = _regime_reason(r) or fam.reason
     e_lo, e_hi = est.x_range
     return Recomputed(value=est.slope, interval=est.ci,
                       methods={"median gap, running envelope": est.slope, "mean gap, running envelope": mean_est.slope},
@@ -103,8 +132,8 @@ def hook_sample_complexity_slope(ctx, density: str, paper_value: Optional[float]
 
 
 def hook_sample_complexity_slope_median(ctx, paper_value: Optional[float] = None):
-    """fig:sgd-rate(b): median over D1-D4 of the N(eta) slopes, inconclusive when ``paper_value`` lies in the
-    range of the median over the definitions of N(eta)."""
+    """fig:sgd-rate(b): median over D1-D4 of the N(eta) slopes; the definition of N(eta) is the open setting
+    :data:`N_OF_ETA_FAMILY` (a reading other than the natural one gets the natural one's interval widths)."""
     from verify.experiments import cached_run
     from verify.model import Recomputed
 
@@ -115,10 +144,11 @@ def hook_sample_complexity_slope_median(ctx, paper_value: Optional[float] = None
     variants = median_slope_by_definition(r)
     pv = paper_value
     lo_v, hi_v = min(variants.values()), max(variants.values())
-    reason = None
-    if pv is not None and lo_v <= pv <= hi_v:
-        reason = ("N(eta) is not defined in the paper, and the median slope moves across the paper's value with the definition: "
-                  + ", ".join(f"{k}: {v:.3f}" for k, v in variants.items()))
+    dlo, dhi = est.value - est.ci[0], est.ci[1] - est.value
+    bands = {k: (est.ci if k == N_OF_ETA_FAMILY.natural else (v - dlo, v + dhi)) for k, v in variants.items()}
+    ok = {k: pv is not None and reproduced("rate", pv, Recomputed(value=variants[k], interval=b)) for k, b in bands.items()}
+    fam = judge_family(N_OF_ETA_FAMILY, ok, {k: f"{v:.3f}" for k, v in variants.items()})
+    reason = _regime_reason(r) or fam.reason
     return Recomputed(value=est.value, interval=est.ci, methods={"median gap envelope": est.value, "mean gap envelope": mean_med},
                       settings=_settings(r, **{"median slope by N(eta) definition": variants}),
                       detail="Per density: " + ", ".join(f"{d} {v:.3f}" for d, v in per.items())
@@ -126,20 +156,22 @@ def hook_sample_complexity_slope_median(ctx, paper_value: Optional[float] = None
                       inconclusive_reason=reason)
 
 
-def hook_tail_vs_raw(ctx, density: str, paper_value: Optional[float] = None):
-    """SM6: raw / tail-averaged gap ratio, inconclusive when the (unstated) range of n decides whether
-    ``paper_value`` lies in the 95% interval."""
-    from verify.experiments import cached_run, covers
-    from verify.model import Recomputed
+def hook_tail_vs_raw(ctx, density: str, paper_value: Optional[float] = None, printed: Optional[str] = None):
+    """SM6: raw / tail-averaged gap ratio; the range of n is the open setting :data:`AVERAGE_RANGE_FAMILY`
+    (``printed``: the paper's digits, for the Monte-Carlo rounding allowance; default repr(paper_value))."""
+    from verify.experiments import cached_run
 
     r = cached_run(ctx, "sgd")
     est = tail_vs_raw_factor(r, density)
     wide = tail_vs_raw_factor(r, density, (1e3 if r.settings.mode == "full" else 1e2, float(r.settings.n_iter)))
     pv = paper_value
-    reason = None
-    if covers(est.ci, pv) != covers(wide.ci, pv):
-        reason = (f"'on average' over which n is unstated: geometric-mean ratio {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}] on the last decade, "
-                  f"{wide.value:.3g} [{wide.ci[0]:.3g}, {wide.ci[1]:.3g}] on n >= {1e3 if r.settings.mode == 'full' else 1e2:g}")
+    printed = printed if printed is not None else (None if pv is None else repr(pv))
+    lab = AVERAGE_RANGE_FAMILY.readings
+    recs = {lab[0]: est, lab[1]: wide}
+    ok = {k: pv is not None and reproduced("value.monte_carlo", pv, Recomputed(value=e.value, interval=e.ci), printed=printed)
+          for k, e in recs.items()}
+    fam = judge_family(AVERAGE_RANGE_FAMILY, ok, {k: f"{e.value:.3g} [{e.ci[0]:.3g}, {e.ci[1]:.3g}]" for k, e in recs.items()})
+    reason = _regime_reason(r) or fam.reason
     return Recomputed(value=est.value, interval=est.ci, methods={"last decade": est.value, "n >= 1e3 (1e2 quick)": wide.value},
                       settings=_settings(r, ratio="geometric mean over checkpoints of median raw gap / median tail-averaged gap"),
                       detail=f"raw/tail gap ratio {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}] (last decade).", inconclusive_reason=reason)

@@ -252,6 +252,21 @@ def run_sm5(mode: str = "quick", *, dps: int | None = None) -> SM5Result:
 
 
 # ------------------------------------------------------------------ registry hooks
+def _cutoff_family():
+    from verify.readings import ReadingFamily
+
+    return ReadingFamily(
+        "the last pole of the SM5 sweep (cutoff scheme)",
+        (f"the sweep as run (b_max - b_s >= {SWEEP_MIN_DISTANCE:g})", f"another sweep end b_max - b_s in [h, {SWEEP_MAX_DISTANCE:g}]"),
+        f"the sweep as run (b_max - b_s >= {SWEEP_MIN_DISTANCE:g})",
+        "natural: the closest approach that keeps the cutoff window [b_s - h, b_s + h] well inside the support; the cutoff error grows "
+        "monotonically towards b_max - b_s = h, so its maximum is the error at the sweep's last pole")
+
+
+#: the open setting of sm5.sweep.cutoff (issue 11, one rule for open settings: :mod:`verify.readings`)
+CUTOFF_SWEEP_END_FAMILY = _cutoff_family()
+
+
 def _settings(r: SM5Result) -> dict:
     s = r.sweep
     return {"mode": r.mode, "density": "D2", "sweep": f"{s.b_sing.size} poles, b_max - b_s geometric in [{SWEEP_MIN_DISTANCE:g}, {SWEEP_MAX_DISTANCE:g}]",
@@ -277,12 +292,15 @@ def hook_sweep_max_error(ctx, scheme: str, paper_value: Optional[float] = None):
         reason = (f"the maximum of the black-box error is an extreme value over the (unstated) sweep points -- it moves by orders of "
                   f"magnitude with the number of poles ({sizes}); the median error over the sweep is {med:.2g}, not 'of order 1e1-1e2 uniformly'")
     elif scheme == "cutoff":
+        from verify.model import Recomputed as _Rec
+        from verify.readings import judge_family, reproduced
+
         pv = paper_value
         first = float(s.errors[scheme][0])
-        if pv is not None and first <= pv <= r.cutoff_sup:
-            reason = (f"the cutoff error grows monotonically as the pole nears b_max (2h|f'(b_s)/K| -> {r.cutoff_sup:.3g} as b_max - b_s -> h), "
-                      f"so its maximum is the error at the sweep's last pole, which the paper does not state; over sweep ends "
-                      f"b_max - b_s in [h, {SWEEP_MAX_DISTANCE}] the maximum ranges over [{first:.3g}, {r.cutoff_sup:.3g}], which contains the paper's value")
+        ok = {CUTOFF_SWEEP_END_FAMILY.readings[0]: pv is not None and reproduced("value", pv, _Rec(value=v1, methods=methods), printed=repr(pv)),
+              CUTOFF_SWEEP_END_FAMILY.readings[1]: pv is not None and first <= pv <= r.cutoff_sup}
+        reason = judge_family(CUTOFF_SWEEP_END_FAMILY, ok, {CUTOFF_SWEEP_END_FAMILY.readings[0]: f"max {v1:.3g}",
+                                                            CUTOFF_SWEEP_END_FAMILY.readings[1]: f"max in [{first:.3g}, {r.cutoff_sup:.3g}]"}).reason
     elif scheme == "parity_shell":
         scale = float(np.max(np.abs(s.reference)))
         detail += f" That is {v1 / np.spacing(scale):.1f} ulp of max |dJ/dK| = {scale:.3g} (one ulp = {np.spacing(scale):.2g}): float64 round-off."

@@ -3,8 +3,15 @@
 * :func:`loglog_slope` -- ordinary least squares of log10 y on log10 x (the paper's "empirical
   slope" of a log-log plot), optionally restricted to a closed x-range;
 * :func:`bootstrap_slope` -- the slope of an aggregate (median or mean over seeds) of per-seed
-  curves, with a 95% percentile-bootstrap interval over seeds (``scipy.stats.bootstrap``,
-  resampling whole seeds, so the within-seed correlation of a trajectory is kept);
+  curves, with a 95% interval over seeds (whole seeds are left out or resampled, so the
+  within-seed correlation of a trajectory is kept): for the mean, the jackknife t-interval
+  (:func:`jackknife_t_ci`); for the median (not smooth: the jackknife is inconsistent for it), the
+  percentile bootstrap (``scipy.stats.bootstrap``);
+* :func:`jackknife_t_ci` -- est +- t_{n-1, 0.975} * (leave-one-seed-out jackknife standard error).
+  Measured coverage (tests/test_interval_coverage.py, the naive-variance design: 7 eps points on
+  [1e-5, 1e-2], 8 seeds, M = 5e4, gamma-distributed per-seed variances with the exact mean, 400
+  replications): 93%, against 78% for the 8-seed percentile bootstrap it replaces (its interval ignores the
+  Jensen bias of log(mean) and the small-sample narrowness of the bootstrap distribution);
 * :func:`bootstrap_statistic` -- the same for any scalar statistic of per-seed data;
 * :func:`mean_interval` -- the mean of independent runs with its 95% BCa bootstrap interval
   (percentile fallback), the interval of a guarantee ratio E[J(K_hat) - J*]/eta;
@@ -45,6 +52,7 @@ __all__ = [
     "mean_interval",
     "iqr_band",
     "seed_sequence",
+    "jackknife_t_ci",
 ]
 
 #: the interval level the brief and the registry ask for
@@ -151,6 +159,28 @@ def _bootstrap_ci(n: int, stat: Callable[[np.ndarray], float], seed: np.random.S
     return (float(res.confidence_interval.low), float(res.confidence_interval.high))
 
 
+def jackknife_t_ci(n: int, stat: Callable[[np.ndarray], float], estimate: float) -> tuple[float, float]:
+    """95% jackknife t-interval over ``n`` seeds: estimate +- t_{n-1,0.975} * SE_jack, with
+    SE_jack^2 = (n-1)/n * sum_i (stat(all but seed i) - mean_i)^2 (Tukey; Efron & Tibshirani ch. 11).
+    ``stat(idx)`` evaluates the statistic on the seeds ``idx``.  Fewer than 3 seeds: (nan, nan).
+
+    >>> import numpy as np
+    >>> x = np.array([1.0, 2.0, 3.0, 4.0])
+    >>> lo, hi = jackknife_t_ci(4, lambda idx: float(np.mean(x[idx])), 2.5)
+    >>> bool(np.isclose(hi - 2.5, 3.182446305284263 * np.std(x, ddof=1) / 2))
+    True
+    """
+    if n < 3:
+        return (math.nan, math.nan)
+    allidx = np.arange(n)
+    jk = np.array([stat(np.delete(allidx, i)) for i in range(n)], dtype=float)
+    if not np.all(np.isfinite(jk)):
+        return (math.nan, math.nan)
+    se = math.sqrt((n - 1) / n * float(np.sum((jk - jk.mean()) ** 2)))
+    q = float(scipy.stats.t.ppf(0.5 + CONFIDENCE / 2, n - 1))
+    return (float(estimate - q * se), float(estimate + q * se))
+
+
 def bootstrap_slope(
     x: np.ndarray,
     Y: np.ndarray,
@@ -160,10 +190,11 @@ def bootstrap_slope(
     seed: Optional[np.random.SeedSequence] = None,
     n_resamples: int = N_BOOTSTRAP,
 ) -> SlopeEstimate:
-    """Slope of log10(aggregate over seeds of Y) vs log10 x, with a 95% bootstrap interval over seeds.
+    """Slope of log10(aggregate over seeds of Y) vs log10 x, with a 95% interval over seeds.
 
-    ``Y`` has shape (n_seeds, len(x)); ``aggregate`` is "median" or "mean".  The interval
-    resamples seeds with replacement (percentile method, ``n_resamples`` resamples).
+    ``Y`` has shape (n_seeds, len(x)); ``aggregate`` is "median" or "mean".  Mean: the jackknife
+    t-interval (:func:`jackknife_t_ci`); median: the percentile bootstrap over seeds
+    (``n_resamples`` resamples).
 
     >>> import numpy as np
     >>> rng = np.random.default_rng(0)
@@ -191,7 +222,10 @@ def bootstrap_slope(
             return math.nan
         return float(np.polyfit(np.log10(xm), np.log10(a), 1)[0])
 
-    ci = _bootstrap_ci(Y.shape[0], stat, seed or np.random.SeedSequence(0), n_resamples)
+    if aggregate == "mean":
+        ci = jackknife_t_ci(Y.shape[0], stat, fit.slope)
+    else:
+        ci = _bootstrap_ci(Y.shape[0], stat, seed or np.random.SeedSequence(0), n_resamples)
     return SlopeEstimate(fit.slope, ci, fit.x_range, fit.n_points, int(Y.shape[0]), aggregate)
 
 
@@ -201,8 +235,10 @@ def bootstrap_statistic(
     *,
     seed: Optional[np.random.SeedSequence] = None,
     n_resamples: int = N_BOOTSTRAP,
+    method: str = "percentile",
 ) -> ScalarEstimate:
-    """``statistic(data)`` (data indexed by seed along axis 0) with a 95% bootstrap interval over seeds.
+    """``statistic(data)`` (data indexed by seed along axis 0) with a 95% interval over seeds:
+    ``method`` "percentile" (bootstrap) or "jackknife-t" (:func:`jackknife_t_ci`, for smooth statistics).
 
     >>> import numpy as np
     >>> est = bootstrap_statistic(np.arange(10.0), lambda d: float(np.mean(d)), seed=np.random.SeedSequence(0))
@@ -213,7 +249,11 @@ def bootstrap_statistic(
     if data.ndim < 1 or data.shape[0] < 1:
         raise ValueError(f"data must have at least one seed along axis 0, got shape {data.shape}")
     n_resamples = check_int_at_least("n_resamples", n_resamples, 10)
+    if method not in ("percentile", "jackknife-t"):
+        raise ValueError(f"method must be 'percentile' or 'jackknife-t', got {method!r}")
     value = float(statistic(data))
+    if method == "jackknife-t":
+        return ScalarEstimate(value, jackknife_t_ci(data.shape[0], lambda idx: float(statistic(data[idx])), value), int(data.shape[0]))
     ci = _bootstrap_ci(data.shape[0], lambda idx: float(statistic(data[idx])), seed or np.random.SeedSequence(0), n_resamples)
     return ScalarEstimate(value, ci, int(data.shape[0]))
 

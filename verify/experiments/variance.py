@@ -42,6 +42,7 @@ import numerics
 from numerics.estimators import estimator_moments, naive_psi, paired_psi
 from numerics.streams import DirectStream
 from verify.experiments.stats import ScalarEstimate, SlopeEstimate, bootstrap_slope, bootstrap_statistic, loglog_slope, seed_sequence
+from verify.readings import ReadingFamily, judge_family, reproduced
 
 __all__ = [
     "DENSITIES",
@@ -58,6 +59,9 @@ __all__ = [
     "paired_plateau",
     "reduction_factor",
     "paired_unbiasedness",
+    "FIT_RANGE_FAMILY",
+    "PAPER_SCALE",
+    "paper_scale_band",
 ]
 
 DENSITIES = ("D1", "D2", "D3", "D4")
@@ -70,6 +74,20 @@ EPS_REF = 1e-5
 FIT_RANGE = (1e-5, 1e-2)
 #: ranges shown to document how the fitted slope depends on the (unstated) range
 ALT_FIT_RANGES = ((1e-5, 1e-2), (1e-5, 1e-1), (1e-4, 1e-1), (1e-7, 1e-1), (1e-7, 1e-4), (1e-6, 1e-3))
+
+
+def _range_label(fr: tuple[float, float]) -> str:
+    return f"[{fr[0]:g}, {fr[1]:g}]"
+
+
+#: the open setting "fit range" of the naive-variance slope, shared by fig:variance.naive_slope.*
+#: and sm6.d4.variance_slope (issue 11, one rule for open settings: :mod:`verify.readings`)
+FIT_RANGE_FAMILY = ReadingFamily(
+    "the eps range of the naive-variance slope fit", tuple(_range_label(fr) for fr in ALT_FIT_RANGES), _range_label(FIT_RANGE),
+    "natural: the three decades where the 1/eps term of thm:variance-scaling-naive-estimator dominates (O(eps) correction < 5%) "
+    "and the paper-scale Monte Carlo resolves the eps-window; the others shift the range towards eps = 1e-1 or 1e-7")
+#: the paper's Monte-Carlo scale (n_seeds, M) of fig:variance: 12 seeds of M = 4e5
+PAPER_SCALE = (12, 400_000)
 #: rows of (n_seeds, M) evaluated at once: bounds the estimators' temporaries to ~ 1.2e6 doubles each
 CHUNK_ROWS = 3
 
@@ -216,7 +234,7 @@ def leading_constant_deviation(r: VarianceResult, density: str, eps: float = EPS
     j = _eps_index(r.eps, eps)
     c = r.leading[i]
     est = bootstrap_statistic(r.mc_naive[i, :, j], lambda v: float(eps * np.mean(v) / c - 1.0),
-                              seed=seed_sequence(r.seed, EXPERIMENT_KEY, 200 + i))
+                              seed=seed_sequence(r.seed, EXPERIMENT_KEY, 200 + i), method="jackknife-t")
     return est, float(eps * r.quad_naive[i, j] / c - 1.0)
 
 
@@ -224,7 +242,8 @@ def paired_plateau(r: VarianceResult, density: str, eps: float = EPS_REF) -> tup
     """(MC Var[psi~](eps) with CI, quadrature value)."""
     i = r.index(density)
     j = _eps_index(r.eps_paired, eps)
-    est = bootstrap_statistic(r.mc_paired[i, :, j], lambda v: float(np.mean(v)), seed=seed_sequence(r.seed, EXPERIMENT_KEY, 300 + i))
+    est = bootstrap_statistic(r.mc_paired[i, :, j], lambda v: float(np.mean(v)), seed=seed_sequence(r.seed, EXPERIMENT_KEY, 300 + i),
+                              method="jackknife-t")
     return est, float(r.quad_paired_on_grid[i, j])
 
 
@@ -233,7 +252,8 @@ def reduction_factor(r: VarianceResult, density: str, eps: float = EPS_REF) -> t
     i = r.index(density)
     jn, jp = _eps_index(r.eps, eps), _eps_index(r.eps_paired, eps)
     data = np.stack([r.mc_naive[i, :, jn], r.mc_paired[i, :, jp]], axis=1)
-    est = bootstrap_statistic(data, lambda d: float(np.mean(d[:, 0]) / np.mean(d[:, 1])), seed=seed_sequence(r.seed, EXPERIMENT_KEY, 400 + i))
+    est = bootstrap_statistic(data, lambda d: float(np.mean(d[:, 0]) / np.mean(d[:, 1])), seed=seed_sequence(r.seed, EXPERIMENT_KEY, 400 + i),
+                              method="jackknife-t")
     return est, float(r.quad_naive[i, jn] / r.quad_paired[i, jn])
 
 
@@ -253,62 +273,74 @@ def paired_unbiasedness(r: VarianceResult, density: str, eps: float = EPS_REF) -
 
 
 # ------------------------------------------------------------------ registry hooks
+def paper_scale_band(r: VarianceResult, exact: float, ci: tuple[float, float]) -> tuple[float, float]:
+    """The exact value +- the half-width of a 95% Monte-Carlo interval at the paper's scale.
+
+    Exact before Monte Carlo (issue 11): the claim is judged from the exact (quadrature) value; the
+    paper's printed figure is itself a Monte-Carlo estimate at :data:`PAPER_SCALE`, so it may
+    differ from the exact value by its own sampling error.  The half-width of this run's interval
+    ``ci`` is rescaled by sqrt(n_seeds M / (12 * 4e5)) (standard errors ~ (n_seeds M)^(-1/2));
+    in full mode the run IS at the paper's scale and the factor is 1.
+    """
+    ns, m = PAPER_SCALE
+    hw = 0.5 * (ci[1] - ci[0]) * math.sqrt(r.n_seeds * r.settings.M / (ns * m))
+    return (float(exact - hw), float(exact + hw))
+
+
 def _settings(r: VarianceResult, **more: Any) -> dict[str, Any]:
     st = r.settings
     out: dict[str, Any] = {"mode": st.mode, "n_seeds": st.n_seeds, "M (samples per seed)": st.M,
                            "eps grid (naive)": [f"{e:.3g}" for e in st.eps], "eps grid (paired)": [f"{e:.3g}" for e in st.eps_paired],
                            "K*": "numerics.k_star", "variance per seed": "sample variance, ddof = 1; estimate = mean over seeds",
-                           "interval": "95% percentile bootstrap over seeds (scipy.stats.bootstrap)", "note": st.note}
+                           "judged": "the exact (quadrature) value; interval: exact +- the paper-scale (12 x 4e5) Monte-Carlo half-width",
+                           "interval": "95% jackknife t-interval over seeds (Monte Carlo)", "note": st.note}
     out.update(more)
     return out
 
 
 def hook_naive_slope(ctx: Any, density: str, paper_value: Optional[float] = None) -> Any:
-    """fig:variance(a): fitted slope of log Var[psi] vs log eps, inconclusive when the (unstated) fit range
-    decides whether ``paper_value`` lies in the 95% interval."""
-    from verify.experiments import cached_run, covers
+    """fig:variance(a): the slope of log Var[psi] vs log eps, judged from the EXACT (quadrature) slope on
+    the natural fit range +- the paper-scale Monte-Carlo error; the fit range is an open setting
+    (:data:`FIT_RANGE_FAMILY`, rule of :func:`verify.readings.judge_family`)."""
+    from verify.experiments import cached_run
     from verify.model import Recomputed
 
     r = cached_run(ctx, "variance")
-    est = naive_slope(r, density)
-    q = quadrature_slope(r, density)
-    alt = {}
-    verdicts = set()
-    pv = paper_value
-    for fr in ALT_FIT_RANGES:
+    alt, ok, vals, bands = {}, {}, {}, {}
+    for fr, lab in zip(ALT_FIT_RANGES, FIT_RANGE_FAMILY.readings):
         e = naive_slope(r, density, fr)
         qs = quadrature_slope(r, density, fr)
-        alt[f"[{fr[0]:g}, {fr[1]:g}]"] = f"MC {e.slope:.4f} [{e.ci[0]:.4f}, {e.ci[1]:.4f}], quadrature {qs:.4f}"
-        verdicts.add(covers(e.ci, pv))
-    reason = None
-    if len(verdicts) > 1:
-        reason = ("the paper does not state the eps range of the fit, and the verdict changes with it: the exact (quadrature) slope "
-                  "runs from " + f"{min(quadrature_slope(r, density, fr) for fr in ALT_FIT_RANGES):.4f} to "
-                  f"{max(quadrature_slope(r, density, fr) for fr in ALT_FIT_RANGES):.4f} over the ranges tried "
-                  "(the excess over -1 is the O(eps) relative correction of the variance, largest at eps ~ 1e-1)")
-    return Recomputed(value=est.slope, interval=est.ci,
-                      methods={"Monte Carlo (mean over seeds)": est.slope, "quadrature (estimator_moments)": q},
-                      settings=_settings(r, **{"fit range": f"[{FIT_RANGE[0]:g}, {FIT_RANGE[1]:g}]", "slopes by fit range": alt}),
-                      detail=f"Fit over eps in [{FIT_RANGE[0]:g}, {FIT_RANGE[1]:g}] ({est.n_points} points): MC {est.slope:.4f} "
-                             f"[{est.ci[0]:.4f}, {est.ci[1]:.4f}], exact {q:.4f}.",
-                      inconclusive_reason=reason)
+        band = paper_scale_band(r, qs, e.ci)
+        bands[lab] = (qs, band, e)
+        alt[lab] = f"exact {qs:.4f}, paper-scale band [{band[0]:.4f}, {band[1]:.4f}]; MC {e.slope:.4f} [{e.ci[0]:.4f}, {e.ci[1]:.4f}]"
+        vals[lab] = f"exact {qs:.4f} +- {0.5 * (band[1] - band[0]):.4f}"
+        ok[lab] = paper_value is not None and reproduced("rate", paper_value, Recomputed(value=qs, interval=band))
+    fam = judge_family(FIT_RANGE_FAMILY, ok, vals)
+    q, band, est = bands[FIT_RANGE_FAMILY.natural]
+    return Recomputed(value=q, interval=band,
+                      methods={"quadrature (estimator_moments, exact)": q, "Monte Carlo (mean over seeds)": est.slope},
+                      settings=_settings(r, **{"fit range (natural reading)": FIT_RANGE_FAMILY.natural, "slopes by fit range": alt,
+                                               "readings reproducing the printed value": list(fam.reproducing)}),
+                      detail=f"Fit over eps in {FIT_RANGE_FAMILY.natural} ({est.n_points} points): exact {q:.4f}, paper-scale band "
+                             f"[{band[0]:.4f}, {band[1]:.4f}]; this run's Monte Carlo {est.slope:.4f} [{est.ci[0]:.4f}, {est.ci[1]:.4f}].",
+                      inconclusive_reason=fam.reason)
 
 
 def hook_leading_constant(ctx: Any, density: str) -> Any:
+    """eps Var[psi]/C - 1 at eps = 1e-5, judged from the exact (quadrature) variance; the Monte Carlo
+    (which cannot resolve 0.1% at this eps) is the second method."""
     from verify.experiments import cached_run
     from verify.model import Recomputed
 
     r = cached_run(ctx, "variance")
     est, q = leading_constant_deviation(r, density)
     lo, hi = est.ci
-    abs_ci = (0.0 if lo <= 0.0 <= hi else min(abs(lo), abs(hi)), max(abs(lo), abs(hi)))
     i = r.index(density)
-    return Recomputed(value=abs(est.value), interval=abs_ci,
-                      methods={"Monte Carlo |eps Var/C - 1|": abs(est.value), "quadrature |eps Var/C - 1|": abs(q)},
+    return Recomputed(value=abs(q),
+                      methods={"quadrature |eps Var/C - 1| (exact)": abs(q), "Monte Carlo |eps Var/C - 1|": abs(est.value)},
                       settings=_settings(r, eps=EPS_REF, C="pi rho(b_sing(K*))/(2|K*|^3)"),
-                      detail=f"C = {r.leading[i]:.6g}; signed MC deviation {est.value:+.3g} (95% CI [{lo:+.3g}, {hi:+.3g}]): at eps = 1e-5 the "
-                             f"Monte Carlo cannot resolve 0.1% (relative s.e. ~ (eps M n_seeds)^(-1/2)); the exact variance (quadrature) "
-                             f"deviates by {q:+.2e}, i.e. within 0.1%.")
+                      detail=f"C = {r.leading[i]:.6g}; the exact variance (quadrature) deviates by {q:+.2e}. Monte Carlo: {est.value:+.3g} "
+                             f"(95% CI [{lo:+.3g}, {hi:+.3g}]) -- it cannot resolve 0.1% at eps = 1e-5 (relative s.e. ~ (eps M n_seeds)^(-1/2)).")
 
 
 def hook_plateau(ctx: Any, density: str) -> Any:
@@ -318,10 +350,12 @@ def hook_plateau(ctx: Any, density: str) -> Any:
     r = cached_run(ctx, "variance")
     est, q = paired_plateau(r, density)
     u = paired_unbiasedness(r, density)
-    return Recomputed(value=est.value, interval=est.ci, methods={"Monte Carlo": est.value, "quadrature (estimator_moments)": q},
+    band = paper_scale_band(r, q, est.ci)
+    return Recomputed(value=q, interval=band, methods={"quadrature (estimator_moments, exact)": q, "Monte Carlo": est.value},
                       settings=_settings(r, eps=EPS_REF),
-                      detail=f"Var[psi~](1e-5) = {est.value:.4f} [{est.ci[0]:.4f}, {est.ci[1]:.4f}] (MC), {q:.5f} (exact). "
-                             f"Unbiasedness: MC mean {u['mc_mean']:.3g} +- {u['mc_se']:.2g} vs dJ_eps/dK = {u['grad_eps']:.3g} (z = {u['z']:.2f}).")
+                      detail=f"Var[psi~](1e-5) = {q:.5f} (exact; paper-scale band [{band[0]:.4f}, {band[1]:.4f}]), Monte Carlo {est.value:.4f} "
+                             f"[{est.ci[0]:.4f}, {est.ci[1]:.4f}]. Unbiasedness: MC mean {u['mc_mean']:.3g} +- {u['mc_se']:.2g} vs dJ_eps/dK = "
+                             f"{u['grad_eps']:.3g} (z = {u['z']:.2f}).")
 
 
 def hook_reduction(ctx: Any, density: str) -> Any:
@@ -330,6 +364,8 @@ def hook_reduction(ctx: Any, density: str) -> Any:
 
     r = cached_run(ctx, "variance")
     est, q = reduction_factor(r, density)
-    return Recomputed(value=est.value, interval=est.ci, methods={"Monte Carlo": est.value, "quadrature": q},
+    band = paper_scale_band(r, q, est.ci)
+    return Recomputed(value=q, interval=band, methods={"quadrature (exact)": q, "Monte Carlo": est.value},
                       settings=_settings(r, eps=EPS_REF),
-                      detail=f"Var[psi]/Var[psi~] at eps = 1e-5: MC {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}], exact {q:.4g}.")
+                      detail=f"Var[psi]/Var[psi~] at eps = 1e-5: exact {q:.4g} (paper-scale band [{band[0]:.3g}, {band[1]:.3g}]), "
+                             f"Monte Carlo {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}].")
