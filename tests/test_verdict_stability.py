@@ -78,3 +78,13 @@ def test_reproduced_uses_the_claims_judge():
 def test_reasons():
     assert "run --full" in QUICK_UNDER_RESOLVED
     assert "capped" in outside_regime("R capped")
+
+
+def test_quick_checks_on_d2_only_are_undecided():
+    """A per-density check run on D2 only in quick mode cannot confirm (the full run covers D1-D3)."""
+    from proofs_checks.suites import SUITES, quick_undecided
+
+    names = {fn.__name__: i for i, fn in enumerate(SUITES["asymptotics"])}
+    assert quick_undecided("asymptotics", names["check_variance_leading"], "quick")
+    assert not quick_undecided("asymptotics", names["check_variance_leading"], "full")
+    assert not quick_undecided("asymptotics", names["check_variance_endpoint_growth"], "quick")

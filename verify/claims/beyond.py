@@ -133,6 +133,17 @@ def _slope(method: str, density: str):
 
             return Recomputed(value=s.slope, methods=methods, interval=s.ci if s.informative else None, detail=detail, settings=settings,
                               inconclusive_reason=outside_regime("; ".join(regime)))
+        if s.informative and ctx.quick:
+            # a quick-mode interval decides only when it separates the exponents the paper contrasts
+            # (-1 first-order, -5/4 Algorithm 2, -2 zeroth-order): otherwise the full run may overturn it
+            rivals = sorted({pv for _, pv, _, _ in SLOPE_CLAIMS})
+            inside = [e for e in rivals if s.ci[0] <= e <= s.ci[1]]
+            if len(inside) > 1:
+                from verify.readings import QUICK_UNDER_RESOLVED
+
+                return Recomputed(value=s.slope, methods=methods, interval=s.ci, detail=detail, settings=settings,
+                                  inconclusive_reason=(f"{QUICK_UNDER_RESOLVED} (the 95% interval {_fmt_ci(s.ci)} contains the exponents "
+                                                       + ", ".join(f"{e:g}" for e in inside) + " the paper contrasts)"))
         if not s.informative:
             return Recomputed(value=s.slope, methods=methods, interval=None, detail=detail, settings=settings,
                               inconclusive_reason=(f"at {run.n_seeds} seeds the bootstrap interval of the achieved-gap slope "

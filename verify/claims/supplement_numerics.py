@@ -105,7 +105,7 @@ def claims() -> list[Claim]:
         Claim(id="sm6.kink.kink_unaware", ref=sm6,
               statement="A kink-unaware integrator returns H_4 ~ 25.9.",
               kind="value", section="SM6", paper_value=25.9, printed="25.9",
-              recompute=sm6_auxiliary.hook_kink_unaware_hessian),
+              recompute=partial(sm6_auxiliary.hook_kink_unaware_hessian, paper_value=25.9, printed="25.9")),
         Claim(id="sm6.kink.factor_two", ref=sm6, statement="25.9 over-estimates 12.96 by a factor close to two.", kind="value",
               section="SM6", paper_value=2.0, printed="2", recompute=_ratio_kink),
         Claim(id="sm6.kink.central_difference", ref=sm6, statement="A central second difference of J at K* (h = 2e-4) agrees with the parity-shell (kink-aware) H_4 to 1e-3 relative.",

@@ -29,6 +29,7 @@ import math
 import time
 import warnings
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 import scipy.integrate
@@ -134,21 +135,46 @@ def run_sm6(mode: str = "quick") -> SM6Result:
 
 
 # ------------------------------------------------------------------ registry hook
-def hook_kink_unaware_hessian(ctx):
+def _integrator_family():
+    from verify.readings import ReadingFamily
+
+    return ReadingFamily(
+        "which kink-unaware integrator", ("parity-shell Gauss-Legendre without the break-point", "adaptive QUADPACK (Cauchy weight) without break-points"),
+        "parity-shell Gauss-Legendre without the break-point",
+        "natural: SM6 contrasts the same quadrature with and without the kink passed as a break-point, and the paper's own "
+        "quadrature is the parity-shell rule of SM5; the other is the black-box adaptive rule")
+
+
+#: the open setting of sm6.kink.kink_unaware (issue 11, one rule for open settings: :mod:`verify.readings`)
+INTEGRATOR_FAMILY = _integrator_family()
+
+
+def hook_kink_unaware_hessian(ctx, paper_value: Optional[float] = None, printed: Optional[str] = None):
+    """SM6: what a kink-unaware integrator returns for H_4; the integrator is the open setting
+    :data:`INTEGRATOR_FAMILY` (``paper_value``/``printed``: the claim's number, for the family rule)."""
     from verify.experiments import cached_run
     from verify.model import Recomputed
+    from verify.readings import judge_family
+    from verify.tolerances import printed_half_unit
 
     r = cached_run(ctx, "sm6")
     u = r.hessian_unaware
+    vals = dict(zip(INTEGRATOR_FAMILY.readings, (u["fixed_panels_no_kink"], u["quadpack_cauchy_no_points"])))
+    half = printed_half_unit(printed or repr(paper_value))
+    fam = judge_family(INTEGRATOR_FAMILY, {k: paper_value is not None and abs(v - paper_value) <= half * (1 + 1e-9) for k, v in vals.items()},
+                       {k: f"{v:.6g}" for k, v in vals.items()})
+    reason = fam.reason
+    if reason:
+        reason += (f"; adaptive QUADPACK without points gives the CORRECT value: kink-aware quadrature and the central second difference "
+                   f"of J both give {r.hessian_kink_aware:.5g}, so ~25.9 is the true H_4 and not an aliasing artefact (the printed kink-aware "
+                   f"12.96 is {r.hessian_kink_aware / 2:.4g} = H_4/2)")
     return Recomputed(
         value=u["fixed_panels_no_kink"],
         methods={"parity-shell Gauss-Legendre without the break-point": u["fixed_panels_no_kink"],
                  "adaptive QUADPACK (Cauchy weight) without break-points": u["quadpack_cauchy_no_points"]},
-        settings={"K*": r.k_star_d4, "boundary term": "numerics.hessian_parts(...).boundary (0 for D4)"},
+        settings={"K*": r.k_star_d4, "boundary term": "numerics.hessian_parts(...).boundary (0 for D4)",
+                  "integrator (natural reading)": INTEGRATOR_FAMILY.natural},
         detail=f"Kink-aware H_4 = {r.hessian_kink_aware:.6g} (numerics.hessian), {u['quadpack_cauchy_split']:.6g} (QUADPACK split at b = 1), "
                f"central second difference of J (h = {CD_STEP:g}) {r.hessian_central_difference:.6g}; g(1-) = {r.g_left:.4g}, g(1+) = {r.g_right:.2g}. "
                f"Half the kink-aware value is {r.hessian_kink_aware / 2:.4g}.",
-        inconclusive_reason=(f"what a 'kink-unaware integrator' returns depends on the integrator: a fixed-panel rule without the break-point gives "
-                             f"{u['fixed_panels_no_kink']:.4g}, adaptive QUADPACK without points gives {u['quadpack_cauchy_no_points']:.6g} -- the CORRECT value: "
-                             f"kink-aware quadrature and the central second difference of J both give {r.hessian_kink_aware:.5g}, so ~25.9 is the true H_4 "
-                             f"and not an aliasing artefact (the printed kink-aware 12.96 is {r.hessian_kink_aware / 2:.4g} = H_4/2)"))
+        inconclusive_reason=reason)
