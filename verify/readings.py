@@ -134,6 +134,6 @@ def outside_regime(what: str) -> str:
     """The inconclusive reason of an asymptotic claim measured outside the paper's regime.
 
     >>> outside_regime("R = tau/2 at 2 of 3 eta")
-    "measured outside the paper's regime (R = tau/2 at 2 of 3 eta): an asymptotic exponent is not decided there"
+    "measured outside the paper's regime (R = tau/2 at 2 of 3 eta), so the claim is not decided there"
     """
-    return f"measured outside the paper's regime ({what}): an asymptotic exponent is not decided there"
+    return f"measured outside the paper's regime ({what}), so the claim is not decided there"

@@ -160,10 +160,11 @@ def hook_kink_unaware_hessian(ctx, paper_value: Optional[float] = None, printed:
     r = cached_run(ctx, "sm6")
     u = r.hessian_unaware
     vals = dict(zip(INTEGRATOR_FAMILY.readings, (u["fixed_panels_no_kink"], u["quadpack_cauchy_no_points"])))
-    half = printed_half_unit(printed or repr(paper_value))
-    fam = judge_family(INTEGRATOR_FAMILY, {k: paper_value is not None and abs(v - paper_value) <= half * (1 + 1e-9) for k, v in vals.items()},
-                       {k: f"{v:.6g}" for k, v in vals.items()})
-    reason = fam.reason
+    reason = None
+    if paper_value is not None:
+        half = printed_half_unit(printed or repr(paper_value))
+        reason = judge_family(INTEGRATOR_FAMILY, {k: abs(v - paper_value) <= half * (1 + 1e-9) for k, v in vals.items()},
+                              {k: f"{v:.6g}" for k, v in vals.items()}).reason
     if reason:
         reason += (f"; adaptive QUADPACK without points gives the CORRECT value: kink-aware quadrature and the central second difference "
                    f"of J both give {r.hessian_kink_aware:.5g}, so ~25.9 is the true H_4 and not an aliasing artefact (the printed kink-aware "

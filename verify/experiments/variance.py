@@ -16,7 +16,14 @@ geometric grid:
 Derived (functions below): the log-log slope of Var[psi] on a fit range (default [1e-5, 1e-2],
 the paper names none -- :data:`ALT_FIT_RANGES` shows the dependence), eps Var[psi] at eps = 1e-5
 against the leading term, the plateau Var[psi~](1e-5) and the reduction factor Var[psi]/Var[psi~]
-at eps = 1e-5, each with a 95% bootstrap interval over seeds.
+at eps = 1e-5, each with a 95% jackknife t-interval over seeds (:func:`~verify.experiments.stats.jackknife_t_ci`).
+
+Judging (issue 11, exact before Monte Carlo): every one of these is an exact integral, so the hooks
+judge the exact (quadrature) value; the paper's printed figure is a Monte-Carlo estimate at its own
+scale (12 seeds of M = 4e5), so a printed value is compared with the band exact +- the half-width of
+the Monte-Carlo interval rescaled to that scale (:func:`paper_scale_band`).  The Monte-Carlo run
+stays as the reproduction and second method.  The fit range of the slope is an open setting
+(:data:`FIT_RANGE_FAMILY`, the rule of :mod:`verify.readings`).
 
 Why the Monte-Carlo error of Var[psi] is large at small eps: psi^2 ~ 1/eps^2 on a window of
 probability ~ eps rho(b*)/|K*|, so the relative standard error of a variance estimate from M
