@@ -10,8 +10,11 @@ Each experiment has a ``quick`` mode (the default audit: fewer seeds/samples, do
 settings) and a ``full`` mode at the paper's scale.  :func:`cached_run` shares one run per
 (experiment, mode, seed) between the claims of an audit.  The ``hook_*`` functions of each module
 are the recomputes of the claims of :mod:`verify.claims`; a claim whose verdict may turn on a
-setting the paper leaves unstated passes its paper value (``paper_value=``), so that the hook can
-tell whether that choice changes the verdict, without any paper number written here.
+setting the paper leaves unstated passes its paper value (``paper_value=``), without any paper
+number written here: the hook evaluates the setting's documented family of readings and applies
+the one rule of :mod:`verify.readings` (the natural reading decides; only when it fails and another
+reading reproduces the printed value is the claim inconclusive).  Claims measured outside the
+paper's regime (quick-mode ranges, capped schedules) are inconclusive with that reason.
 """
 
 from __future__ import annotations
