@@ -108,6 +108,9 @@ def test_d2_literal_rho_min_is_zero():
 
 
 def test_run_suite_shape():
-    res = [r for entry in run_suite("proof_steps") for r in entry]  # the quick audit: D2 only
-    assert len(res) == len(ALL_CHECKS)
-    assert {r.name for r in res} == {f"proof_steps.{c.__name__[len('check_'):]}[D2]" for c in ALL_CHECKS}
+    from proofs_checks.suites import densities_for
+
+    res = [r for entry in run_suite("proof_steps") for r in entry]  # the quick audit: D1-D3, the slow checks D2 only
+    want = {f"proof_steps.{c.__name__[len('check_'):]}[{d}]" for c in ALL_CHECKS for d in densities_for(c, "quick")}
+    assert len(res) == len(want)
+    assert {r.name for r in res} == want
