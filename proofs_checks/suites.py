@@ -174,6 +174,8 @@ QUICK_D2_ONLY = frozenset({
     "check_pas_mse", "check_unbiased_split", "check_nonlebesgue_log_slope", "check_hessian_parts_numerics",
     "check_hessian_identity", "check_persistence_gap", "check_persistence_ck_bound", "check_persistence_gradient",
     "check_bias_at_kstar", "check_hessian_eps_rate", "check_variance_leading", "check_bias_at_optimum",
+    # measured on D1 + D3 after the merge with main: 20 s, 9 s, 1 s, 1 s
+    "check_persistence_k_shift", "check_variance_remainder", "check_bias_numerics", "check_unbiased_involution",
 })
 
 

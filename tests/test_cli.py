@@ -43,15 +43,38 @@ def test_discrepancy_exits_1_and_is_printed():
 
 
 def test_bad_arguments_exit_2_with_usage():
-    for args in (("--seed", "-3"), ("--bogus",), ("--claim", "no.such.claim*")):
+    for args in (("--seed", "-3"), ("--bogus",)):
         r = run(*args)
         assert r.returncode == 2, args
         assert "usage:" in r.stderr, args
 
 
+def test_glob_matching_nothing_is_one_line_exit_2():
+    r = run("--claim", "no.such.claim*")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "matches no claim id" in r.stderr
+
+
+def test_output_into_missing_folder_is_one_line_exit_2(tmp_path):
+    for opt in ("--json", "--markdown", "--junit", "--figures"):
+        r = run("--claim", "sm3.frullani", "--quiet", opt, str(tmp_path / "missing" / "out"))
+        assert r.returncode == 2 and r.stderr.count("\n") == 1 and opt in r.stderr and "does not exist" in r.stderr, (opt, r.stderr)
+        assert "Traceback" not in r.stderr and r.stdout == ""  # checked before the audit runs
+
+
+def test_list_into_closed_pipe_has_no_traceback():
+    p = subprocess.run(f"{sys.executable} -m verify --list | head -1", shell=True, capture_output=True, text=True, timeout=120)
+    assert p.stdout.count("\n") == 1 and "Traceback" not in p.stderr and "BrokenPipe" not in p.stderr, p.stderr
+
+
+def test_help_lists_commands_and_exit_codes():
+    out = run("--help").stdout
+    assert "channel" in out and "list" in out and "exit status" in out
+    assert "0  every selected claim confirmed" in out and "stale" in out and "2  the suite itself failed" in out
+
+
 def test_reports_written_and_parseable(tmp_path):
     j, m, x = tmp_path / "r.json", tmp_path / "r.md", tmp_path / "r.xml"
-    r = run("--claim", "sm3.frullani", "--claim", "sec6.setup.gap_quadratic", "--claim", "sm6.kink.g_left", "--quiet",
+    r = run("--claim", "sm3.frullani", "--claim", "sm6.kink.kink_unaware", "--claim", "sm6.kink.g_left", "--quiet",
             "--json", str(j), "--markdown", str(m), "--junit", str(x), "--figures", str(tmp_path / "figs"))
     assert r.returncode == 1, r.stdout + r.stderr
     d = json.loads(j.read_text())
@@ -62,7 +85,7 @@ def test_reports_written_and_parseable(tmp_path):
     cases = {tc.get("name"): tc for tc in root.iter("testcase")}
     assert len(cases) == 3 and root.find(".//skipped") is None
     assert cases["sm6.kink.g_left"].find("failure").get("type") == "discrepancy"
-    assert cases["sec6.setup.gap_quadratic"].find("failure").get("type") == "inconclusive"
+    assert cases["sm6.kink.kink_unaware"].find("failure").get("type") == "inconclusive"
     assert cases["sm3.frullani"].find("failure") is None
 
 
@@ -91,7 +114,7 @@ def test_check_that_cannot_run_exits_2(tmp_path):
     assert "ERROR (1):" in r.stdout and "zz.suite_failure" in r.stdout
     assert "Check could not run: RuntimeError: simulated failure of the suite" in r.stdout
     d = json.loads((tmp_path / "r.json").read_text())
-    assert d["exit_code"] == 2 and d["counts"] == {"confirmed": 1, "discrepancy": 0, "inconclusive": 0, "error": 1}
+    assert d["exit_code"] == 2 and d["counts"] == {"confirmed": 1, "discrepancy": 0, "inconclusive": 0, "stale": 0, "error": 1}
 
 
 def test_subcommands():
@@ -101,4 +124,14 @@ def test_subcommands():
     r = run("channel", "D2", "--bogus")
     assert r.returncode == 2 and r.stderr.strip() == "verify channel: error: unrecognized arguments: --bogus (see verify channel --help)"
     r = run("list", "--claim", "no.such.claim*")
-    assert r.returncode == 2 and "usage: verify list" in r.stderr and "matches no claim id" in r.stderr
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and r.stderr.startswith("verify list: error:") and "matches no claim id" in r.stderr
+
+
+def test_channel_report_into_a_missing_folder_is_one_line_before_the_analysis():
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "verify", "channel", "D2", "--json", "/no/such/folder/x.json"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert r.stderr.strip().count("\n") == 0 and "/no/such/folder" in r.stderr and r.stdout == ""

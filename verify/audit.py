@@ -2,6 +2,7 @@
 
 ``run_claim`` recomputes one claim and judges it (:func:`verify.judges.judge`), catching every
 exception (-> verdict "error"; a :class:`~verify.model.CheckNotFound` without a traceback);
+every discrepancy gets its severity, correction and cause (:func:`verify.findings.classify`);
 ``run_audit`` runs a list of claims with one :class:`~verify.model.AuditContext` (its cache shared
 across claims, the proofs_checks suites the claims read started in a background worker first),
 with a progress callback.
@@ -17,11 +18,14 @@ Example
 
 from __future__ import annotations
 
+import dataclasses
 import time
 import traceback
 from dataclasses import dataclass
-from typing import Any, Callable, Optional, Sequence
+from typing import Any, Callable, Mapping, Optional, Sequence
 
+from verify.certify import certify
+from verify.findings import SEVERITIES, classify
 from verify.judges import judge
 from verify.model import VERDICTS, AuditContext, CheckNotFound, Claim, Outcome
 
@@ -42,11 +46,19 @@ class AuditResult:
             out[o.verdict] += 1
         return out
 
+    def severity_counts(self) -> dict[str, int]:
+        """Discrepancies per severity (:data:`verify.findings.SEVERITIES`), most serious first."""
+        out = {s: 0 for s in SEVERITIES}
+        for o in self.outcomes:
+            if o.verdict == "discrepancy" and o.severity in out:
+                out[o.severity] += 1
+        return out
+
     def exit_code(self) -> int:
         c = self.counts()
         if c["error"]:
             return 2
-        if c["discrepancy"] or c["inconclusive"]:
+        if c["discrepancy"] or c["inconclusive"] or c["stale"]:
             return 1
         return 0
 
@@ -65,21 +77,25 @@ def run_claim(claim: Claim, ctx: AuditContext) -> Outcome:
         o = Outcome(claim, "error", f"Check could not run: {type(exc).__name__}: {exc}", None)
         tb = traceback.format_exc(limit=6)
     dt = time.perf_counter() - t0
-    return Outcome(o.claim, o.verdict, o.detail, o.recomputed, o.difference, dt, tb)
+    return certify(classify(dataclasses.replace(o, seconds=dt, traceback=tb)), ctx)
 
 
 def run_audit(
     claims: Sequence[Claim],
     ctx: AuditContext,
     progress: Optional[Callable[[int, int, str], None]] = None,
+    stale: Optional[Mapping[str, str]] = None,
 ) -> AuditResult:
-    """Run ``claims`` in order with one shared context (its cache is reused across claims)."""
+    """Run ``claims`` in order with one shared context (its cache is reused across claims); a claim
+    in ``stale`` (id -> detail: its quote is not in the audited paper, :func:`verify.anchors.resolve_all`)
+    is not recomputed but gets verdict "stale"."""
+    stale = stale or {}
     t0 = time.perf_counter()
     outs = []
     n = len(claims)
     suites: list[str] = []
     for c in claims:
-        for m in c.prefetch:
+        for m in (() if c.id in stale else c.prefetch):
             if m not in suites:
                 suites.append(m)
     try:
@@ -93,7 +109,8 @@ def run_audit(
         for j, i in enumerate(order):
             if progress is not None:
                 progress(j, n, claims[i].id)
-            done[i] = run_claim(claims[i], ctx)
+            c = claims[i]
+            done[i] = Outcome(c, "stale", stale[c.id]) if c.id in stale else run_claim(c, ctx)
         outs = [done[i] for i in range(n)]
         if progress is not None:
             progress(n, n, "")

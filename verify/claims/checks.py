@@ -24,11 +24,14 @@ def _one(module: str, index: int):
         failed = [r for r in rs if not r.passed]
         methods = {}
         for r in rs[:6]:
-            methods[f"{r.name} reference"] = r.reference if isinstance(r.reference, (int, float, str)) else str(r.reference)
+            methods[f"{r.name} reference ({str(r.method)[:120]})"] = r.reference if isinstance(r.reference, (int, float, str)) else str(r.reference)
             methods[f"{r.name} value"] = r.value if isinstance(r.value, (int, float, str)) else str(r.value)
         if failed:
             det = " ".join(f"{r.name} [{r.ref}]: {r.detail or r.reason} (error {r.error}, tolerance {r.tolerance})." for r in failed[:3])
-            return Recomputed(value=False, methods=methods, passed=False, detail=f"{len(failed)}/{len(rs)} failed. {det}")
+            free = [r.undecided for r in failed if r.undecided]
+            reason = free[0] if len(free) == len(failed) else None  # every failure is at a free constant
+            return Recomputed(value=False, methods=methods, passed=False, detail=f"{len(failed)}/{len(rs)} failed. {det}",
+                              inconclusive_reason=reason)
         meth = "; ".join(sorted({str(r.method) for r in rs}))[:300]
         reason = None
         if quick_undecided(module, index, ctx.mode):

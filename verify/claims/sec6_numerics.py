@@ -15,24 +15,21 @@ import numpy as np
 
 import numerics
 from proofs_checks.references import mp as mpr
+from proofs_checks.smoothness import C2_SHRINK, c2_closed_interval
 from verify.claims import _sources as src
 from verify.claims._build import grid, grid_hessians, hessian_value, kstar_value, numerics_kstar
 from verify.experiments import plugin_rates, sgd_rate_claims, variance
-from verify.model import AuditContext, Claim, Recomputed
+from verify.model import FROM_QUOTE, AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
 
-KSTAR_PRINTED = {"D1": "-0.835", "D2": "-0.928", "D3": "-0.930", "D4": "-0.969"}
-H_PRINTED = {"D1": "11.18", "D2": "16.97", "D3": "16.98", "D4": "12.96"}
+# Printed numbers are read from each claim's quote in the paper (printed=FROM_QUOTE; verify/data/anchors.toml):
+# "{printed}" in a statement is that number.
 DELTA_D2 = 0.14  # N_delta = [K* - 0.14, K* + 0.14] (section 6, Setup)
 GRID_POINTS = 561  # 0.0005 spacing on N_0.14: the extremes of H sit at the endpoints or are flat maxima
 GAP_TOLERANCE_PAPER = 0.002  # "verified against direct quadrature to within 0.2%" (paper's number)
 WARM_START_OFFSET = 0.05  # K0 = K* + 0.05 (fig:sgd-rate caption): the largest |K - K*| a gap is read at
 SETUP = "sec. 6 Setup"
-
-
-def _fp(s: str) -> float:
-    return float(s)
 
 
 # ------------------------------------------------------------------ assumptions
@@ -42,8 +39,15 @@ def _assumption(name: str, which: str):
         rep = rho.assumptions()
         if which == "A1":
             return Recomputed(value=bool(rep.a1), detail=f"Density reports: {rep.detail}.")
-        if which == "A2.c2":
-            return Recomputed(value=bool(rep.c2), detail=f"Density reports smoothness C^{rep.smoothness:g}: {rep.detail}.")
+        if which == "A2.c2":  # computed from the mpmath pdf (proofs_checks.smoothness), not read from the declared smoothness
+            c2 = c2_closed_interval(src.mp_density(ctx, name), dps=max(30, ctx.mp_dps))
+            agree = "agrees" if bool(rep.c2) == c2.c2 else "DISAGREES"
+            return Recomputed(value=c2.c2, methods={"mpmath: J(h/2)/J(h), finite-difference rho'' jumps (proofs_checks.smoothness)": c2.ratio,
+                                                    "numerics.Density declared smoothness": float(rep.smoothness)},
+                              detail=f"mpmath pdf on grids of {c2.n} and {2 * c2.n} intervals: the largest jump of the finite-difference rho'' is "
+                                     f"{c2.jump_h:.3g} at h and {c2.jump_h2:.3g} at h/2 (near b = {c2.where:.4g}; ratio {c2.ratio:.3g}; C^2 iff it shrinks, "
+                                     f"ratio <= {C2_SHRINK}, or vanishes): rho is {'C^2' if c2.c2 else 'NOT C^2'}; the density's declared smoothness "
+                                     f"C^{rep.smoothness:g} {agree}.")
         if which == "A2.positive":
             return Recomputed(value=bool(rep.positive_on_closed_interval),
                               detail=f"min rho on [b_min, b_max] = {rep.min_pdf:.3g} at b = {rep.argmin_pdf:.6g} ({rep.detail}).")
@@ -124,14 +128,14 @@ def _pole_inside(name: str):
 def _kstar_claims() -> list[Claim]:
     out: list[Claim] = []
     for d in ("D1", "D2", "D3", "D4"):
-        out.append(Claim(id=f"sec6.setup.kstar.{d}", ref=f"{SETUP}; eq:pv_foc", statement=f"The critical point of {d} is K* = {KSTAR_PRINTED[d]}.",
-                         kind="value", section="sec6", paper_value=_fp(KSTAR_PRINTED[d]), printed=KSTAR_PRINTED[d], recompute=kstar_value(d)))
+        out.append(Claim(id=f"sec6.setup.kstar.{d}", ref=f"{SETUP}; eq:pv_foc", statement=f"The critical point of {d} is K* = {{printed}}.",
+                         kind="value", section="sec6", printed=FROM_QUOTE, recompute=kstar_value(d)))
         out.append(Claim(id=f"sec6.setup.kstar_unique.{d}", ref=SETUP, statement=f"K* of {d} is the unique root of dJ/dK in (-1/b_min, -1/b_max).",
                          kind="identity", section="sec6", paper_value=1.0, recompute=_unique_root(d)))
-        out.append(Claim(id=f"sec6.setup.hessian.{d}", ref=f"{SETUP}; eq:hess_Kstar", statement=f"The Hadamard finite-part Hessian of {d} at K* is H = {H_PRINTED[d]}.",
-                         kind="value", section="sec6", paper_value=_fp(H_PRINTED[d]), printed=H_PRINTED[d], recompute=hessian_value(d)))
-        out.append(Claim(id=f"rem:A3-generic.hessian.{d}", ref="rem:A3-generic", statement=f"Remark A3-generic: d2J/dK2 at K* for {d} is {H_PRINTED[d]}.",
-                         kind="value", section="sec2", paper_value=_fp(H_PRINTED[d]), printed=H_PRINTED[d], recompute=hessian_value(d)))
+        out.append(Claim(id=f"sec6.setup.hessian.{d}", ref=f"{SETUP}; eq:hess_Kstar", statement=f"The Hadamard finite-part Hessian of {d} at K* is H = {{printed}}.",
+                         kind="value", section="sec6", printed=FROM_QUOTE, recompute=hessian_value(d)))
+        out.append(Claim(id=f"rem:A3-generic.hessian.{d}", ref="rem:A3-generic", statement=f"Remark A3-generic: d2J/dK2 at K* for {d} is {{printed}}.",
+                         kind="value", section="sec2", printed=FROM_QUOTE, recompute=hessian_value(d)))
         out.append(Claim(id=f"def:stab_reg.kstar_stabilizing.{d}", ref="def:stab_reg; sec. 2.2", statement=f"K* of {d} lies in K_stab, i.e. J(K*) < 0.",
                          kind="inequality", section="sec2", paper_value=0.0, relation="<", recompute=_stab(d)))
         out.append(Claim(id=f"lem:strict-cusp-optimum.{d}", ref="lem:strict-cusp-optimum", statement=f"For {d}, b_sing(K*) lies in the open interval (b_min, b_max).",
@@ -161,9 +165,8 @@ def _d2_const(which: str):
                    "central difference of numerics.grad on the same grid": e[key + "_cd"]}
         if key + "_lc" in e:
             methods["numerics.local_constants"] = e[key + "_lc"]
-        if not ctx.quick:
-            methods["mp_reference.hessian at the extremal grid point"] = src.fnum(
-                mpr.hessian(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
+        # the independent method (issue 11 point 8), in quick mode too: one mpmath Hessian at the extremal point
+        methods["mp_reference.hessian at the extremal grid point"] = src.fnum(mpr.hessian(src.mp_density(ctx, "D2"), at, dps=ctx.mp_dps))
         return Recomputed(value=e[key], methods=methods, settings={"eps range": "eps = 0 (SM6 defines mu0(delta), L0(delta) from eq. hess_Kstar)", "grid": GRID_POINTS},
                           detail=f"Attained at K - K* = {at - numerics_kstar(ctx, 'D2')[0]:+.3g}.")
 
@@ -217,33 +220,54 @@ def _cbar(kind: str):
     return recompute
 
 
+#: The paper does not say over which |K - K*| its 0.2% check of J - J* = (H/2)(K - K*)^2 was made.
+#: The family of readings: the largest |K - K*| of the gaps it reports, (a) every reported gap, from
+#: the warm start K* + 0.05 of fig:sgd-rate (the natural reading: "gaps are reported via" the formula),
+#: (b) gaps <= 1e-4 (the last decade of fig:sgd-rate), (c) gaps <= 1e-5 (the smallest reported),
+#: with |K - K*| = sqrt(2 g/H) for a gap g.  Chosen without looking at the recomputed errors.
+GAP_READINGS = (("every reported gap (from the warm start K* + 0.05)", None), ("gaps <= 1e-4", 1e-4), ("gaps <= 1e-5", 1e-5))
+
+
 def _gap_approx(ctx: AuditContext) -> Recomputed:
+    """The largest relative error of (H/2)(K - K*)^2 against J(K) - J* over |K - K*| <= r, both sides,
+    numerics.cost on 60 offsets and mpmath (mp.cost) at r, for each reading r of :data:`GAP_READINGS`:
+    confirmed if the natural reading meets 0.2%, inconclusive if only another does, discrepancy if none."""
     k, _ = numerics_kstar(ctx, "D2")
     rho = src.density(ctx, "D2")
     cost = numerics.cost
     H = float(numerics.hessian(rho, k))
     J = float(cost(rho, k))
-    offs = np.geomspace(1e-4, WARM_START_OFFSET, 60)
-    errs = []
-    for o in offs:
-        e = 0.0
-        for s in (1.0, -1.0):
-            g = float(cost(rho, k + s * o)) - J
-            e = max(e, abs(H / 2 * o * o - g) / g)
-        errs.append(e)
-    errs_a = np.asarray(errs)
-    ok = offs[errs_a <= GAP_TOLERANCE_PAPER]
-    thr = float(ok.max()) if ok.size else 0.0
-    # second method: mpmath gaps at the threshold and at the warm start
     md = src.mp_density(ctx, "D2")
     km = src.mp_kstar(ctx, "D2")
-    gw = src.fnum(mpr.cost(md, km.k_star + WARM_START_OFFSET, dps=ctx.mp_dps)) - src.fnum(km.j_star)
-    ew_mp = abs(src.fnum(km.hessian) / 2 * WARM_START_OFFSET ** 2 - gw) / gw
-    return Recomputed(value=float(errs_a[-1]), methods={"numerics.cost": float(errs_a[-1]), "mp_reference.cost (K*+0.05)": ew_mp},
-                      settings={"|K - K*| range": f"[1e-4, {WARM_START_OFFSET}] (warm start K* + 0.05)", "density": "D2"},
-                      inconclusive_reason=(f"the paper does not say over which |K - K*| the 0.2% agreement was checked: for D2 the relative error of "
-                                           f"(H/2)(K-K*)^2 is <= 0.2% only for |K - K*| <= {thr:.2g}, and reaches {errs_a[-1]:.1%} at the warm start "
-                                           f"|K - K*| = {WARM_START_OFFSET} (mpmath: {ew_mp:.1%})") if errs_a[-1] > GAP_TOLERANCE_PAPER else None)
+    Hm, Jm = src.fnum(km.hessian), km.j_star
+
+    def worst(r: float) -> tuple[float, float]:
+        e = 0.0
+        for o in np.geomspace(1e-4, r, 60):
+            for sg in (1.0, -1.0):
+                g = float(cost(rho, k + sg * o)) - J
+                e = max(e, abs(H / 2 * o * o - g) / g)
+        em = 0.0
+        for sg in (1.0, -1.0):
+            gm = src.fnum(mpr.cost(md, km.k_star + sg * r, dps=ctx.mp_dps) - Jm)
+            em = max(em, abs(Hm / 2 * r * r - gm) / gm)
+        return e, em
+
+    rows = []
+    for label, gap in GAP_READINGS:
+        r = WARM_START_OFFSET if gap is None else math.sqrt(2 * gap / H)
+        rows.append((label, r) + worst(r))
+    natural = rows[0]
+    meets = [lab for lab, _, e, em in rows if max(e, em) <= GAP_TOLERANCE_PAPER]
+    text = "; ".join(f"{lab}: |K - K*| <= {r:.3g}, error {e:.3%} (mpmath {em:.3%})" for lab, r, e, em in rows)
+    reason = None
+    if natural[0] not in meets and meets:
+        reason = (f"the paper does not say over which |K - K*| the 0.2% agreement was checked; the natural reading (every reported gap) "
+                  f"gives {natural[2]:.2%}, only the reading(s) {', '.join(meets)} meet 0.2% ({text})")
+    return Recomputed(value=max(natural[2], natural[3]), methods={"numerics.cost": natural[2], "mp_reference.cost (mpmath) at |K - K*| = r": natural[3]},
+                      settings={"readings": text, "density": "D2", "natural reading": natural[0]},
+                      detail=f"Relative error of (H/2)(K-K*)^2 against direct quadrature over |K - K*| <= r, both sides ({text}).",
+                      inconclusive_reason=reason)
 
 
 SGD_EPS = 1e-5  # fig:sgd-rate: eps = 1e-5
@@ -263,20 +287,20 @@ def _bias_floor(ctx: AuditContext) -> Recomputed:
 def _d2_claims() -> list[Claim]:
     ref = f"{SETUP} (D2 on N_delta = [K*-0.14, K*+0.14])"
     return [
-        Claim(id="sec6.setup.mu0.D2", ref=f"{ref}; lem:uniform-PL-constant(c)", statement="For D2 on N_0.14, mu0 = min d2J/dK2 = 6.96.",
-              kind="value", section="sec6", paper_value=6.96, printed="6.96", recompute=_d2_const("mu0")),
-        Claim(id="sec6.setup.L0.D2", ref=f"{ref}; lem:uniform-PL-constant(c)", statement="For D2 on N_0.14, L0 = max d2J/dK2 = 31.30.",
-              kind="value", section="sec6", paper_value=31.30, printed="31.30", recompute=_d2_const("L0")),
-        Claim(id="sec6.setup.tau.D2", ref=f"{ref}; SM6 tau(K*)", statement="For D2 the pole-to-edge margin tau(K*) = 0.422.",
-              kind="value", section="sec6", paper_value=0.422, printed="0.422", recompute=_tau("kstar")),
+        Claim(id="sec6.setup.mu0.D2", ref=f"{ref}; lem:uniform-PL-constant(c)", statement="For D2 on N_0.14, mu0 = min d2J/dK2 = {printed}.",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_d2_const("mu0")),
+        Claim(id="sec6.setup.L0.D2", ref=f"{ref}; lem:uniform-PL-constant(c)", statement="For D2 on N_0.14, L0 = max d2J/dK2 = {printed}.",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_d2_const("L0")),
+        Claim(id="sec6.setup.tau.D2", ref=f"{ref}; SM6 tau(K*)", statement="For D2 the pole-to-edge margin tau(K*) = {printed}.",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_tau("kstar")),
         Claim(id="sec6.setup.tau_basin.D2", ref=f"{ref}; lem:uniform-PL-constant(a)",
-              statement="tau = 0.422 is a pole-to-edge margin valid on N_0.14 in the sense of lem:uniform-PL-constant(a).",
-              kind="value", section="sec6", paper_value=0.422, printed="0.422", recompute=_tau("basin")),
-        Claim(id="sec6.setup.cbar.D2", ref=f"{ref}; prop:properties-J-epsilon(c)", statement="For D2, C_b = pi rho(b_sing(K*))/|K*| = 4.96.",
-              kind="value", section="sec6", paper_value=4.96, printed="4.96", recompute=_cbar("kstar")),
+              statement="tau = {printed} is a pole-to-edge margin valid on N_0.14 in the sense of lem:uniform-PL-constant(a).",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_tau("basin")),
+        Claim(id="sec6.setup.cbar.D2", ref=f"{ref}; prop:properties-J-epsilon(c)", statement="For D2, C_b = pi rho(b_sing(K*))/|K*| = {printed}.",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_cbar("kstar")),
         Claim(id="sec6.setup.cbar_sup.D2", ref="sec. 5.2 (C_b := sup over N_delta) vs sec. 6 Setup (C_b at K*); tab:notation",
-              statement="With the section-5.2 definition C_b = sup_{N_0.14} pi rho(b_sing(K))/|K|, D2 has C_b = 4.96 as printed.",
-              kind="value", section="sec6", paper_value=4.96, printed="4.96", recompute=_cbar("sup")),
+              statement="With the section-5.2 definition C_b = sup_{N_0.14} pi rho(b_sing(K))/|K|, D2 has C_b = {printed} as printed.",
+              kind="value", section="sec6", printed=FROM_QUOTE, recompute=_cbar("sup")),
         Claim(id="sec6.setup.gap_quadratic", ref=SETUP, statement="J(K) - J* = (H/2)(K-K*)^2 agrees with direct quadrature to within 0.2%.",
               kind="inequality", section="sec6", paper_value=GAP_TOLERANCE_PAPER, relation="<=", recompute=_gap_approx),
     ]
@@ -285,69 +309,66 @@ def _d2_claims() -> list[Claim]:
 # ------------------------------------------------------------------ Monte-Carlo / SGD figures (verify.experiments)
 def _figure_claims() -> list[Claim]:
     out: list[Claim] = []
-    slopes = {"D1": "-1.030", "D2": "-1.037", "D3": "-1.037", "D4": "-1.048"}
-    plateau = {"D1": "2.41", "D2": "0.25", "D3": "0.15", "D4": "0.36"}
-    sgd = {"D1": "-0.90", "D2": "-0.94", "D3": "-1.11", "D4": "-0.84"}
     for d in ("D1", "D2", "D3", "D4"):
         out.append(Claim(id=f"fig:variance.naive_slope.{d}", ref="fig:variance(a); sec. 6 'Variance reduction'; thm:variance-scaling-naive-estimator",
-                         statement=f"The empirical slope of log Var[psi] vs log eps for {d} is {slopes[d]}.",
-                         kind="rate", section="sec6", paper_value=_fp(slopes[d]), printed=slopes[d],
-                         recompute=partial(variance.hook_naive_slope, density=d, paper_value=_fp(slopes[d]))))
+                         statement=f"The empirical slope of log Var[psi] vs log eps for {d} is {{printed}}.",
+                         kind="rate", section="sec6", printed=FROM_QUOTE,
+                         recompute=partial(variance.hook_naive_slope, density=d, paper_value=None)))
         out.append(Claim(id=f"fig:variance.leading_constant.{d}", ref="sec. 6 'Variance reduction'; eq:variance_scaling",
                          statement=f"For {d}, eps*Var[psi] at eps = 1e-5 agrees with pi rho(b_sing(K*))/(2|K*|^3) to within 0.1%.",
-                         kind="inequality", section="sec6", paper_value=0.001, relation="<=",
+                         kind="inequality", section="sec6", paper_value=FROM_QUOTE, relation="<=",
                          recompute=partial(variance.hook_leading_constant, density=d)))
         out.append(Claim(id=f"fig:variance.paired_plateau.{d}", ref="fig:variance(b); prop:unbiased-variance-psi-tilde(d,e)",
-                         statement=f"The paired estimator's variance for {d} saturates to {plateau[d]} at eps = 1e-5.",
-                         kind="value", section="sec6", paper_value=_fp(plateau[d]), printed=plateau[d], rule="value.monte_carlo",
+                         statement=f"The paired estimator's variance for {d} saturates to {{printed}} at eps = 1e-5.",
+                         kind="value", section="sec6", printed=FROM_QUOTE, rule="value.monte_carlo",
                          recompute=partial(variance.hook_plateau, density=d)))
         out.append(Claim(id=f"fig:sgd-rate.gap_slope.{d}", ref="fig:sgd-rate(a); thm:sample-complexity-density-known",
-                         statement=f"The tail-averaged median gap of density-known SGD on {d} decays with last-decade slope {sgd[d]}.",
-                         kind="rate", section="sec6", paper_value=_fp(sgd[d]), printed=sgd[d],
+                         statement=f"The tail-averaged median gap of density-known SGD on {d} decays with last-decade slope {{printed}}.",
+                         kind="rate", section="sec6", printed=FROM_QUOTE,
                          recompute=partial(sgd_rate_claims.hook_gap_slope, density=d, averaging="tail")))
     out.append(Claim(id="fig:variance.reduction.D1", ref="fig:variance caption",
-                     statement="The variance reduction at eps = 1e-5 is 1.1e5 for D1 (the smallest).",
-                     kind="value", section="sec6", paper_value=1.1e5, printed="1.1e5", rule="value.monte_carlo",
+                     statement="The variance reduction at eps = 1e-5 is {printed} for D1 (the smallest).",
+                     kind="value", section="sec6", printed=FROM_QUOTE, rule="value.monte_carlo",
                      recompute=partial(variance.hook_reduction, density="D1")))
     out.append(Claim(id="fig:variance.reduction.D3", ref="fig:variance caption",
-                     statement="The variance reduction at eps = 1e-5 is 1.8e6 for D3 (the largest).",
-                     kind="value", section="sec6", paper_value=1.8e6, printed="1.8e6", rule="value.monte_carlo",
+                     statement="The variance reduction at eps = 1e-5 is {printed} for D3 (the largest).",
+                     kind="value", section="sec6", printed=FROM_QUOTE, rule="value.monte_carlo",
                      recompute=partial(variance.hook_reduction, density="D3")))
     out.append(Claim(id="fig:sgd-rate.gap_slope.median", ref="fig:sgd-rate(a) caption",
-                     statement="The median last-decade gap slope over D1-D4 is -0.92.",
-                     kind="rate", section="sec6", paper_value=-0.92, printed="-0.92",
+                     statement="The median last-decade gap slope over D1-D4 is {printed}.",
+                     kind="rate", section="sec6", printed=FROM_QUOTE,
                      recompute=sgd_rate_claims.hook_gap_slope_median))
     out.append(Claim(id="fig:sgd-rate.sample_complexity.median", ref="fig:sgd-rate(b)",
-                     statement="N(eta) = Theta(1/eta) with median slope -0.84 over D1-D4.",
-                     kind="rate", section="sec6", paper_value=-0.84, printed="-0.84",
-                     recompute=partial(sgd_rate_claims.hook_sample_complexity_slope_median, paper_value=-0.84)))
+                     statement="N(eta) = Theta(1/eta) with median slope {printed} over D1-D4.",
+                     kind="rate", section="sec6", printed=FROM_QUOTE,
+                     recompute=partial(sgd_rate_claims.hook_sample_complexity_slope_median, paper_value=None)))
     out.append(Claim(id="fig:sgd-rate.regularization_bias", ref="sec. 6 'Density-known sample complexity'; prop:properties-J-epsilon(c)",
-                     statement="With eps = 1e-5 the regularization bias C_b*eps is ~5e-5 (largest over D1-D4).", kind="value", section="sec6",
-                     paper_value=5e-5, printed="5e-5", rule="value.approx", recompute=_bias_floor))
+                     statement="With eps = 1e-5 the regularization bias C_b*eps is ~{printed} (largest over D1-D4).", kind="value", section="sec6",
+                     printed=FROM_QUOTE, rule="value.approx", recompute=_bias_floor))
     # fig:plugin
     out.append(Claim(id="fig:plugin.naive_no_improvement", ref="fig:plugin; sec. 6 'Density-unknown rates'",
                      statement="The naive-psi trace does not improve with samples (fitted slope of the gap vs budget >= 0).",
                      kind="inequality", section="sec6", paper_value=0.0, relation=">=",
                      recompute=partial(plugin_rates.hook_plugin_slope, scheme="naive")))
     out.append(Claim(id="fig:plugin.oracle_slope", ref="fig:plugin caption",
-                     statement="The oracle paired estimator achieves slope -1.013.",
-                     kind="rate", section="sec6", paper_value=-1.013, printed="-1.013",
+                     statement="The oracle paired estimator achieves slope {printed}.",
+                     kind="rate", section="sec6", printed=FROM_QUOTE,
                      recompute=partial(plugin_rates.hook_plugin_slope, scheme="oracle")))
     out.append(Claim(id="fig:plugin.alg2_slope", ref="fig:plugin caption; alg:density-unknown-pg",
-                     statement="Alg. 2 with the exact scalings achieves last-decade slope -0.72.",
-                     kind="rate", section="sec6", paper_value=-0.72, printed="-0.72",
+                     statement="Alg. 2 with the exact scalings achieves last-decade slope {printed}.",
+                     kind="rate", section="sec6", printed=FROM_QUOTE,
                      recompute=partial(plugin_rates.hook_plugin_slope, scheme="alg2")))
     out.append(Claim(id="fig:plugin.pns_slope", ref="fig:plugin caption; prop:plug-and-solve-rate",
-                     statement="Plug-and-solve achieves slope -0.79.",
-                     kind="rate", section="sec6", paper_value=-0.79, printed="-0.79",
+                     statement="Plug-and-solve achieves slope {printed}.",
+                     kind="rate", section="sec6", printed=FROM_QUOTE,
                      recompute=partial(plugin_rates.hook_plugin_slope, scheme="plug_and_solve")))
     out.append(Claim(id="fig:plugin.gap_ratio.min", ref="fig:plugin caption",
-                     statement="min over the plotted range of E[J(K^)-J*]/eta is 0.23.",
-                     kind="value", section="sec6", paper_value=0.23, printed="0.23", rule="value.monte_carlo",
+                     statement="min over the plotted range of E[J(K^)-J*]/eta is {printed}.",
+                     kind="value", section="sec6", printed=FROM_QUOTE, rule="value.monte_carlo",
                      recompute=partial(plugin_rates.hook_gap_ratio, which="min")))
     out.append(Claim(id="fig:plugin.gap_ratio.max", ref="fig:plugin caption",
-                     statement="max over the plotted range of E[J(K^)-J*]/eta is 0.39 (so E[J-J*] <= eta on eta in [9e-5, 5e-2]).",
-                     kind="value", section="sec6", paper_value=0.39, printed="0.39", rule="value.monte_carlo",
+                     statement="max over the plotted range of E[J(K^)-J*]/eta is {printed} (so E[J-J*] <= eta on eta in [9e-5, 5e-2]).",
+                     kind="value", section="sec6", printed=FROM_QUOTE, rule="value.monte_carlo",
                      recompute=partial(plugin_rates.hook_gap_ratio, which="max")))
     out.append(Claim(id="fig:plugin.pns_offset", ref="sec. 6 'Density-unknown rates'",
                      statement="Plug-and-solve sits one decade below the PG trace at any fixed budget.",

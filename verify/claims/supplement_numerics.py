@@ -16,7 +16,7 @@ from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims._build import grid_hessians, hessian_value, kstar_value, numerics_kstar
 from verify.experiments import sgd_rate_claims, sm5_quadrature, sm6_auxiliary, variance
-from verify.model import AuditContext, Claim, Recomputed
+from verify.model import FROM_QUOTE, AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
 
@@ -70,12 +70,17 @@ def _central_difference_agreement(ctx: AuditContext) -> Recomputed:
 def _basin(delta: float, what: str):
     def recompute(ctx: AuditContext) -> Recomputed:
         k, Ks, H, Hc = grid_hessians(ctx, "D2", delta, BASIN_GRID)
+        md = src.mp_density(ctx, "D2")
+        mp_h = lambda K: src.fnum(mpr.hessian(md, float(K), dps=ctx.mp_dps))  # noqa: E731  (mpmath, at numerics' extremal grid points)
         if what == "ratio":
             r, rc = float(H.max() / H.min()), float(Hc.max() / Hc.min())
-            return Recomputed(value=r, methods={"numerics.hessian grid": r, "central difference of numerics.grad": rc},
+            rm = mp_h(Ks[H.argmax()]) / mp_h(Ks[H.argmin()])
+            return Recomputed(value=r, methods={"numerics.hessian grid": r, "central difference of numerics.grad": rc,
+                                                "mp_reference.hessian at the extremal grid points": rm},
                               detail=f"mu0({delta}) = {H.min():.4g}, L0({delta}) = {H.max():.4g}.", settings={"grid": BASIN_GRID, "eps": 0.0})
         m, mc = float(H.min()), float(Hc.min())
-        return Recomputed(value=m, methods={"numerics.hessian grid": m, "central difference of numerics.grad": mc},
+        return Recomputed(value=m, methods={"numerics.hessian grid": m, "central difference of numerics.grad": mc,
+                                            "mp_reference.hessian at the minimizing grid point": mp_h(Ks[H.argmin()])},
                           detail=f"min d2J/dK2 on |K - K*| <= {delta} is {m:.4g} at K - K* = {float(Ks[H.argmin()] - k):+.3g} "
                                  f"(pole at {-1.0 / float(Ks[H.argmin()]):.4f}).", settings={"grid": BASIN_GRID})
 
@@ -96,72 +101,72 @@ def claims() -> list[Claim]:
     sm6 = "SM6 'Kink handling for D4'"
     basin = "SM6 'Basin geometry'"
     out = [
-        Claim(id="sm6.kink.g_left", ref=f"{sm6}; thm:hessian-decomposition (g = 2b rho + b^2 rho')", statement="For D4, g(1-) = 4.",
-              kind="value", section="SM6", paper_value=4.0, printed="4", recompute=_g_at_kink("left")),
-        Claim(id="sm6.kink.g_right", ref=sm6, statement="For D4, g(1+) = 0.", kind="value", section="SM6", paper_value=0.0, printed="0",
+        Claim(id="sm6.kink.g_left", ref=f"{sm6}; thm:hessian-decomposition (g = 2b rho + b^2 rho')", statement="For D4, g(1-) = {printed}.",
+              kind="value", section="SM6", printed=FROM_QUOTE, recompute=_g_at_kink("left")),
+        Claim(id="sm6.kink.g_right", ref=sm6, statement="For D4, g(1+) = {printed}.", kind="value", section="SM6", printed=FROM_QUOTE,
               recompute=_g_at_kink("right")),
-        Claim(id="sm6.kink.H4", ref=sm6, statement="With the kink passed as a break-point, H_4 = 12.96.", kind="value", section="SM6",
-              paper_value=12.96, printed="12.96", recompute=hessian_value("D4")),
+        Claim(id="sm6.kink.H4", ref=sm6, statement="With the kink passed as a break-point, H_4 = {printed}.", kind="value", section="SM6",
+              printed=FROM_QUOTE, recompute=hessian_value("D4")),
         Claim(id="sm6.kink.kink_unaware", ref=sm6,
-              statement="A kink-unaware integrator returns H_4 ~ 25.9.",
-              kind="value", section="SM6", paper_value=25.9, printed="25.9",
-              recompute=partial(sm6_auxiliary.hook_kink_unaware_hessian, paper_value=25.9, printed="25.9")),
+              statement="A kink-unaware integrator returns H_4 ~ {printed}.",
+              kind="value", section="SM6", printed=FROM_QUOTE,
+              recompute=partial(sm6_auxiliary.hook_kink_unaware_hessian, paper_value=None, printed=None)),
         Claim(id="sm6.kink.factor_two", ref=sm6, statement="25.9 over-estimates 12.96 by a factor close to two.", kind="value",
               section="SM6", paper_value=2.0, printed="2", recompute=_ratio_kink),
         Claim(id="sm6.kink.central_difference", ref=sm6, statement="A central second difference of J at K* (h = 2e-4) agrees with the parity-shell (kink-aware) H_4 to 1e-3 relative.",
-              kind="inequality", section="SM6", paper_value=1e-3, relation="<=", recompute=_central_difference_agreement),
-        Claim(id="sm6.basin.kstar.D2", ref=basin, statement="For D2, K* = -0.928.", kind="value", section="SM6", paper_value=-0.928,
-              printed="-0.928", recompute=kstar_value("D2")),
-        Claim(id="sm6.basin.tau.D2", ref=basin, statement="For D2, tau(K*) = 0.422.", kind="value", section="SM6", paper_value=0.422,
-              printed="0.422", recompute=_tau_kstar),
-        Claim(id="sm6.basin.ratio.delta0.05", ref=basin, statement="For D2 the condition number L0/mu0 is 1.5 at delta = 0.05.", kind="value",
-              section="SM6", paper_value=1.5, printed="1.5", recompute=_basin(0.05, "ratio")),
-        Claim(id="sm6.basin.ratio.delta0.20", ref=basin, statement="For D2 the condition number L0/mu0 is 7.4 at delta = 0.20.", kind="value",
-              section="SM6", paper_value=7.4, printed="7.4", recompute=_basin(0.20, "ratio")),
+              kind="inequality", section="SM6", paper_value=FROM_QUOTE, relation="<=", recompute=_central_difference_agreement),
+        Claim(id="sm6.basin.kstar.D2", ref=basin, statement="For D2, K* = {printed}.", kind="value", section="SM6",
+              printed=FROM_QUOTE, recompute=kstar_value("D2")),
+        Claim(id="sm6.basin.tau.D2", ref=basin, statement="For D2, tau(K*) = {printed}.", kind="value", section="SM6",
+              printed=FROM_QUOTE, recompute=_tau_kstar),
+        Claim(id="sm6.basin.ratio.delta0.05", ref=basin, statement="For D2 the condition number L0/mu0 is {printed} at delta = 0.05.", kind="value",
+              section="SM6", printed=FROM_QUOTE, recompute=_basin(0.05, "ratio")),
+        Claim(id="sm6.basin.ratio.delta0.20", ref=basin, statement="For D2 the condition number L0/mu0 is {printed} at delta = 0.20.", kind="value",
+              section="SM6", printed=FROM_QUOTE, recompute=_basin(0.20, "ratio")),
         Claim(id="sm6.basin.mu0_positive", ref=f"{basin}; lem:uniform-PL-constant", statement="mu0(delta) stays bounded away from zero for every delta in [0.05, 0.25].",
               kind="inequality", section="SM6", paper_value=0.0, relation=">", recompute=_basin(SWEEP[1], "min")),
         Claim(id="sm6.d4.variance_slope", ref="SM6 'Necessity of Assumption 2'",
-              statement="For D4 the naive variance slope is -1.048.",
-              kind="rate", section="SM6", paper_value=-1.048, printed="-1.048",
-              recompute=partial(variance.hook_naive_slope, density="D4", paper_value=-1.048)),
+              statement="For D4 the naive variance slope is {printed}.",
+              kind="rate", section="SM6", printed=FROM_QUOTE,
+              recompute=partial(variance.hook_naive_slope, density="D4", paper_value=None)),
         Claim(id="sm6.d4.sample_complexity_slope", ref="SM6 'Necessity of Assumption 2'",
-              statement="For D4 the density-known N(eta) slope is -0.88.",
-              kind="rate", section="SM6", paper_value=-0.88, printed="-0.88",
-              recompute=partial(sgd_rate_claims.hook_sample_complexity_slope, density="D4", paper_value=-0.88)),
+              statement="For D4 the density-known N(eta) slope is {printed}.",
+              kind="rate", section="SM6", printed=FROM_QUOTE,
+              recompute=partial(sgd_rate_claims.hook_sample_complexity_slope, density="D4", paper_value=None)),
         Claim(id="sm6.tail.raw_slope.D2", ref="SM6 'Tail averaging vs. raw iterate'",
-              statement="On D2 the raw-iterate gap slope is -0.83.",
-              kind="rate", section="SM6", paper_value=-0.83, printed="-0.83",
+              statement="On D2 the raw-iterate gap slope is {printed}.",
+              kind="rate", section="SM6", printed=FROM_QUOTE,
               recompute=partial(sgd_rate_claims.hook_gap_slope, density="D2", averaging="raw")),
         Claim(id="sm6.tail.tail_slope.D2", ref="SM6 'Tail averaging vs. raw iterate'",
-              statement="On D2 the tail-averaged gap slope is -0.94.",
-              kind="rate", section="SM6", paper_value=-0.94, printed="-0.94",
+              statement="On D2 the tail-averaged gap slope is {printed}.",
+              kind="rate", section="SM6", printed=FROM_QUOTE,
               recompute=partial(sgd_rate_claims.hook_gap_slope, density="D2", averaging="tail")),
         Claim(id="sm6.tail.factor.D2", ref="SM6 'Tail averaging vs. raw iterate'",
-              statement="Tail averaging reduces the gap at fixed n by roughly a factor 1.5.",
-              kind="value", section="SM6", paper_value=1.5, printed="1.5", rule="value.monte_carlo",
-              recompute=partial(sgd_rate_claims.hook_tail_vs_raw, density="D2", paper_value=1.5)),
+              statement="Tail averaging reduces the gap at fixed n by roughly a factor {printed}.",
+              kind="value", section="SM6", printed=FROM_QUOTE, rule="value.monte_carlo",
+              recompute=partial(sgd_rate_claims.hook_tail_vs_raw, density="D2", paper_value=None, printed=None)),
         # SM5
         Claim(id="sm5.sweep.quadpack", ref="fig:SM-quadrature(a); SM5 'Pole-sweep error'",
-              statement="Black-box QUADPACK: max error over the D2 pole sweep 4.3e2.",
-              kind="value", section="SM5", paper_value=4.3e2, printed="4.3e2",
-              recompute=partial(sm5_quadrature.hook_sweep_max_error, scheme="quadpack", paper_value=4.3e2)),
+              statement="Black-box QUADPACK: max error over the D2 pole sweep {printed}.",
+              kind="value", section="SM5", printed=FROM_QUOTE,
+              recompute=partial(sm5_quadrature.hook_quadpack_family, printed=None)),
         Claim(id="sm5.sweep.cutoff", ref="fig:SM-quadrature(a); SM5",
-              statement="Symmetric cutoff h = 1e-3: max error over the sweep 2.6e-2.",
-              kind="value", section="SM5", paper_value=2.6e-2, printed="2.6e-2",
-              recompute=partial(sm5_quadrature.hook_sweep_max_error, scheme="cutoff", paper_value=2.6e-2)),
+              statement="Symmetric cutoff h = 1e-3: max error over the sweep {printed}.",
+              kind="value", section="SM5", printed=FROM_QUOTE,
+              recompute=partial(sm5_quadrature.hook_sweep_max_error, scheme="cutoff", paper_value=None)),
         Claim(id="sm5.sweep.parity_shell", ref="fig:SM-quadrature(a); SM5",
-              statement="Parity-shell quadrature: max error over the sweep 1.0e-16 (machine precision).",
-              kind="value", section="SM5", paper_value=1.0e-16, printed="1.0e-16", rule="value.approx",
-              recompute=partial(sm5_quadrature.hook_sweep_max_error, scheme="parity_shell", paper_value=1.0e-16)),
+              statement="Parity-shell quadrature: max error over the sweep {printed} (machine precision).",
+              kind="value", section="SM5", printed=FROM_QUOTE, rule="value.approx",
+              recompute=partial(sm5_quadrature.hook_sweep_max_error, scheme="parity_shell", paper_value=None)),
         # "reaching residual 2.6e-14 by iteration 6 and machine-precision floor thereafter": a residual
         # reached, i.e. an upper bound at iteration 6 (a lower residual confirms it)
         Claim(id="sm5.newton.parity_residual", ref="fig:SM-quadrature(b); SM5 'Newton-on-PV'",
-              statement="Parity-shell Newton reaches residual 2.6e-14 by iteration 6.",
-              kind="inequality", section="SM5", paper_value=2.6e-14, printed="2.6e-14", relation="<=",
+              statement="Parity-shell Newton reaches residual {printed} by iteration 6.",
+              kind="inequality", section="SM5", printed=FROM_QUOTE, relation="<=",
               recompute=partial(sm5_quadrature.hook_newton_residual, scheme="parity_shell")),
         Claim(id="sm5.newton.naive_residual", ref="fig:SM-quadrature(b); SM5",
-              statement="Naive black-box Newton: residual fluctuates near 1e1 for twelve iterations.",
-              kind="value", section="SM5", paper_value=1e1, printed="1e1", rule="value.approx",
+              statement="Naive black-box Newton: residual fluctuates near {printed} for twelve iterations.",
+              kind="value", section="SM5", printed=FROM_QUOTE, rule="value.approx",
               recompute=partial(sm5_quadrature.hook_newton_residual, scheme="naive")),
     ]
     return out
