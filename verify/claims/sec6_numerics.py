@@ -373,7 +373,7 @@ def _figure_claims() -> list[Claim]:
     out.append(Claim(id="fig:plugin.pns_offset", ref="sec. 6 'Density-unknown rates'",
                      statement="Plug-and-solve sits one decade below the PG trace at any fixed budget.",
                      kind="value", section="sec6", paper_value=10.0, printed="10", rule="value.approx",
-                     recompute=plugin_rates.hook_budget_offset))
+                     recompute=partial(plugin_rates.hook_budget_offset, paper_value=10.0, printed="10")))
     return out
 
 

@@ -231,12 +231,14 @@ def gap_ratio(r: PluginResult, which: str, quadratic: bool = False) -> tuple[Sca
     return ScalarEstimate(value, ci, G.shape[1]), G.mean(axis=1)
 
 
-def budget_offset(r: PluginResult) -> dict[str, float]:
+def budget_offset(r: PluginResult, quadratic: bool = False) -> dict[str, float]:
     """How far plug-and-solve sits below Alg. 2: 'budget' = geometric mean over the overlapping gap
     range of budget_alg2(gap)/budget_pns(gap) (log-log interpolation); 'gap' = geometric mean over the
-    overlapping budget range of gap_alg2(budget)/gap_pns(budget)."""
-    ba, ga = np.log10(r.budget["alg2"]), np.log10(r.gap["alg2"].mean(axis=1))
-    bp, gp = np.log10(r.budget["plug_and_solve"]), np.log10(r.gap["plug_and_solve"].mean(axis=1))
+    overlapping budget range of gap_alg2(budget)/gap_pns(budget).  ``quadratic``: with the gap
+    (H/2)(K - K*)^2 instead of J(K) - J* (a second method)."""
+    G = r.gap_quadratic if quadratic else r.gap
+    ba, ga = np.log10(r.budget["alg2"]), np.log10(G["alg2"].mean(axis=1))
+    bp, gp = np.log10(r.budget["plug_and_solve"]), np.log10(G["plug_and_solve"].mean(axis=1))
     out = {}
     lo, hi = max(ba.min(), bp.min()), min(ba.max(), bp.max())
     if hi > lo:
@@ -322,14 +324,40 @@ def hook_gap_ratio(ctx: Any, which: str) -> Any:
                       inconclusive_reason=regime_reason(r), detail="E[J(K^)-J*]/eta per eta: " + ", ".join(f"{e:.2g}: {v:.3f}" for e, v in zip(r.etas, per)) + ".")
 
 
-def hook_budget_offset(ctx: Any) -> Any:
+def _offset_family():
+    from verify.readings import ReadingFamily
+
+    return ReadingFamily("how 'one decade below' is measured", ("gap ratio at equal budget", "budget ratio at equal gap"),
+                         "gap ratio at equal budget",
+                         "natural: the paper's words 'at any fixed budget' -- the vertical offset of the two traces; the other "
+                         "is the horizontal offset (the budget ratio at equal gap)")
+
+
+#: the open setting of fig:plugin.pns_offset (issue 11, one rule for open settings: :mod:`verify.readings`)
+OFFSET_FAMILY = _offset_family()
+
+
+def hook_budget_offset(ctx: Any, paper_value: Optional[float] = None, printed: Optional[str] = None) -> Any:
+    """fig:plugin: plug-and-solve 'one decade below' the PG trace; how the offset is measured is the open
+    setting :data:`OFFSET_FAMILY`; each reading has two methods (exact and quadratic gap)."""
     from verify.experiments import cached_run
     from verify.model import Recomputed
+    from verify.readings import judge_family, reproduced
 
     r = cached_run(ctx, "plugin")
-    off = budget_offset(r)
+    off, offq = budget_offset(r), budget_offset(r, quadratic=True)
+    labels = OFFSET_FAMILY.readings
+    per = {labels[0]: (off["gap"], offq["gap"]), labels[1]: (off["budget"], offq["budget"])}
+    reason = regime_reason(r)
+    if reason is None and paper_value is not None:
+        ok = {k: reproduced("value.approx", paper_value, Recomputed(value=v, methods={"exact gap": v, "quadratic gap": vq}),
+                            printed=printed or repr(paper_value)) for k, (v, vq) in per.items()}
+        reason = judge_family(OFFSET_FAMILY, ok, {k: f"{v:.3g}" for k, (v, _) in per.items()}).reason
     # "sits one decade below the policy-gradient trace at any fixed budget": the vertical offset
-    return Recomputed(value=off["gap"], methods={"gap ratio at equal budget": off["gap"], "budget ratio at equal gap": off["budget"]},
-                      settings=_settings(r, offset="geometric means over the overlapping range (log-log interpolation)"),
-                      inconclusive_reason=regime_reason(r),
+    return Recomputed(value=off["gap"], methods={"gap ratio at equal budget (exact gap J - J*)": off["gap"],
+                                                 "gap ratio at equal budget (quadratic gap)": offq["gap"]},
+                      settings=_settings(r, offset="geometric means over the overlapping range (log-log interpolation)",
+                                         **{"offset (natural reading)": OFFSET_FAMILY.natural,
+                                            "budget ratio at equal gap (other reading)": off["budget"]}),
+                      inconclusive_reason=reason,
                       detail=f"Alg. 2 needs {off['budget']:.3g}x the plug-and-solve budget at equal gap; at equal budget its gap is {off['gap']:.3g}x larger.")
