@@ -236,8 +236,13 @@ def _sm5_extra(what: str):
             ok = bool(np.all(np.diff(e[order]) > 0))
             rho = src.density(ctx, "D2")
             pred = [2e-3 * abs(float(rho.pdf(b) + b * rho.dpdf(b)) * b) for b in bs[order][-1:]]  # 2h |f'(b_s)/K| with f = b rho, 1/|K| = b_s
+            # a monotonicity seen on the quick 12-pole sweep is not decided: the full 60-pole sweep resolves a dip near mid-support
+            from verify.readings import QUICK_UNDER_RESOLVED
+
+            coarse = f"{QUICK_UNDER_RESOLVED} (a {bs.size}-pole sweep; the full sweep resolves the error between these poles)"
             return Recomputed(value=ok, methods={"cutoff errors, pole from mid-support to b_max": str([f"{x:.2e}" for x in e[order]]),
                                                  "2h|f'(b_s)|/|K| at the last pole": pred[0]}, passed=ok,
+                              inconclusive_reason=coarse if (ok and ctx.quick) else None,
                               detail="the cutoff error grows monotonically as the pole nears b_max; its size matches the excluded linear "
                                      "term 2h|f'(b_s)/K| of the symmetric cutoff (shown at the last pole).")
         res = np.asarray(r.run("parity_shell").residuals_true, dtype=float)
