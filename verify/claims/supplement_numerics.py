@@ -110,7 +110,7 @@ def claims() -> list[Claim]:
         Claim(id="sm6.kink.kink_unaware", ref=sm6,
               statement="A kink-unaware integrator returns H_4 ~ {printed}.",
               kind="value", section="SM6", printed=FROM_QUOTE,
-              recompute=sm6_auxiliary.hook_kink_unaware_hessian),
+              recompute=partial(sm6_auxiliary.hook_kink_unaware_hessian, paper_value=None, printed=None)),
         Claim(id="sm6.kink.factor_two", ref=sm6, statement="25.9 over-estimates 12.96 by a factor close to two.", kind="value",
               section="SM6", paper_value=2.0, printed="2", recompute=_ratio_kink),
         Claim(id="sm6.kink.central_difference", ref=sm6, statement="A central second difference of J at K* (h = 2e-4) agrees with the parity-shell (kink-aware) H_4 to 1e-3 relative.",
@@ -144,7 +144,7 @@ def claims() -> list[Claim]:
         Claim(id="sm6.tail.factor.D2", ref="SM6 'Tail averaging vs. raw iterate'",
               statement="Tail averaging reduces the gap at fixed n by roughly a factor {printed}.",
               kind="value", section="SM6", printed=FROM_QUOTE, rule="value.monte_carlo",
-              recompute=partial(sgd_rate_claims.hook_tail_vs_raw, density="D2", paper_value=None)),
+              recompute=partial(sgd_rate_claims.hook_tail_vs_raw, density="D2", paper_value=None, printed=None)),
         # SM5
         Claim(id="sm5.sweep.quadpack", ref="fig:SM-quadrature(a); SM5 'Pole-sweep error'",
               statement="Black-box QUADPACK: max error over the D2 pole sweep {printed}.",
