@@ -49,9 +49,8 @@ import numpy as np
 
 import numerics
 from numerics.estimators import estimator_moments
-from numerics.estimators.checks import density_fn
-from numerics.estimators.pairing import odd_weight
 from numerics.streams import DirectStream
+from verify.experiments.variance_mc import CHUNK_ELEMENTS, mc_moments
 from verify.experiments.stats import ScalarEstimate, SlopeEstimate, bootstrap_slope, bootstrap_statistic, loglog_slope, seed_sequence
 from verify.readings import ReadingFamily, judge_family, reproduced
 
@@ -86,8 +85,6 @@ EPS_REF = 1e-5
 FIT_RANGE = (1e-5, 1e-2)
 #: ranges shown to document how the fitted slope depends on the (unstated) range
 ALT_FIT_RANGES = ((1e-5, 1e-2), (1e-5, 1e-1), (1e-4, 1e-1), (1e-7, 1e-1), (1e-7, 1e-4), (1e-6, 1e-3))
-#: elements (seeds x eps x samples) of one block of :func:`mc_moments`: bounds each temporary to 128 MiB
-CHUNK_ELEMENTS = 2**24
 
 
 def _range_label(fr: tuple[float, float]) -> str:
@@ -222,44 +219,6 @@ def run_variance(mode: str = "quick", seed: int = 0, *, n_seeds: int | None = No
             g_e[i, j] = float(numerics.grad(rho, k, e))
     return VarianceResult(st, tuple(densities), int(seed), eps, eps_p, ks, lead, mc_n, mc_p, mc_pm, q_n, q_p, q_pg, g_e,
                           time.perf_counter() - t0)
-
-
-def mc_moments(B: np.ndarray, k: float, eps: np.ndarray, eps_p: np.ndarray, rho: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per run (rows of ``B``): the sample variances (ddof = 1) of psi(B; k, eps) for every ``eps`` and
-    of psi~(B; k, eps) for every ``eps_p``, and the sample means of psi~ -- shapes (rows, n_eps).
-
-    The same operations, in the same order, as ``naive_psi`` and ``paired_psi`` eps by eps (so the
-    same values): psi = B u/(u^2 + eps^2), u = 1 + Bk; psi~ = (k s^2 - s D)/((ks)^2 + eps^2) on the
-    pairing zone |s| <= delta_K (s = B - b_s, D the odd weight of rho), (b_s + s) ks/((ks)^2 + eps^2)
-    off it.  The eps-free numerators and rho are evaluated once; eps is the middle axis.
-
-    >>> import numpy as np, numerics
-    >>> from numerics.estimators import naive_psi, paired_psi
-    >>> d2 = numerics.paper_density("D2"); B = d2.sample(np.random.default_rng(0), (2, 1000)); e = np.array([1e-1, 1e-4])
-    >>> vn, vp, mp = mc_moments(B, -0.93, e, e, d2)
-    >>> bool(np.array_equal(vn[:, 1], np.var(naive_psi(B, -0.93, 1e-4), axis=1, ddof=1)))
-    True
-    >>> bool(np.array_equal(mp[:, 0], np.mean(paired_psi(B, -0.93, 1e-1, d2), axis=1)))
-    True
-    """
-    e2 = (np.asarray(eps, dtype=float) ** 2)[None, :, None]
-    e2p = (np.asarray(eps_p, dtype=float) ** 2)[None, :, None]
-    u = 1.0 + B * k
-    var_n = np.var((B * u)[:, None, :] / ((u * u)[:, None, :] + e2), axis=2, ddof=1)
-    lo, hi = rho.lo, rho.hi
-    bs = -1.0 / k
-    delta = min(bs - lo, hi - bs) if lo < bs < hi else 0.0
-    s = B - bs
-    v = k * s
-    num = (bs + s) * v
-    pair = (delta > 0.0) & (np.abs(s) <= delta)
-    if np.any(pair):
-        dens = density_fn(rho, "rho")
-        sp = s[pair]
-        D = odd_weight(dens(np.clip(bs + sp, lo, hi)), dens(np.clip(bs - sp, lo, hi)))
-        num[pair] = k * sp * sp - sp * D
-    psi_p = num[:, None, :] / ((v * v)[:, None, :] + e2p)
-    return var_n, np.var(psi_p, axis=2, ddof=1), np.mean(psi_p, axis=2)
 
 
 # ------------------------------------------------------------------ derived numbers
