@@ -50,7 +50,11 @@ REAL = (
 )
 
 #: claims of the REAL pass that cannot become a discrepancy, and why
-EXEMPT: dict[str, str] = {}
+EXEMPT: dict[str, str] = {
+    "lem:uniform-kde-rates.empirical.nu.s2.D2": "a Monte-Carlo rate, inconclusive in quick mode by design (under-resolved; "
+    "--full decides it): the real pass cannot judge it, the synthetic pass covers its rule",
+    "lem:uniform-kde-rates.empirical.nu_prime.s2.D2": "the same: a Monte-Carlo rate, inconclusive in quick mode by design",
+}
 
 _CLAIMS = all_claims()  # printed values resolved from their quotes (verify.anchors)
 _BY_ID = {c.id: c for c in _CLAIMS}
@@ -184,6 +188,8 @@ def test_every_yes_no_claim_can_fail() -> None:
         if claim.kind == "assumption":
             says = claim.paper_value == "holds"
             rec = Recomputed(value=not says)
+        elif isinstance(claim.paper_value, float) and math.isinf(claim.paper_value):  # "x < inf": x infinite violates it
+            rec = Recomputed(value=claim.paper_value)
         else:
             rec = Recomputed(value=False, passed=False)
         if judge(claim, rec).verdict != "discrepancy":

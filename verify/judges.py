@@ -170,14 +170,17 @@ def judge_inequality(claim: Claim, rec: Recomputed) -> Judgement:
         if not any(both):
             return Judgement("discrepancy", f"The whole 95% interval [{lo:.4g}, {hi:.4g}] violates {rel} {_fmt(pv)}.", (x - pv) if x is not None else None)
         return Judgement("inconclusive", f"Inconclusive: the 95% interval [{lo:.4g}, {hi:.4g}] straddles the bound {_fmt(pv)} at this sample size.")
-    if x is None or not math.isfinite(x):
+    if x is None or math.isnan(x):
+        return Judgement("error", f"recomputed value {rec.value!r} is not a number.")
+    if math.isinf(x) and not math.isinf(pv):
         return Judgement("error", f"recomputed value {rec.value!r} is not a finite number.")
-    holds = _relation_holds(x, rel, pv)
+    holds = _relation_holds(x, rel, pv)  # x infinite against an infinite bound ("sup < inf"): decided by the relation
     if rec.passed is False:
         holds = False
     if holds:
         return Judgement("confirmed", f"Recomputed {x:.6g} {rel} {_fmt(pv)} holds (margin {abs(x - pv):.3g}).", x - pv)
-    return Judgement("discrepancy", f"Paper claims x {rel} {claim.printed or _fmt(pv)}; recomputed x = {x:.6g} (violated by {abs(x - pv):.3g}).", x - pv)
+    by = f" (violated by {abs(x - pv):.3g})" if math.isfinite(x - pv) else ""
+    return Judgement("discrepancy", f"Paper claims x {rel} {claim.printed or _fmt(pv)}; recomputed x = {x:.6g}{by}.", x - pv if math.isfinite(x - pv) else None)
 
 
 def judge_assumption(claim: Claim, rec: Recomputed) -> Judgement:
