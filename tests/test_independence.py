@@ -26,6 +26,21 @@ from verify.model import AuditContext
 
 #: numeric claims whose methods all come from numerics today, by glob, with the reason (the remaining work)
 KNOWN_NUMERICS_ONLY: dict[str, str] = {
+    # the coverage pass (issue 13): checks of numerics' own behaviour or of a measured property, whose
+    # second method is plain numpy/scipy in the claim module (not a labelled mpmath/sympy/Arb method yet)
+    "tab:complexity.newton_zero_samples": "Newton's sample count and iterate against Brent's K*: both numerics (a property of the implementation)",
+    "sec2.3.no_lebesgue_lipschitz": "the predicted 2 rho(b_s) b_s^2/K^2 (closed form in the claim) against numerics' integrals at three h",
+    "rem:A3-generic.open": "difference quotients of numerics.hessian along explicit perturbations of D2",
+    "thm:variance-scaling-naive-estimator.R_log_divergence": "numerics' remainder against the predicted log slope (closed form in the claim)",
+    "sec4.3.reflection_in_I": "exact corner arithmetic in the claim and a numpy grid",
+    "alg:density-*-pg.impl.*": "properties of numerics' runs (projection, split, bandwidth, kernel order) against the paper's rule in plain numpy",
+    "sec5.3.bandwidth.sd_rate": "a Monte-Carlo slope of numpy's sample standard deviation",
+    "prop:plug-and-solve-rate.uniqueness.D2": "monotonicity of numerics' plug-in F on a grid",
+    "sec7.L3.mu1_scaling": "min of numerics' Hessian of J_1 on a grid (the mpmath cross-check of the same minimum is on sm2.prelim.convex_away_from_edges)",
+    "sm2.prelim.enters_N_delta.D*": "runs of numerics' preliminary phase (a random run has no mpmath counterpart)",
+    "sm5.sweep.*_band": "error bands of the schemes of SM5 against numerics' parity-shell reference",
+    "sm5.sweep.cutoff_grows_near_endpoint": "the cutoff scheme's errors along the sweep against the predicted 2h|f'|/|K| (closed form)",
+    "sm6.basin.condition_monotone": "L0/mu0 from numerics' Hessian at four deltas (certified by Arb on sm6.basin.ratio.*)",
     "sec5.1.*.slope.D*": "Monte-Carlo sample-complexity slopes of the runs of numerics' algorithms (no exact reference for a random run's N(eta))",
     "sec5.1.*.guarantee.D*": "Monte-Carlo mean gaps of numerics' algorithms (a random run has no mpmath counterpart)",
     "fig:sgd-rate.*": "fitted slopes of Monte-Carlo trajectories (the exact gap is numerics.cost; an mpmath gap per iterate is too slow)",
@@ -62,7 +77,7 @@ def test_the_convention() -> None:
 #: claims this issue made independent, recomputed in the default test run
 FIXED = (
     "sec6.setup.mu0.D2", "sec6.setup.L0.D2", "sm6.basin.ratio.delta0.05", "sm6.basin.ratio.delta0.20", "sm6.basin.mu0_positive",
-    "alg:density-known-pg.*", "alg:density-unknown-pg.*", "tab:complexity.row1", "tab:complexity.row5", "lem:uniform-kde-rates.*",
+    "alg:density-known-pg.[!i]*", "alg:density-unknown-pg.[!i]*", "tab:complexity.row1", "tab:complexity.row5", "lem:uniform-kde-rates.*",
     "prop:uniform-variance-bound.R_exponent", "prop:non-lebesgue-gradient.*", "thm:hessian-decomposition.D2", "sm3.*", "sm4.*",
     "sec6.setup.assumptions.D4.A2.c2", "sec6.setup.gap_quadratic", "thm:uniform-epsilon-pl-inequality.eps0", "lem:parity-weight-discrepancy.odd",
 )

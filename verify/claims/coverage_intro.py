@@ -72,7 +72,7 @@ def _recovery(name: str):
         exact = pcl.exact_recovery(pcl.exact_states(b, A_GROWTH, k), A_GROWTH, k)
         exact_err = max(abs(float(e) - x) for e, x in zip(exact, b))
         return Recomputed(value=rel, methods={"numerics.observe_gains (float, max rel. error)": rel,
-                                               "exact rational recovery (max abs. error)": exact_err},
+                                               "exact rationals (fractions) recovery (max abs. error)": exact_err},
                           passed=rel <= IDENTITY_RTOL and exact_err == 0.0,
                           detail=f"B_t = (X_{{t+1}}/(a X_t) - 1)/K recovers every drawn gain: exactly in rational arithmetic, to {rel:.1e} in float64.")
 
