@@ -166,7 +166,7 @@ def _variance_slope(name: str) -> Callable[[AuditContext], Certificate]:
             slope = loglog_slope(xs, [naive_variance(dens, ks, x) for x in xs])
         return Certificate(slope, f"least-squares slope of log Var[psi] of {name} over the {len(grid)} grid points eps in "
                                   f"[{lo:g}, {hi:g}] of fig:variance(a), Var[psi] in closed form (Arb) at the certified K*",
-                           exact_of="the exact-variance slope (the verdict reads the Monte-Carlo slope)")
+                           exact_of="the exact-variance slope (the verdict reads the exact quadrature value; Monte Carlo is the second method)")
 
     return fn
 
@@ -188,7 +188,7 @@ def _leading(name: str) -> Callable[[AuditContext], Certificate]:
             c = arb.pi() * dens.rho_at(-1 / ks) / (2 * abs(ks) ** 3)
             dev = abs(e * naive_variance(dens, ks, e) / c - 1)
         return Certificate(dev, f"|eps Var[psi]/C - 1| of {name} at eps = {EPS_REF:g}, C = pi rho(b*)/(2|K*|^3), Var[psi] in "
-                                "closed form (Arb) at the certified K*", exact_of="the exact deviation (the verdict reads the Monte-Carlo estimate)")
+                                "closed form (Arb) at the certified K*", exact_of="the exact deviation (the verdict reads the exact quadrature value; Monte Carlo is the second method)")
 
     return fn
 
@@ -212,7 +212,7 @@ def _paired(name: str, what: str) -> Callable[[AuditContext], Certificate]:
             ball = vp if what == "plateau" else naive_variance(dens, ks, e) / vp
         label = "Var[psi~]" if what == "plateau" else "Var[psi]/Var[psi~]"
         return Certificate(ball, f"{label} of {name} at eps = {EPS_REF:g} (closed form off S_K, acb.integral on S_K) at the certified K*",
-                           exact_of=f"the exact {label} (the verdict reads the Monte-Carlo estimate)")
+                           exact_of=f"the exact {label} (the verdict reads the exact quadrature value; Monte Carlo is the second method)")
 
     return fn
 
