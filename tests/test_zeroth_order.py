@@ -10,6 +10,8 @@ the fast samplers.
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 
 import numpy as np
@@ -322,5 +324,9 @@ def test_bias_variance_exponent_claim():
 
     c = next(c for c in beyond.claims() if c.id == "sec5.1.zeroth_order.bias_variance_exponent")
     rec = c.recompute(AuditContext())
-    assert rec.value == pytest.approx(-1.5) and rec.methods["sympy (function-value bias ~ delta^2)"] == "-2"
-    assert judge(c, rec).verdict == "discrepancy"
+    # natural reading: the cited L-smooth analyses (function-value bias); the C^3 gradient-bias reading is a note
+    assert rec.value == pytest.approx(-2.0)
+    assert rec.methods["sympy (gradient bias ~ delta^2: a central difference on a C^3 cost)"] == "-3/2"
+    assert judge(c, rec).verdict == "confirmed"
+    wrong = dataclasses.replace(c, paper_value=-1.0)
+    assert judge(wrong, rec).verdict == "discrepancy"

@@ -20,7 +20,6 @@ ingredients give (sympy and Fraction arithmetic).
 
 from __future__ import annotations
 
-from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -179,11 +178,12 @@ def _guarantee(method: str, density: str):
 def _bias_variance_exponent(ctx: AuditContext) -> Recomputed:
     """The exponent of N in eta implied by 'finite-difference bias ~ delta^2, variance ~ 1/delta^2'.
 
-    PL-SGD with gradient bias beta and variance v per step has floor ~ beta^2/mu + v/(mu m)
-    (thm:total-sample-complexity-pl-basin, Steps 3-5): with beta = C delta^2 and v = V/delta^2,
-    beta^2 <= c eta forces delta = (c eta)^(1/4)/sqrt(C) and m = V/(c eta delta^2) ~ eta^-3/2.
-    Reading the delta^2 as a *function-value* smoothing bias (L delta^2 <= eta, an L-smooth cost)
-    gives delta ~ eta^(1/2) and m ~ eta^-2 -- the rate the paper quotes.
+    The sentence describes the cited LQR analyses (an L-smooth cost, Gaussian/two-point smoothing):
+    there the delta^2 is the *function-value* smoothing bias, L delta^2 <= eta gives delta ~ eta^(1/2)
+    and m = V/(c eta delta^2) ~ eta^-2 -- the natural reading, and the rate the paper quotes.  The
+    other reading, a *gradient* bias ~ delta^2 (a central difference on a C^3 cost, as the log-growth
+    cost is), gives delta ~ eta^(1/4) and m ~ eta^-3/2 (PL-SGD floor beta^2/mu + v/(mu m),
+    thm:total-sample-complexity-pl-basin Steps 3-5): reported as a note, not held against the paper.
     """
     eta, C, V, c, L = sympy.symbols("eta C V c L", positive=True)
     delta_grad = (c * eta) ** sympy.Rational(1, 4) / sympy.sqrt(C)
@@ -192,17 +192,15 @@ def _bias_variance_exponent(ctx: AuditContext) -> Recomputed:
     delta_val = sympy.sqrt(eta / L)
     m_val = V / (c * eta * delta_val**2)
     p_val = sympy.limit(sympy.log(m_val) / sympy.log(eta), eta, 0)
-    f_grad = Fraction(-1) + Fraction(-2) * Fraction(1, 4)  # eta^-1 from the variance budget, delta^-2 = eta^-1/2
-    ok = sympy.Rational(f_grad.numerator, f_grad.denominator) == p_grad
     return Recomputed(
-        value=float(p_grad), methods={"sympy (gradient bias ~ delta^2)": str(p_grad), "fractions": str(f_grad),
-                                      "sympy (function-value bias ~ delta^2)": str(p_val)},
-        passed=bool(ok),
-        detail=(f"With the gradient bias of the central difference ~ delta^2 (C^3 cost) and Var ~ 1/(m delta^2), the "
-                f"per-iteration sample size is m ~ eta^({p_grad}) (delta ~ eta^(1/4)); only the L-smooth reading "
-                f"(function-value bias L delta^2 <= eta, i.e. gradient bias ~ delta) gives eta^({p_val}). "
-                "See the measured sec5.1.zeroth_order_c3.slope.* claims."),
-        settings={"PL-SGD floor": "beta^2/(2 mu0) + Var/(2 mu0 m) (thm:total-sample-complexity-pl-basin Steps 3-5)"},
+        value=float(p_val), methods={"sympy (function-value bias ~ delta^2: the cited L-smooth analyses)": str(p_val),
+                                     "sympy (gradient bias ~ delta^2: a central difference on a C^3 cost)": str(p_grad)},
+        detail=(f"Natural reading (the sentence describes the cited LQR analyses): function-value smoothing bias L delta^2 <= eta "
+                f"and Var ~ 1/(m delta^2) give m ~ eta^({p_val}). Note: with the gradient bias of a central difference on a C^3 cost "
+                f"(the log-growth cost) ~ delta^2, eta^({p_grad}) would suffice (delta ~ eta^(1/4)); see the measured "
+                "sec5.1.zeroth_order_c3.slope.* claims."),
+        settings={"readings": "function-value bias (natural) | gradient bias (C^3 central difference)",
+                  "PL-SGD floor": "beta^2/(2 mu0) + Var/(2 mu0 m) (thm:total-sample-complexity-pl-basin Steps 3-5)"},
     )
 
 

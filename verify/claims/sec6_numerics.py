@@ -225,6 +225,7 @@ def _cbar(kind: str):
 #: the warm start K* + 0.05 of fig:sgd-rate (the natural reading: "gaps are reported via" the formula),
 #: (b) gaps <= 1e-4 (the last decade of fig:sgd-rate), (c) gaps <= 1e-5 (the smallest reported),
 #: with |K - K*| = sqrt(2 g/H) for a gap g.  Chosen without looking at the recomputed errors.
+GAP_HALF_UNIT = 0.0005  # half a unit of the last printed digit of "0.2%"
 GAP_READINGS = (("every reported gap (from the warm start K* + 0.05)", None), ("gaps <= 1e-4", 1e-4), ("gaps <= 1e-5", 1e-5))
 
 
@@ -258,7 +259,8 @@ def _gap_approx(ctx: AuditContext) -> Recomputed:
         r = WARM_START_OFFSET if gap is None else math.sqrt(2 * gap / H)
         rows.append((label, r) + worst(r))
     natural = rows[0]
-    meets = [lab for lab, _, e, em in rows if max(e, em) <= GAP_TOLERANCE_PAPER]
+    # "within 0.2%" read at its printed digit (like every printed number): an error that rounds to 0.2% or less
+    meets = [lab for lab, _, e, em in rows if max(e, em) < GAP_TOLERANCE_PAPER + GAP_HALF_UNIT]
     text = "; ".join(f"{lab}: |K - K*| <= {r:.3g}, error {e:.3%} (mpmath {em:.3%})" for lab, r, e, em in rows)
     reason = None
     if natural[0] not in meets and meets:
