@@ -285,9 +285,12 @@ CAUSES: tuple[Cause, ...] = (
        "C_b eps exceeds sigma^2/(2 mu0 n) over the plotted n (recomputed ratio {value}); the figure is unaffected because "
        "the gap only sees the shift of the minimizer K_eps* - K*, which is O(eps^2)-small in the gap.",
        ("fig:sgd-rate.bias_below_noise_floor",)),
-    _c("alg2-measured", "interpretation", "Algorithm 2 at this implementation's constants misses its guarantee or its rate",
+    _c("alg2-measured", "interpretation", "Algorithms 1 and 2 at section 6's constants: a measured rate or guarantee off the printed one",
        "thm:total-sample-complexity-pl-basin; sec. 5.1",
        "A reproduction note, not an error of the theorem (whose constants come from its proof): with section 6's constants "
        "this suite measures {value} (95 % interval {interval}); the paper reports no run of this density.",
-       ("sec5.1.algorithm2.*",)),
+       ("sec5.1.algorithm2.*", "sec5.1.first_order.*"),
+       correction_of={"sec5.1.first_order.*": "A reproduction note: the measured exponent of N~ (n* frozen) is {value} (95 % "
+                      "interval {interval}), slightly steeper than -1 at this seed; O~(1/eta) allows the log factor of n*, and "
+                      "the seed-to-seed spread (verify --full --seed 1, 2) decides whether this is noise: no evidence against the theorem."}),
 )

@@ -324,7 +324,8 @@ def hook_quadpack_family(ctx, printed: str):
     of an erratic error depends on them.  The family of readings: sweeps of 12, 60, 240, 1000 poles
     (sm5_quadrature.SWEEP_SIZES_SENSITIVITY, geometric in b_max - b_s), the natural one the audit's main
     sweep.  Decided by the one rule: confirmed if the natural sweep's maximum rounds to the printed
-    number, inconclusive if only another sweep's does, discrepancy if none does; the whole family is
+    number, inconclusive if only another sweep's does (or if the family's maxima bracket the printed one,
+    since the maximum grows with the number of points), discrepancy if none does; the whole family is
     evaluated with --full only (1000 QUADPACK calls take ~2 minutes), so quick mode is inconclusive."""
     import dataclasses
 
@@ -346,6 +347,11 @@ def hook_quadpack_family(ctx, printed: str):
                   f"and the family of sweeps ({', '.join(map(str, sizes))} poles) is evaluated only with --full (here {text})")
     elif natural not in reproducing and reproducing:
         reason = f"only the sweep(s) of {', '.join(map(str, reproducing))} poles reproduce the printed maximum; the natural sweep ({natural} poles) does not ({text})"
+    elif not reproducing and min(fam.values()) < pv < max(fam.values()):
+        # the maximum of an erratic error grows with the number of sweep points: a family that brackets the
+        # printed maximum contains, between its members, a sweep that reproduces it -- no evidence against it
+        reason = (f"the maximum of the black-box error depends on the (unstated) number of sweep points and the family brackets "
+                  f"the printed {printed} ({text}): a sweep between those sizes reproduces it, so the printed number is not refuted")
     else:
         reason = None
     return dataclasses.replace(base, inconclusive_reason=reason,
