@@ -254,16 +254,20 @@ def test_neighbouring_printed_number_helpers() -> None:
 
 @pytest.mark.slow
 def test_the_quadpack_sweep_claim_decides_in_full_mode() -> None:
-    """sm5.sweep.quadpack: discrepancy when no sweep of the family reproduces the printed maximum,
-    inconclusive when only a non-natural one does (full mode; quick mode lacks the family)."""
+    """sm5.sweep.quadpack: discrepancy when no sweep of the family reproduces the printed maximum and the
+    family does not bracket it, inconclusive when only a non-natural one does or when it brackets it
+    (full mode; quick mode lacks the family)."""
     from verify.experiments import _key
     from verify.experiments.sm5_quadrature import run_sm5
 
     run = run_sm5("quick")
     claim = _BY_ID["sm5.sweep.quadpack"]
     got = []
-    for fam in ({12: 8.98, 60: 6.18, 240: 31.9, 1000: 7114.0}, {12: 8.98, 60: 6.18, 240: 431.0, 1000: 7114.0}):
+    fams = ({12: 8.98, 60: 6.18, 240: 31.9, 1000: 71.1},     # every maximum far below the printed one: refuted
+            {12: 8.98, 60: 6.18, 240: 431.0, 1000: 7114.0},  # only a non-natural sweep reproduces it
+            {12: 8.98, 60: 6.18, 240: 31.9, 1000: 7114.0})   # the family brackets it: a sweep in between reproduces it
+    for fam in fams:
         ctx = AuditContext(mode="full", parallel=False)
         ctx.cache[_key("sm5", "full", 0)] = ("ok", dataclasses.replace(run, quadpack_max_by_size=fam))
         got.append(judge(claim, claim.recompute(ctx)).verdict)
-    assert got == ["discrepancy", "inconclusive"]
+    assert got == ["discrepancy", "inconclusive", "inconclusive"]
