@@ -12,6 +12,7 @@ verify: 0 claims in 0.0 s (mode quick)
 from __future__ import annotations
 
 import json
+import textwrap
 import xml.etree.ElementTree as ET
 from importlib import resources
 from pathlib import Path
@@ -137,6 +138,16 @@ def write_json(res: AuditResult, path: str | Path) -> None:
     serialize.write_json(d, path)
 
 
+#: the terminal summary's line width: prose (titles, corrections, details) is wrapped to it
+SUMMARY_WIDTH = 100
+
+
+def _wrap(text: str, indent: str) -> list[str]:
+    """``text`` wrapped at :data:`SUMMARY_WIDTH` columns, continuation lines indented by ``indent``
+    (long tokens such as claim ids are never broken)."""
+    return textwrap.wrap(text, SUMMARY_WIDTH, subsequent_indent=indent, break_long_words=False, break_on_hyphens=False) or [text]
+
+
 def summary_text(res: AuditResult, show_all: bool = False) -> str:
     """The terminal summary: counts per verdict and per severity, each cause once (severity,
     correction, the claims it explains), then the inconclusive and failed claims."""
@@ -151,8 +162,8 @@ def summary_text(res: AuditResult, show_all: bool = False) -> str:
         n = sum(len(g.outcomes) for g in groups)
         lines.append(f"DISCREPANCY ({n} claims) -- CAUSES ({len(groups)}, most serious first):")
         for i, g in enumerate(groups, 1):
-            lines.append(f" {i:2d}. [{g.severity}] {g.title}  ({g.cause}; {g.where})")
-            lines.append(f"     correction: {g.correction}")
+            lines += _wrap(f" {i:2d}. [{g.severity}] {g.title}  ({g.cause}; {g.where})", "     ")
+            lines += _wrap(f"     correction: {g.correction}", "       ")
             for o in g.outcomes:
                 lines.append(f"     - {o.claim.id}: paper {paper_text(o)}, recomputed {recomputed_text(o)}")
     for v in ("inconclusive", "stale", "error"):
@@ -164,7 +175,7 @@ def summary_text(res: AuditResult, show_all: bool = False) -> str:
         for o in sel:
             lines.append(f"  {o.claim.id}  [{o.claim.ref}]")
             lines.append(f"    paper: {paper_text(o)}   recomputed: {recomputed_text(o)}")
-            lines.append(f"    {o.detail}")
+            lines += _wrap(f"    {o.detail}", "    ")
     if show_all:
         lines.append("")
         for o in res.outcomes:
