@@ -16,7 +16,7 @@ from verify.claims.coverage_quote import number_tokens, occurrences, printed_tok
 from verify.selection import all_claims
 
 TSV = Path(__file__).resolve().parent / "data" / "coverage.tsv"
-SHARED = Path("/work/shared/coverage/unregistered_claims.tsv")
+SHARED = Path(__file__).resolve().parents[2] / "shared" / "coverage" / "unregistered_claims.tsv"  # the shared enumeration (tests/data/coverage.tsv copies it)
 COVERAGE_MODULES = (coverage_intro, coverage_theory, coverage_algorithms, coverage_prelim, coverage_supplement)
 
 

@@ -16,7 +16,7 @@ from verify.selection import all_claims, select_claims
 from verify.tolerances import TOLERANCES, printed_half_unit
 from verify.reports import load_schema, to_json_dict, validate
 
-PAPER = Path("/work/shared/paper/000_e1962966d6c7504e.txt")
+PAPER = Path(__file__).resolve().parent.parent / "verify" / "data" / "paper.tex"  # the shipped source
 NUMBERED = ("prop", "thm", "lem", "cor", "rem", "def", "alg", "tab", "fig", "asm")
 
 #: Every number printed in section 6, rem:A3-generic, the figure captions, SM5 and SM6 (as printed).
