@@ -52,7 +52,6 @@ KNOWN_NUMERICS_ONLY: dict[str, str] = {
     "sm6.kink.kink_unaware": "the kink-unaware integrator is the object under test (a numerics/scipy scheme)",
     "sec5.6.why_regularization.risk_sensitive_estimation": "Monte-Carlo variance of the ratio estimator",
     "sec5.6.why_regularization.cauchy_parity": "estimator_moments quadrature of Var[psi], Var[psi~] (numerics)",
-    "sec6.setup.cbar_sup.D2": "Brent maximization and a grid of numerics' pdf",
     "tab:complexity.row2": "Newton errors of numerics' PV gradient and Hessian",
     "prop:properties-J-epsilon.c.remainder_order": "slopes of numerics.cost differences",
     "appA.boundary_bound": "numerics.hessian_parts on a grid",

@@ -77,7 +77,17 @@ def run_claim(claim: Claim, ctx: AuditContext) -> Outcome:
         o = Outcome(claim, "error", f"Check could not run: {type(exc).__name__}: {exc}", None)
         tb = traceback.format_exc(limit=6)
     dt = time.perf_counter() - t0
-    return certify(classify(dataclasses.replace(o, seconds=dt, traceback=tb)), ctx)
+    return _with_enclosure_method(certify(classify(dataclasses.replace(o, seconds=dt, traceback=tb)), ctx))
+
+
+def _with_enclosure_method(o: Outcome) -> Outcome:
+    """An Arb enclosure of the claim's quantity (:mod:`verify.certify`) is an independent method: its
+    midpoint joins the evidence (``methods``), beside the methods the verdict was judged from."""
+    if o.enclosure is None or o.recomputed is None:
+        return o
+    lo, hi = o.enclosure
+    label = "arb enclosure midpoint (verify.certify, python-flint)"
+    return dataclasses.replace(o, recomputed=dataclasses.replace(o.recomputed, methods={**o.recomputed.methods, label: 0.5 * (lo + hi)}))
 
 
 def run_audit(
