@@ -92,3 +92,19 @@ def test_estimator_moments_error_estimate_and_minimum_rule():
     m2, _ = scipy.integrate.quad(lambda b: psi(b) ** 2, 0.5, 1.5, points=pts, limit=400, epsabs=1e-11, epsrel=1e-12)
     assert float(m.mean) == pytest.approx(m1, rel=1e-9, abs=1e-12)
     assert float(m.variance) == pytest.approx(m2 - m1 * m1, rel=1e-8)
+
+
+def test_naive_estimator_kernel_is_naive_psi_bit_for_bit():
+    """The validation-free kernel of the naive estimator gives exactly naive_psi's values (kills the
+    mutants of NaiveKernel.__call__ and naive_estimator that no estimator test reached)."""
+    from numerics.estimators import naive_psi
+    from numerics.estimators.naive import naive_estimator
+
+    rng = np.random.default_rng(3)
+    B = numerics.paper_density("D1").sample(rng, 1000)
+    for eps in (1e-1, 1e-4):
+        est = naive_estimator(eps)
+        got = est(B, np.full_like(B, -0.9))
+        assert np.array_equal(got, naive_psi(B, -0.9, eps))
+    with pytest.raises(ValueError, match="eps"):
+        naive_estimator(0.0)
