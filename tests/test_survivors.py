@@ -108,3 +108,15 @@ def test_naive_estimator_kernel_is_naive_psi_bit_for_bit():
         assert np.array_equal(got, naive_psi(B, -0.9, eps))
     with pytest.raises(ValueError, match="eps"):
         naive_estimator(0.0)
+
+
+def test_sup_errors_accepts_the_smallest_grid_and_rejects_one_point():
+    """n_grid >= 2 is the documented range: 2 points work (both ends of I), 1 is refused by name."""
+    from numerics.kde.sup_norm import sup_errors
+
+    rho = numerics.paper_density("D2")
+    est = numerics.kde(rho.sample(np.random.default_rng(0), 500), h=0.1, s=2)
+    two = sup_errors(est, rho, (0.7, 1.3), n_grid=2)
+    assert np.isfinite(two.nu) and np.isfinite(two.nu_prime)
+    with pytest.raises(ValueError, match="n_grid"):
+        sup_errors(est, rho, (0.7, 1.3), n_grid=1)
