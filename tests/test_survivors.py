@@ -120,3 +120,42 @@ def test_sup_errors_accepts_the_smallest_grid_and_rejects_one_point():
     assert np.isfinite(two.nu) and np.isfinite(two.nu_prime)
     with pytest.raises(ValueError, match="n_grid"):
         sup_errors(est, rho, (0.7, 1.3), n_grid=1)
+
+
+def _const_gradient(B, K):
+    return np.full_like(B, 0.37)  # a known constant gradient: the iterates follow the step rule exactly
+
+
+def test_robbins_monro_step_rule_and_tail_average_exactly():
+    """alpha_n = 2/(mu0 (n + offset)), the recorded iterates follow K_{n+1} = K_n - alpha_n g exactly
+    (constant g, no projection), and the tail average is the mean of K_k over floor(n/2) < k <= n."""
+    from numerics.algorithms.step_rules import robbins_monro
+    from numerics.streams import DirectStream
+
+    d2 = numerics.paper_density("D2")
+    kc, mu0, n = -0.93, 7.0, 9
+    r = robbins_monro(DirectStream(d2, 0, n_seeds=2), _const_gradient, kc, mu0, 0.14, kc, n, step_offset=50)
+    assert r.n_seeds == 2
+    alpha = 2.0 / (mu0 * (np.arange(n) + 50.0))
+    assert np.allclose(r.step(np.arange(n)), alpha, rtol=1e-15)
+    path = kc - np.concatenate([[0.0], np.cumsum(alpha * 0.37)])
+    assert np.allclose(r.k_final, path[-1], rtol=0, atol=1e-15)
+    assert np.allclose(r.k_tail_average, path[n // 2 + 1:].mean(), rtol=0, atol=1e-14)
+
+
+def test_projected_pg_fixed_step_tail_average_and_smallest_run():
+    """K_{n+1} = K_n - step g (no projection), tail average over the last half; n_iter = 1 and N = 1
+    are the smallest valid run."""
+    from numerics.algorithms.step_rules import projected_pg
+    from numerics.streams import DirectStream
+
+    d2 = numerics.paper_density("D2")
+    kc, step, n = -0.93, 0.01, 8
+    r = projected_pg(DirectStream(d2, 0, n_seeds=3), _const_gradient, kc, step, 0.14, kc, n, 2)
+    assert r.n_seeds == 3
+    path = kc - step * 0.37 * np.arange(n + 1)
+    assert np.allclose(r.k_final, path[-1], rtol=0, atol=1e-15)
+    assert np.allclose(r.k_tail_average, path[n // 2 + 1:].mean(), rtol=0, atol=1e-14)
+    assert np.allclose(r.tail_average_path([n]), path[n // 2 + 1:].mean(), rtol=0, atol=1e-14)
+    one = projected_pg(DirectStream(d2, 0, n_seeds=1), _const_gradient, kc, step, 0.14, kc, 1, 1)
+    assert one.samples_used == 1 and np.allclose(one.k_final, kc - step * 0.37, rtol=0, atol=1e-15)
