@@ -120,3 +120,15 @@ def test_errata_from_the_cli(tmp_path):
     assert r.returncode == 1, r.stderr
     t = p.read_text()
     assert t.startswith("# Errata") and "`d4-kink`" in t and "sm6.kink.g_left" in t
+
+
+def test_classify_formats_the_interval_and_yes_no_values():
+    from verify.findings import severity_of
+
+    o = classify(Outcome(_claim("fig:plugin.naive_no_improvement"), "discrepancy", "d", Recomputed(-0.14, interval=(-0.2, -0.06))))
+    assert "[-0.2, -0.06]" in o.correction and "-0.14" in o.correction and o.severity == "interpretation"
+    nc = Claim(id="demo.flag", ref="r", statement="s", kind="assumption", paper_value="holds", recompute=lambda ctx: Recomputed(False))
+    u = classify(Outcome(nc, "discrepancy", "d", Recomputed(False)))
+    assert u.severity == "statement" and "recomputes no " in u.correction
+    assert severity_of("sm6.kink.factor_two") == "interpretation" and severity_of("sm6.kink.H4") == "value"
+    assert severity_of("no.such.claim") is None
