@@ -141,6 +141,8 @@ def test_robbins_monro_step_rule_and_tail_average_exactly():
     path = kc - np.concatenate([[0.0], np.cumsum(alpha * 0.37)])
     assert np.allclose(r.k_final, path[-1], rtol=0, atol=1e-15)
     assert np.allclose(r.k_tail_average, path[n // 2 + 1:].mean(), rtol=0, atol=1e-14)
+    one = robbins_monro(DirectStream(d2, 0, n_seeds=1), _const_gradient, kc, mu0, 0.14, kc, 1)  # the smallest run
+    assert np.allclose(one.k_final, kc - alpha[0] * 0.37, rtol=0, atol=1e-15)
 
 
 def test_projected_pg_fixed_step_tail_average_and_smallest_run():
