@@ -38,6 +38,7 @@ import dataclasses
 from typing import Optional
 
 from verify.model import Claim, Outcome
+from verify.text import short
 
 __all__ = ["SEVERITIES", "Cause", "CAUSES", "UNCLASSIFIED", "cause_of", "severity_of", "fallback_severity", "classify"]
 
@@ -68,22 +69,13 @@ def severity_of(claim_id: str) -> Optional[str]:
     return None if c is None else c.severity_for(claim_id)
 
 
-def _fmt(x: object) -> str:
-    if isinstance(x, bool) or x is None:
-        return "yes" if x else "no"
-    try:
-        return f"{float(x):.4g}"  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        return str(x)
-
-
 def classify(o: Outcome) -> Outcome:
     """``o`` with severity, correction and cause set when it is a discrepancy (unchanged otherwise)."""
     if o.verdict != "discrepancy":
         return o
     rec = o.recomputed
-    value = _fmt(rec.value) if rec is not None else "?"
-    interval = (f"[{_fmt(rec.interval[0])}, {_fmt(rec.interval[1])}]" if rec is not None and rec.interval is not None else "-")
+    value = short(rec.value, 4) if rec is not None else "?"
+    interval = (f"[{short(rec.interval[0], 4)}, {short(rec.interval[1], 4)}]" if rec is not None and rec.interval is not None else "-")
     c = cause_of(o.claim.id)
     if c is None:
         return dataclasses.replace(o, severity=fallback_severity(o.claim), cause=UNCLASSIFIED,

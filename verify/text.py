@@ -17,16 +17,14 @@ from verify.model import Outcome
 __all__ = ["short", "paper_text", "recomputed_text"]
 
 
-def short(x: Any) -> str:
-    """A number as a number (6 significant digits), never a numpy repr; None as '-'."""
+def short(x: Any, digits: int = 6) -> str:
+    """A number as a number (``digits`` significant digits), never a numpy repr; None as '-'."""
     if x is None:
         return "-"
     if isinstance(x, bool):
         return "yes" if x else "no"
-    if isinstance(x, float):
-        return f"{x:.6g}"
     try:
-        return f"{float(x):.6g}"
+        return f"{float(x):.{digits}g}"
     except (TypeError, ValueError):
         return str(x)
 

@@ -206,7 +206,7 @@ def check_budget_floors(density: str) -> CheckResult:
                        detail="; ".join(notes))
     if not res.passed:  # measured at section 6's c_1, which the theorem leaves free: not a failure of Step 5
         res = dataclasses.replace(res, undecided=(
-            "the floors are measured at section 6's c_1 = 0.5, far below the worst-case constants of the proof; c_1 is free "
+            f"the floors are measured at section 6's c_1 = {C_1:g}, far below the worst-case constants of the proof; c_1 is free "
             "in the theorem and a larger one lowers the bias floor, except for the missing log factor of n1, which no c_1 "
             "fixes (checks.exponents.alg2_n1_log_factor)"))
     return res

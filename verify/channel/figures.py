@@ -25,6 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from verify.experiments.figures import finish_figure  # noqa: E402
+
 __all__ = ["FIGURE_NAMES", "BAND_RESAMPLES", "write_figures"]
 
 FIGURE_NAMES = ("channel_density.png", "channel_cost.png", "channel_learning.png")
@@ -62,12 +64,7 @@ def _density(rep: Any, path: Path) -> Path:
     ax.set_xlabel("gain b")
     ax.set_ylabel("density")
     ax.set_title(f"channel density: {rep.channel.spec.text}", fontsize=10)
-    ax.legend(fontsize=7)
-    ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+    return finish_figure(fig, path, (ax,), loglog=False, dpi=DPI)
 
 
 def _cost(rep: Any, path: Path) -> Path:
@@ -89,16 +86,11 @@ def _cost(rep: Any, path: Path) -> Path:
         ax.axvline(ks.k_star, color="tab:red", lw=1.2, label=f"K* = {ks.k_star:.5g}")
         for kp, lab in ((a, "pole limit K = -1/b_min"), (b, "pole limit K = -1/b_max")):
             ax.axvline(kp, color="k", ls=":", lw=1, label=lab)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
     top.set_ylabel("J(K)")
     bot.set_ylabel("dJ/dK")
     bot.set_xlabel(f"gain K (pole b_sing(K) = -1/K inside the support; b_sing(K*) = {ks.b_sing:.4g})")
     top.set_title(f"cost and PV gradient: {rep.channel.spec.text}", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+    return finish_figure(fig, path, (top, bot), loglog=False, dpi=DPI)
 
 
 def _learning(rep: Any, path: Path) -> Path:
@@ -117,12 +109,7 @@ def _learning(rep: Any, path: Path) -> Path:
     ax.set_xlabel("iteration n")
     ax.set_ylabel("J(K^(n)) - J*")
     ax.set_title("learning curves (verify channel --learn)", fontsize=10)
-    ax.legend(fontsize=7)
-    ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+    return finish_figure(fig, path, (ax,), loglog=False, dpi=DPI)
 
 
 def write_figures(rep: Any, outdir: str | Path, progress: bool = False) -> list[Path]:

@@ -20,6 +20,7 @@ from verify.claims import _sources as src
 from verify.claims._build import grid, grid_hessians, hessian_value, kstar_value, numerics_kstar
 from verify.experiments import plugin_rates, sgd_rate_claims, variance
 from verify.model import FROM_QUOTE, AuditContext, Claim, Recomputed
+from verify.tolerances import printed_half_unit
 
 __all__ = ["claims"]
 
@@ -27,7 +28,8 @@ __all__ = ["claims"]
 # "{printed}" in a statement is that number.
 DELTA_D2 = 0.14  # N_delta = [K* - 0.14, K* + 0.14] (section 6, Setup)
 GRID_POINTS = 561  # 0.0005 spacing on N_0.14: the extremes of H sit at the endpoints or are flat maxima
-GAP_TOLERANCE_PAPER = 0.002  # "verified against direct quadrature to within 0.2%" (paper's number)
+GAP_PRINTED_PERCENT = "0.2"  # "verified against direct quadrature to within 0.2%" (paper's number, in percent)
+GAP_TOLERANCE_PAPER = float(GAP_PRINTED_PERCENT) / 100
 WARM_START_OFFSET = 0.05  # K0 = K* + 0.05 (fig:sgd-rate caption): the largest |K - K*| a gap is read at
 SETUP = "sec. 6 Setup"
 
@@ -225,7 +227,7 @@ def _cbar(kind: str):
 #: the warm start K* + 0.05 of fig:sgd-rate (the natural reading: "gaps are reported via" the formula),
 #: (b) gaps <= 1e-4 (the last decade of fig:sgd-rate), (c) gaps <= 1e-5 (the smallest reported),
 #: with |K - K*| = sqrt(2 g/H) for a gap g.  Chosen without looking at the recomputed errors.
-GAP_HALF_UNIT = 0.0005  # half a unit of the last printed digit of "0.2%"
+GAP_HALF_UNIT = printed_half_unit(GAP_PRINTED_PERCENT) / 100  # half a unit of the last printed digit of "0.2%"
 GAP_READINGS = (("every reported gap (from the warm start K* + 0.05)", None), ("gaps <= 1e-4", 1e-4), ("gaps <= 1e-5", 1e-5))
 
 

@@ -19,7 +19,7 @@ import numpy as np  # noqa: E402
 
 from verify.experiments.stats import iqr_band  # noqa: E402
 
-__all__ = ["plot_variance", "plot_sgd_rate", "plot_plugin", "plot_sm_quadrature", "write_all", "writer", "FIGURE_NAMES",
+__all__ = ["finish_figure", "plot_variance", "plot_sgd_rate", "plot_plugin", "plot_sm_quadrature", "write_all", "writer", "FIGURE_NAMES",
            "FIGURE_CLAIMS"]
 
 FIGURE_NAMES = ("fig_variance.png", "fig_sgd_rate.png", "fig_plugin.png", "fig_SM_quadrature.png")
@@ -32,8 +32,8 @@ def _ref_line(ax: Any, x: np.ndarray, x0: float, y0: float, slope: float, label:
     ax.plot(xs, y0 * (xs / x0) ** slope, "k--", lw=1, alpha=0.7, label=label)
 
 
-def _finish(fig: Any, path: Path, axes: tuple[Any, ...], suptitle: str | None = None, loglog: bool = True) -> Path:
-    """Log-log axes (unless ``loglog`` is False) with a grid and a legend, the suptitle; save at DPI and close."""
+def finish_figure(fig: Any, path: Path, axes: tuple[Any, ...], suptitle: str | None = None, loglog: bool = True, dpi: int = DPI) -> Path:
+    """Log-log axes (unless ``loglog`` is False) with a grid and a legend, the suptitle; save at ``dpi`` and close."""
     for ax in axes:
         if loglog:
             ax.set_xscale("log")
@@ -43,7 +43,7 @@ def _finish(fig: Any, path: Path, axes: tuple[Any, ...], suptitle: str | None = 
     if suptitle is not None:
         fig.suptitle(suptitle, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=dpi)
     plt.close(fig)
     return path
 
@@ -68,7 +68,7 @@ def plot_variance(r: Any, path: Path) -> Path:
         ax.set_xlabel(r"$\varepsilon$")
         ax.set_ylabel(r"Var at $K^*$")
         ax.set_title(t, fontsize=10)
-    return _finish(fig, path, (a, b), f"fig:variance ({r.settings.mode}: M = {r.settings.M:.0e} per seed, {r.n_seeds} seeds)")
+    return finish_figure(fig, path, (a, b), f"fig:variance ({r.settings.mode}: M = {r.settings.M:.0e} per seed, {r.n_seeds} seeds)")
 
 
 def plot_sgd_rate(r: Any, path: Path) -> Path:
@@ -99,7 +99,7 @@ def plot_sgd_rate(r: Any, path: Path) -> Path:
     b.set_xlabel(r"tolerance $\eta$")
     b.set_ylabel(r"$N(\eta)$ (running envelope of the median gap)")
     b.set_title(r"(b) sample complexity $N(\eta)=\Theta(1/\eta)$", fontsize=10)
-    return _finish(fig, path, (a, b), f"fig:sgd-rate ({r.settings.mode}: {r.n_seeds} seeds, n <= {r.settings.n_iter:.1e}, eps = {r.settings.eps:g})")
+    return finish_figure(fig, path, (a, b), f"fig:sgd-rate ({r.settings.mode}: {r.n_seeds} seeds, n <= {r.settings.n_iter:.1e}, eps = {r.settings.eps:g})")
 
 
 def plot_plugin(r: Any, path: Path) -> Path:
@@ -124,7 +124,7 @@ def plot_plugin(r: Any, path: Path) -> Path:
     ax.set_xlabel("samples per run (budget)")
     ax.set_ylabel(r"$E[J(\hat K) - J^*]$")
     ax.set_title(f"fig:plugin: density-unknown rates on D2, s = 2 ({r.settings.mode}, {r.n_seeds} seeds)", fontsize=10)
-    return _finish(fig, path, (ax,))
+    return finish_figure(fig, path, (ax,))
 
 
 def plot_sm_quadrature(r: Any, path: Path) -> Path:
@@ -154,7 +154,7 @@ def plot_sm_quadrature(r: Any, path: Path) -> Path:
     b.set_xlabel("Newton iteration")
     b.set_ylabel(r"residual $|dJ/dK(K_n)|$")
     b.set_title("(b) Newton on the PV condition, uniform[0.92, 1.08]", fontsize=10)
-    return _finish(fig, path, (a, b), f"fig:SM-quadrature ({r.mode})", loglog=False)
+    return finish_figure(fig, path, (a, b), f"fig:SM-quadrature ({r.mode})", loglog=False)
 
 
 def write_all(ctx: Any, outdir: Path) -> list[Path]:
