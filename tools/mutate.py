@@ -1,19 +1,27 @@
 """A small AST mutation tester: does some test fail when the code is wrong?
 
 Each mutant changes one node of one module (``+`` <-> ``-``, ``*`` <-> ``/``, a comparison flipped,
-a numeric constant changed, an ``if`` condition negated, a ``return`` value dropped), is written into
-a scratch copy of the repository, and the tests that cover the module run against it with
-``pytest -x``.  A mutant is *killed* when those tests fail (or time out), *survives* otherwise.
+a numeric constant changed, an ``if`` condition negated, a ``return`` value dropped).  The tests that
+run the mutated line -- read from a per-test coverage map of the whole suite
+(:mod:`mutation_coverage`, built once, ``.mutation/coverage.json``) -- then run against it with
+``pytest -x``, fastest first.  A mutant is *killed* when one of them fails (or the run times out),
+*survives* otherwise; a mutant on a line that no test runs survives without a run ("not covered").
 
-    python tools/mutate.py numerics/optimum.py                 # every mutant of one module
-    python tools/mutate.py numerics/optimum.py --sample 25     # a seeded random sample
-    python tools/mutate.py --all                               # every module of tools/mutation.toml
-    python tools/mutate.py numerics/optimum.py --list          # the mutants, without running them
+Speed: a parent process imports numpy, scipy, sympy, mpmath, python-flint, matplotlib, hypothesis and
+pytest once and forks one child per mutant; the child imports the repository's own packages afresh,
+with the mutated module served from memory by an import hook (the working tree is never modified),
+and calls ``pytest.main``.  ``-j N`` runs N children at once.
 
-The tests run for a module are listed in ``tools/mutation.toml`` (``[modules]`` table: module path ->
-test files); a module not listed runs the whole ``tests/`` folder.  Equivalent mutants (no
-behavioural change) are listed in the ``[equivalent]`` table as ``"path:line:mutation" = "why"`` and
-are not counted.  The scratch copy lives in a temporary folder: the working tree is never modified.
+    python tools/mutate.py --all -j 2                  # every module (numerics/ and verify's judges)
+    python tools/mutate.py numerics/optimum.py         # every mutant of one module
+    python tools/mutate.py numerics/optimum.py --survivors   # re-run only the last run's survivors
+    python tools/mutate.py numerics/optimum.py --list  # the mutants, without running them
+
+Results go to ``.mutation/results/<module>.json`` (status of every mutant, with the source's hash);
+``--survivors`` re-runs the survivors of that file when the module is unchanged.  Equivalent mutants
+(no behavioural change) are listed in ``tools/mutation.toml`` (``[equivalent]``: ``"path:line:mutation"
+= "why"``) and are not counted.  Tests slower than ``--max-test-seconds`` (default 5 s: the
+whole-audit tests) are left out of a mutant's selection unless nothing else runs its line.
 """
 
 from __future__ import annotations
@@ -21,12 +29,13 @@ from __future__ import annotations
 import argparse
 import ast
 import copy
+import hashlib
+import importlib.abc
+import importlib.util
+import json
 import os
-import random
-import shutil
-import subprocess
+import signal
 import sys
-import tempfile
 import time
 import tomllib
 from dataclasses import dataclass
@@ -36,6 +45,10 @@ __all__ = ["Mutant", "mutants", "main"]
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIG = ROOT / "tools" / "mutation.toml"
+RESULTS = ROOT / ".mutation" / "results"
+_OWN = ("numerics", "proofs_checks", "verify", "tests", "benchmarks", "conftest")
+#: modules of verify whose mutants --all runs: the judges, tolerances, readings and severity rules
+VERDICT_LOGIC = ("verify/judges.py", "verify/tolerances.py", "verify/readings.py", "verify/findings.py")
 
 _BINOP_SWAP = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult}
 _CMP_SWAP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt, ast.Eq: ast.NotEq, ast.NotEq: ast.Eq}
@@ -43,14 +56,20 @@ _CMP_SWAP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt,
 
 @dataclass(frozen=True)
 class Mutant:
-    """One mutation: the node's position in ``ast.walk`` order, its line, and what it does."""
+    """One mutation: the node's position in ``ast.walk`` order, its lines, and what it does."""
 
     index: int
     line: int
     description: str
+    end_line: int = 0
+    stmt_line: int = 0
 
     def key(self, path: str) -> str:
         return f"{path}:{self.line}:{self.description}"
+
+    def lines(self) -> set[int]:
+        """The source lines whose execution runs the mutated node (for the coverage map)."""
+        return set(range(self.line, max(self.line, self.end_line) + 1)) | {self.stmt_line}
 
 
 def _candidates(tree: ast.AST) -> list[tuple[int, ast.AST, str]]:
@@ -92,8 +111,8 @@ def _apply(tree: ast.AST, index: int) -> ast.AST:
     raise IndexError(index)
 
 
-def _in_docstring_or_annotation(tree: ast.AST) -> set[int]:
-    """ids of nodes that cannot change behaviour when mutated (annotations, __all__ entries)."""
+def _skipped(tree: ast.AST) -> set[int]:
+    """ids of nodes that cannot change behaviour when mutated (annotations)."""
     skip: set[int] = set()
     for node in ast.walk(tree):
         for ann in (getattr(node, "annotation", None), getattr(node, "returns", None)):
@@ -102,11 +121,31 @@ def _in_docstring_or_annotation(tree: ast.AST) -> set[int]:
     return skip
 
 
+def _statement_lines(tree: ast.AST) -> dict[int, int]:
+    """id(node) -> first line of the innermost statement holding it."""
+    out: dict[int, int] = {}
+
+    def visit(node: ast.AST, stmt_line: int) -> None:
+        if isinstance(node, ast.stmt):
+            stmt_line = node.lineno
+        out[id(node)] = stmt_line
+        for child in ast.iter_child_nodes(node):
+            visit(child, stmt_line)
+
+    visit(tree, 0)
+    return out
+
+
 def mutants(source: str) -> list[Mutant]:
     """Every mutant of a module's source, in a fixed order."""
     tree = ast.parse(source)
-    skip = _in_docstring_or_annotation(tree)
-    return [Mutant(i, getattr(n, "lineno", 0), d) for i, n, d in _candidates(tree) if id(n) not in skip]
+    skip = _skipped(tree)
+    stmt = _statement_lines(tree)
+    return [
+        Mutant(i, getattr(n, "lineno", 0), d, getattr(n, "end_lineno", 0) or 0, stmt.get(id(n), 0))
+        for i, n, d in _candidates(tree)
+        if id(n) not in skip
+    ]
 
 
 def _config() -> tuple[dict[str, list[str]], dict[str, str]]:
@@ -116,86 +155,256 @@ def _config() -> tuple[dict[str, list[str]], dict[str, str]]:
     return dict(data.get("modules", {})), dict(data.get("equivalent", {}))
 
 
-def _run_one(scratch: Path, rel: str, source: str, m: Mutant, tests: list[str], timeout: float) -> str:
-    target = scratch / rel
-    tree = _apply(ast.parse(source), m.index)
-    target.write_text(ast.unparse(tree))
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "-p", "no:randomly", *tests]
-    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", HYPOTHESIS_PROFILE=os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+def every_module() -> list[str]:
+    """numerics' modules (``__init__`` files with code included) and verify's verdict logic."""
+    mods = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "numerics").rglob("*.py") if "__pycache__" not in p.parts)
+    return [m for m in mods if mutants((ROOT / m).read_text())] + list(VERDICT_LOGIC)
+
+
+# ----------------------------------------------------------------------------- the forked child
+class _Served(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    """Serve one module's (mutated) source from memory; every other import is untouched."""
+
+    def __init__(self, name: str, path: Path, source: str) -> None:
+        self.name, self.path, self.source = name, path, source
+
+    def find_spec(self, fullname, path=None, target=None):
+        if fullname != self.name:
+            return None
+        pkg = [str(self.path.parent)] if self.path.name == "__init__.py" else None
+        return importlib.util.spec_from_file_location(fullname, self.path, loader=self, submodule_search_locations=pkg)
+
+    def create_module(self, spec):
+        return None
+
+    def exec_module(self, module) -> None:
+        exec(compile(self.source, str(self.path), "exec"), module.__dict__)
+
+
+def _module_name(rel: str) -> str:
+    parts = list(Path(rel).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _child(rel: str, source: str, tests: list[str]) -> None:  # pragma: no cover - runs in a fork
+    os.setpgid(0, 0)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    os.dup2(devnull, 2)
     try:
-        r = subprocess.run(cmd, cwd=scratch, env=env, capture_output=True, timeout=timeout)
-        status = "survived" if r.returncode == 0 else ("killed" if r.returncode in (1, 2, 3) else f"killed (exit {r.returncode})")
-    except subprocess.TimeoutExpired:
-        status = "killed (timeout)"
-    finally:
-        target.write_text(source)
-    return status
+        sys.meta_path.insert(0, _Served(_module_name(rel), ROOT / rel, source))
+        import pytest
+
+        args = ["-x", "-q", "-p", "no:cacheprovider", "-p", "no:xdist", "-p", "no:randomly", "-o", "addopts=", "--assert=plain", "--doctest-modules", *tests]
+        code = int(pytest.main(args))
+    except BaseException:
+        code = 3
+    os._exit(code)
 
 
-def _scratch_copy() -> Path:
-    d = Path(tempfile.mkdtemp(prefix="mutate-"))
-    for name in ("numerics", "proofs_checks", "verify", "tests", "pyproject.toml"):
-        src = ROOT / name
-        if src.is_dir():
-            shutil.copytree(src, d / name, ignore=shutil.ignore_patterns("__pycache__"))
-        elif src.exists():
-            shutil.copy(src, d / name)
-    return d
+def _preload() -> None:
+    """Import the heavy third-party packages once, before any fork (never the repository's own)."""
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    os.environ["PYTHONDONTWRITEBYTECODE"] = "1"
+    sys.dont_write_bytecode = True
+    os.chdir(ROOT)
+    sys.path.insert(0, str(ROOT))
+    for name in ("numpy", "scipy.stats", "scipy.integrate", "scipy.optimize", "scipy.special", "scipy.interpolate",
+                 "scipy.stats.sampling", "sympy", "mpmath", "flint", "matplotlib.pyplot", "hypothesis", "pytest",
+                 "_pytest.doctest", "tqdm"):
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            pass
+    for name in list(sys.modules):
+        if name.split(".")[0] in _OWN:  # a third-party import pulled one in: drop it, the child re-imports
+            del sys.modules[name]
 
 
-def run_module(rel: str, sample: int | None, seed: int, timeout: float, listing: bool) -> tuple[int, int, int]:
-    """Mutate one module; returns (killed, survived, equivalent)."""
+class _Pool:
+    """At most ``jobs`` forked children at once, each with a deadline."""
+
+    def __init__(self, jobs: int) -> None:
+        self.jobs, self.running = jobs, {}
+
+    def submit(self, tag, rel: str, source: str, tests: list[str], timeout: float) -> list[tuple[object, str]]:
+        done = []
+        while len(self.running) >= self.jobs:
+            done += self._reap(block=True)
+        pid = os.fork()
+        if pid == 0:
+            _child(rel, source, tests)
+        self.running[pid] = (tag, time.monotonic() + timeout)
+        return done + self._reap(block=False)
+
+    def drain(self) -> list[tuple[object, str]]:
+        done = []
+        while self.running:
+            done += self._reap(block=True)
+        return done
+
+    def _reap(self, block: bool) -> list[tuple[object, str]]:
+        done = []
+        while True:
+            now = time.monotonic()
+            for pid, (tag, deadline) in list(self.running.items()):
+                if now > deadline:
+                    try:
+                        os.killpg(pid, signal.SIGKILL)
+                    except ProcessLookupError:
+                        pass
+                    os.waitpid(pid, 0)
+                    del self.running[pid]
+                    done.append((tag, "killed (timeout)"))
+            try:
+                pid, status = os.waitpid(-1, os.WNOHANG)
+            except ChildProcessError:
+                pid = 0
+            if pid and pid in self.running:
+                tag, _ = self.running.pop(pid)
+                code = os.waitstatus_to_exitcode(status)
+                done.append((tag, _status(code)))
+            if done or not block or not self.running:
+                return done
+            time.sleep(0.02)
+
+
+def _status(code: int) -> str:
+    if code == 0:
+        return "survived"
+    if code in (1, 2, 3):
+        return "killed"
+    if code in (4, 5):
+        return f"error (pytest exit {code}: bad selection)"
+    return f"killed (exit {code})"
+
+
+# ----------------------------------------------------------------------------- selection and a module's run
+def _selection(m: Mutant, rel: str, cov, mapped: list[str], max_s: float) -> list[str] | None:
+    names, durations, lines = cov
+    per = lines.get(rel, {})
+    ids = set()
+    for ln in m.lines():
+        ids.update(per.get(ln, ()))
+    if ids == {-1} or (not ids and -1 in per.get(m.stmt_line, ())):
+        ids = {i for v in per.values() for i in v}  # import-time code: every test that runs the module
+    ids.discard(-1)
+    if not ids:
+        return None
+    chosen = sorted(ids, key=lambda i: durations[i])
+    fast = [i for i in chosen if durations[i] <= max_s or any(names[i].startswith(t) for t in mapped)]
+    return [names[i] for i in (fast or chosen)]
+
+
+def _results_path(rel: str) -> Path:
+    return RESULTS / (rel.replace("/", "__") + ".json")
+
+
+def run_module(rel: str, cov, jobs: int, max_s: float, only_survivors: bool, listing: bool) -> tuple[int, int, int, int]:
+    """Mutate one module; returns (killed, survived, not covered, equivalent) and writes its results."""
     modules, equivalent = _config()
     source = (ROOT / rel).read_text()
+    digest = hashlib.sha256(source.encode()).hexdigest()
     ms = mutants(source)
-    if sample is not None and sample < len(ms):
-        ms = sorted(random.Random(seed).sample(ms, sample), key=lambda m: m.index)
-    tests = modules.get(rel, ["tests"])
     if listing:
         for m in ms:
             print(m.key(rel))
-        return 0, 0, 0
-    scratch = _scratch_copy()
-    killed = survived = equiv = 0
-    try:
-        t0 = time.perf_counter()
-        for m in ms:
-            if m.key(rel) in equivalent:
-                equiv += 1
-                continue
-            status = _run_one(scratch, rel, source, m, tests, timeout)
-            if status == "survived":
-                survived += 1
-                print(f"SURVIVED {m.key(rel)}", flush=True)
-            else:
-                killed += 1
-        dt = time.perf_counter() - t0
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
-    total = killed + survived
+        return 0, 0, 0, 0
+    previous: dict[str, str] = {}
+    path = _results_path(rel)
+    if only_survivors and path.exists():
+        old = json.loads(path.read_text())
+        if old.get("sha256") == digest:
+            previous = old["status"]
+    tree = ast.parse(source)
+    mapped = modules.get(rel, [])
+    status: dict[str, str] = {}
+    pool = _Pool(jobs)
+    t0 = time.perf_counter()
+
+    def record(done):
+        for key, st in done:
+            status[key] = st
+            if st != "killed" and not st.startswith("killed ("):
+                print(f"{st.upper().split(' ')[0]} {key}" + (f"  [{st}]" if " " in st else ""), flush=True)
+
+    base = sorted({t for m in ms for t in (_selection(m, rel, cov, mapped, max_s) or [])}, key=lambda t: t)
+    if base:  # the unmutated module must pass its tests, else every mutant would look killed
+        pool.submit("__baseline__", rel, source, base, 600.0)
+        (_, st), = pool.drain()
+        if st != "survived":
+            print(f"mutate: {rel}: its tests fail without a mutation ({st}); module skipped", flush=True)
+            return 0, 0, 0, 0
+    for m in ms:
+        key = m.key(rel)
+        if key in equivalent:
+            status[key] = "equivalent"
+            continue
+        if previous and previous.get(key, "survived") not in ("survived", "not covered"):
+            status[key] = previous[key]
+            continue
+        tests = _selection(m, rel, cov, mapped, max_s)
+        if tests is None:
+            record([(key, "not covered")])
+            continue
+        timeout = 60.0 + 5.0 * sum(cov[1][cov[0].index(t)] for t in tests)
+        record(pool.submit(key, rel, ast.unparse(_apply(tree, m.index)), tests, timeout))
+    record(pool.drain())
+    dt = time.perf_counter() - t0
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"module": rel, "sha256": digest, "seconds": round(dt, 1), "status": status}, indent=1))
+    killed = sum(1 for s in status.values() if s.startswith("killed"))
+    survived = sum(1 for s in status.values() if s == "survived")
+    uncovered = sum(1 for s in status.values() if s == "not covered")
+    equiv = sum(1 for s in status.values() if s == "equivalent")
+    errors = sum(1 for s in status.values() if s.startswith("error"))
+    total = killed + survived + uncovered
     score = f"{100.0 * killed / total:.0f} %" if total else "n/a"
-    print(f"SCORE {rel}: killed {killed} / {total} non-equivalent ({score}); {equiv} equivalent; {dt:.0f} s", flush=True)
-    return killed, survived, equiv
+    print(f"SCORE {rel}: killed {killed} / {total} non-equivalent ({score}); {survived} survived, {uncovered} not covered, "
+          f"{equiv} equivalent" + (f", {errors} errors" if errors else "") + f"; {dt:.0f} s", flush=True)
+    return killed, survived, uncovered, equiv
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description="AST mutation testing, per module against the tests that cover it.")
+    p = argparse.ArgumentParser(description="AST mutation testing against the tests that run each mutated line.")
     p.add_argument("modules", nargs="*", help="module paths relative to the repository root")
-    p.add_argument("--all", action="store_true", help="every module listed in tools/mutation.toml")
-    p.add_argument("--sample", type=int, help="a random sample of this many mutants per module")
-    p.add_argument("--seed", type=int, default=0, help="seed of the sample (default 0)")
-    p.add_argument("--timeout", type=float, default=300.0, help="seconds per mutant before it counts as killed")
+    p.add_argument("--all", action="store_true", help="every numerics module and verify's verdict logic")
+    p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, help="mutants run at once (default: cores)")
+    p.add_argument("--map", type=Path, default=None, help="the coverage map (default .mutation/coverage.json; built if missing)")
+    p.add_argument("--rebuild-map", action="store_true", help="rebuild the coverage map first")
+    p.add_argument("--max-test-seconds", type=float, default=5.0, help="leave slower tests out of a selection (default 5)")
+    p.add_argument("--survivors", action="store_true", help="re-run only the survivors of the last run of an unchanged module")
     p.add_argument("--list", action="store_true", help="list the mutants and exit")
     a = p.parse_args(argv)
-    mods = list(a.modules) + (list(_config()[0]) if a.all else [])
+    mods = list(a.modules) + (every_module() if a.all else [])
     if not mods:
         p.error("name a module or pass --all")
+    if a.jobs < 1:
+        p.error(f"--jobs must be >= 1, got {a.jobs}")
     for rel in mods:
         if not (ROOT / rel).is_file():
             print(f"mutate: no such module {rel!r} (paths are relative to {ROOT})", file=sys.stderr)
             return 2
-    for rel in mods:
-        run_module(rel, a.sample, a.seed, a.timeout, a.list)
+    if a.list:
+        for rel in mods:
+            run_module(rel, None, 1, a.max_test_seconds, False, True)
+        return 0
+    sys.path.insert(0, str(ROOT / "tools"))
+    import mutation_coverage
+
+    map_path = a.map or mutation_coverage.DEFAULT_MAP
+    if a.rebuild_map or not map_path.exists():
+        mutation_coverage.build(map_path)
+    cov = mutation_coverage.load(map_path)
+    _preload()
+    totals = [0, 0, 0, 0]
+    for rel in dict.fromkeys(mods):
+        for i, v in enumerate(run_module(rel, cov, a.jobs, a.max_test_seconds, a.survivors, False)):
+            totals[i] += v
+    k, s, u, e = totals
+    n = k + s + u
+    print(f"TOTAL killed {k} / {n} non-equivalent ({100.0 * k / n:.1f} %); {e} equivalent" if n else "TOTAL nothing run", flush=True)
     return 0
 
 
