@@ -70,8 +70,11 @@ def pytest_unconfigure(config) -> None:  # pragma: no cover - runs inside pytest
 
 
 # ----------------------------------------------------------------------------- building the map
-def build(out: Path = DEFAULT_MAP, pytest_args: list[str] | None = None) -> Path:
-    """Run the tests under the plugin and write the merged map to ``out``; returns ``out``."""
+def build(out: Path = DEFAULT_MAP, pytest_args: list[str] | None = None, update: bool = False) -> Path:
+    """Run the tests under the plugin and write the merged map to ``out``; returns ``out``.
+
+    ``update``: merge into the map already at ``out`` (the tests run now replace their old entries),
+    e.g. after adding a test file: ``python tools/mutation_coverage.py --update tests/test_new.py``."""
     from coverage import CoverageData
 
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -86,8 +89,16 @@ def build(out: Path = DEFAULT_MAP, pytest_args: list[str] | None = None) -> Path
     tests: dict[str, float] = {}
     for f in sorted(out.parent.glob("cov.*.durations.json")):
         tests.update(json.loads(f.read_text()))
-    index = {t: i for i, t in enumerate(sorted(tests))}
     lines: dict[str, dict[str, set[int]]] = {}
+    if update and out.exists():
+        old_names, old_durations, old_lines = load(out)
+        keep = {i for i, n in enumerate(old_names) if n not in tests}
+        tests = {**{old_names[i]: old_durations[i] for i in sorted(keep)}, **tests}
+        for rel, per in old_lines.items():
+            for ln, ids in per.items():
+                lines.setdefault(rel, {}).setdefault(str(ln), set()).update(old_names[i] if i >= 0 else "" for i in ids if i < 0 or i in keep)
+    index = {t: i for i, t in enumerate(sorted(tests))}
+    lines = {rel: {ln: {index[n] if n else -1 for n in names} for ln, names in per.items()} for rel, per in lines.items()}
     for f in sorted(out.parent.glob("cov.*")):
         if f.name.endswith(".json"):
             continue
@@ -122,6 +133,7 @@ if __name__ == "__main__":
 
     p = argparse.ArgumentParser(description="Write the per-test coverage map of the test suite.")
     p.add_argument("--out", type=Path, default=DEFAULT_MAP)
+    p.add_argument("--update", action="store_true", help="merge into the existing map (after adding tests)")
     p.add_argument("pytest_args", nargs="*", help="extra pytest arguments (e.g. a subset of tests/)")
     a = p.parse_args()
-    print(build(a.out, a.pytest_args))
+    print(build(a.out, a.pytest_args, a.update))
