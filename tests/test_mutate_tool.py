@@ -11,6 +11,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
 mutate = importlib.import_module("mutate")
+fork = importlib.import_module("mutation_fork")
 
 SOURCE = '''
 def f(x: int = 2) -> float:
@@ -54,7 +55,7 @@ def test_served_module_replaces_the_file(tmp_path: Path) -> None:
     (tmp_path / "pkg_mut" / "__init__.py").write_text("")
     (tmp_path / "pkg_mut" / "mod.py").write_text("VALUE = 1\n")
     sys.path.insert(0, str(tmp_path))
-    finder = mutate._Served("pkg_mut.mod", tmp_path / "pkg_mut" / "mod.py", "VALUE = 2\n")
+    finder = fork.Served("pkg_mut.mod", tmp_path / "pkg_mut" / "mod.py", "VALUE = 2\n")
     sys.meta_path.insert(0, finder)
     try:
         mod = importlib.import_module("pkg_mut.mod")
@@ -67,8 +68,8 @@ def test_served_module_replaces_the_file(tmp_path: Path) -> None:
 
 
 def test_module_names() -> None:
-    assert mutate._module_name("numerics/kde/estimate.py") == "numerics.kde.estimate"
-    assert mutate._module_name("numerics/kde/__init__.py") == "numerics.kde"
+    assert fork.module_name("numerics/kde/estimate.py") == "numerics.kde.estimate"
+    assert fork.module_name("numerics/kde/__init__.py") == "numerics.kde"
 
 
 def test_selection_fastest_first_slow_tests_left_out_import_time_lines() -> None:
@@ -87,7 +88,7 @@ def test_selection_fastest_first_slow_tests_left_out_import_time_lines() -> None
 
 
 def test_exit_codes() -> None:
-    assert mutate._status(0) == "survived"
-    assert mutate._status(1) == "killed"
-    assert mutate._status(5).startswith("error")
-    assert mutate._status(-9).startswith("killed")
+    assert fork.status_of(0) == "survived"
+    assert fork.status_of(1) == "killed"
+    assert fork.status_of(5).startswith("error")
+    assert fork.status_of(-9).startswith("killed")

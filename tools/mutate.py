@@ -30,23 +30,22 @@ import argparse
 import ast
 import copy
 import hashlib
-import importlib.abc
-import importlib.util
 import json
 import os
-import signal
 import sys
 import time
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from mutation_fork import Pool, preload  # noqa: E402
+
 __all__ = ["Mutant", "mutants", "main"]
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIG = ROOT / "tools" / "mutation.toml"
 RESULTS = ROOT / ".mutation" / "results"
-_OWN = ("numerics", "proofs_checks", "verify", "tests", "benchmarks", "conftest")
 #: modules of verify whose mutants --all runs: the judges, tolerances, readings and severity rules
 VERDICT_LOGIC = ("verify/judges.py", "verify/tolerances.py", "verify/readings.py", "verify/findings.py")
 
@@ -156,128 +155,9 @@ def _config() -> tuple[dict[str, list[str]], dict[str, str]]:
 
 
 def every_module() -> list[str]:
-    """numerics' modules (``__init__`` files with code included) and verify's verdict logic."""
+    """verify's verdict logic, then numerics' modules (``__init__`` files with code included)."""
     mods = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "numerics").rglob("*.py") if "__pycache__" not in p.parts)
-    return [m for m in mods if mutants((ROOT / m).read_text())] + list(VERDICT_LOGIC)
-
-
-# ----------------------------------------------------------------------------- the forked child
-class _Served(importlib.abc.MetaPathFinder, importlib.abc.Loader):
-    """Serve one module's (mutated) source from memory; every other import is untouched."""
-
-    def __init__(self, name: str, path: Path, source: str) -> None:
-        self.name, self.path, self.source = name, path, source
-
-    def find_spec(self, fullname, path=None, target=None):
-        if fullname != self.name:
-            return None
-        pkg = [str(self.path.parent)] if self.path.name == "__init__.py" else None
-        return importlib.util.spec_from_file_location(fullname, self.path, loader=self, submodule_search_locations=pkg)
-
-    def create_module(self, spec):
-        return None
-
-    def exec_module(self, module) -> None:
-        exec(compile(self.source, str(self.path), "exec"), module.__dict__)
-
-
-def _module_name(rel: str) -> str:
-    parts = list(Path(rel).with_suffix("").parts)
-    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
-
-
-def _child(rel: str, source: str, tests: list[str]) -> None:  # pragma: no cover - runs in a fork
-    os.setpgid(0, 0)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(devnull, 1)
-    os.dup2(devnull, 2)
-    try:
-        sys.meta_path.insert(0, _Served(_module_name(rel), ROOT / rel, source))
-        import pytest
-
-        args = ["-x", "-q", "-p", "no:cacheprovider", "-p", "no:xdist", "-p", "no:randomly", "-o", "addopts=", "--assert=plain", "--doctest-modules", *tests]
-        code = int(pytest.main(args))
-    except BaseException:
-        code = 3
-    os._exit(code)
-
-
-def _preload() -> None:
-    """Import the heavy third-party packages once, before any fork (never the repository's own)."""
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    os.environ.setdefault("MPLBACKEND", "Agg")
-    os.environ["PYTHONDONTWRITEBYTECODE"] = "1"
-    sys.dont_write_bytecode = True
-    os.chdir(ROOT)
-    sys.path.insert(0, str(ROOT))
-    for name in ("numpy", "scipy.stats", "scipy.integrate", "scipy.optimize", "scipy.special", "scipy.interpolate",
-                 "scipy.stats.sampling", "sympy", "mpmath", "flint", "matplotlib.pyplot", "hypothesis", "pytest",
-                 "_pytest.doctest", "tqdm"):
-        try:
-            importlib.import_module(name)
-        except ImportError:
-            pass
-    for name in list(sys.modules):
-        if name.split(".")[0] in _OWN:  # a third-party import pulled one in: drop it, the child re-imports
-            del sys.modules[name]
-
-
-class _Pool:
-    """At most ``jobs`` forked children at once, each with a deadline."""
-
-    def __init__(self, jobs: int) -> None:
-        self.jobs, self.running = jobs, {}
-
-    def submit(self, tag, rel: str, source: str, tests: list[str], timeout: float) -> list[tuple[object, str]]:
-        done = []
-        while len(self.running) >= self.jobs:
-            done += self._reap(block=True)
-        pid = os.fork()
-        if pid == 0:
-            _child(rel, source, tests)
-        self.running[pid] = (tag, time.monotonic() + timeout)
-        return done + self._reap(block=False)
-
-    def drain(self) -> list[tuple[object, str]]:
-        done = []
-        while self.running:
-            done += self._reap(block=True)
-        return done
-
-    def _reap(self, block: bool) -> list[tuple[object, str]]:
-        done = []
-        while True:
-            now = time.monotonic()
-            for pid, (tag, deadline) in list(self.running.items()):
-                if now > deadline:
-                    try:
-                        os.killpg(pid, signal.SIGKILL)
-                    except ProcessLookupError:
-                        pass
-                    os.waitpid(pid, 0)
-                    del self.running[pid]
-                    done.append((tag, "killed (timeout)"))
-            try:
-                pid, status = os.waitpid(-1, os.WNOHANG)
-            except ChildProcessError:
-                pid = 0
-            if pid and pid in self.running:
-                tag, _ = self.running.pop(pid)
-                code = os.waitstatus_to_exitcode(status)
-                done.append((tag, _status(code)))
-            if done or not block or not self.running:
-                return done
-            time.sleep(0.02)
-
-
-def _status(code: int) -> str:
-    if code == 0:
-        return "survived"
-    if code in (1, 2, 3):
-        return "killed"
-    if code in (4, 5):
-        return f"error (pytest exit {code}: bad selection)"
-    return f"killed (exit {code})"
+    return list(VERDICT_LOGIC) + [m for m in mods if mutants((ROOT / m).read_text())]
 
 
 # ----------------------------------------------------------------------------- selection and a module's run
@@ -320,7 +200,7 @@ def run_module(rel: str, cov, jobs: int, max_s: float, only_survivors: bool, lis
     tree = ast.parse(source)
     mapped = modules.get(rel, [])
     status: dict[str, str] = {}
-    pool = _Pool(jobs)
+    pool = Pool(jobs)
     t0 = time.perf_counter()
 
     def record(done):
@@ -397,7 +277,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.rebuild_map or not map_path.exists():
         mutation_coverage.build(map_path)
     cov = mutation_coverage.load(map_path)
-    _preload()
+    preload()
     totals = [0, 0, 0, 0]
     for rel in dict.fromkeys(mods):
         for i, v in enumerate(run_module(rel, cov, a.jobs, a.max_test_seconds, a.survivors, False)):
