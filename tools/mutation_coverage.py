@@ -83,6 +83,8 @@ def build(out: Path = DEFAULT_MAP, pytest_args: list[str] | None = None, update:
         old.unlink()
     env = dict(os.environ, MUTATION_COVERAGE_DATA=str(base), PYTHONPATH=os.pathsep.join([str(ROOT / "tools"), str(ROOT)]))
     cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "mutation_coverage", *(pytest_args or [])]
+    if update:  # a few files: in one process (xdist workers of a short run recorded no test contexts)
+        cmd += ["-n", "0"]
     t0 = time.perf_counter()
     r = subprocess.run(cmd, cwd=ROOT, env=env)
     print(f"mutation_coverage: tests ran in {time.perf_counter() - t0:.0f} s (exit {r.returncode})", flush=True)
