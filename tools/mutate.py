@@ -181,6 +181,13 @@ def _results_path(rel: str) -> Path:
     return RESULTS / (rel.replace("/", "__") + ".json")
 
 
+def _done(rel: str) -> bool:
+    path = _results_path(rel)
+    if not path.exists():
+        return False
+    return json.loads(path.read_text()).get("sha256") == hashlib.sha256((ROOT / rel).read_text().encode()).hexdigest()
+
+
 def run_module(rel: str, cov, jobs: int, max_s: float, only_survivors: bool, listing: bool) -> tuple[int, int, int, int]:
     """Mutate one module; returns (killed, survived, not covered, equivalent) and writes its results."""
     modules, equivalent = _config()
@@ -255,6 +262,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rebuild-map", action="store_true", help="rebuild the coverage map first")
     p.add_argument("--max-test-seconds", type=float, default=5.0, help="leave slower tests out of a selection (default 5)")
     p.add_argument("--survivors", action="store_true", help="re-run only the survivors of the last run of an unchanged module")
+    p.add_argument("--resume", action="store_true", help="skip modules whose unchanged source already has results")
     p.add_argument("--list", action="store_true", help="list the mutants and exit")
     a = p.parse_args(argv)
     mods = list(a.modules) + (every_module() if a.all else [])
@@ -280,6 +288,9 @@ def main(argv: list[str] | None = None) -> int:
     preload()
     totals = [0, 0, 0, 0]
     for rel in dict.fromkeys(mods):
+        if a.resume and _done(rel):
+            print(f"mutate: {rel}: unchanged since its last run, skipped (--resume)", flush=True)
+            continue
         for i, v in enumerate(run_module(rel, cov, a.jobs, a.max_test_seconds, a.survivors, False)):
             totals[i] += v
     k, s, u, e = totals
