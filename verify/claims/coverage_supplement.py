@@ -105,7 +105,9 @@ def _slope_match(scheme: str, quote: str, pick: int, target: float):
         reason = r.inconclusive_reason
         if reason is None and ctx.quick and iv[0] <= bound < iv[1]:
             reason = "under-resolved in quick mode; run --full"
-        return Recomputed(value=dev[2], interval=iv, methods={f"{scheme} slope (fig:plugin experiment)": float(r.value), "target slope": target},
+        mp = {k: float(v) for k, v in r.methods.items() if "mp_reference" in k}  # the slope from the mpmath gaps (agreement gated there)
+        return Recomputed(value=dev[2], interval=iv, methods={f"{scheme} slope (fig:plugin experiment)": float(r.value), "target slope": target,
+                                                              **{f"{scheme} slope, {k}": v for k, v in mp.items()}},
                           detail=f"relative deviation of the {scheme} slope from {target}: {dev[2]:.2%}, 95% interval [{iv[0]:.2%}, {iv[1]:.2%}].",
                           settings=dict(r.settings), inconclusive_reason=reason)
 

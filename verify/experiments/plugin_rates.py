@@ -87,7 +87,7 @@ def plugin_settings(mode: str) -> PluginSettings:
 
 @dataclass(frozen=True)
 class PluginResult:
-    """budget[scheme] (n_points,), gap[scheme] / gap_quadratic[scheme] (n_points, n_seeds); etas for
+    """budget[scheme] (n_points,), gap[scheme] / gap_quadratic[scheme] / k_hat[scheme] (the gains) (n_points, n_seeds); etas for
     naive/oracle/alg2 (one point per eta), pns_n1 for plug_and_solve; params: per-eta parameter records."""
 
     settings: PluginSettings
@@ -101,6 +101,7 @@ class PluginResult:
     gap_quadratic: dict[str, np.ndarray]
     params: dict[str, tuple[dict[str, Any], ...]]
     seconds: dict[str, float]
+    k_hat: Optional[dict[str, np.ndarray]] = None
 
     @property
     def n_seeds(self) -> int:
@@ -123,6 +124,7 @@ def run_plugin(mode: str = "quick", seed: int = 0, *, n_seeds: Optional[int] = N
     budget: dict[str, np.ndarray] = {}
     gap: dict[str, np.ndarray] = {}
     gapq: dict[str, np.ndarray] = {}
+    khat: dict[str, np.ndarray] = {}
     params: dict[str, tuple[dict[str, Any], ...]] = {}
     secs: dict[str, float] = {}
     cR, c1, ch, Cs = st.alg2_constants
@@ -144,7 +146,7 @@ def run_plugin(mode: str = "quick", seed: int = 0, *, n_seeds: Optional[int] = N
         if name not in schemes:
             continue
         t0 = time.perf_counter()
-        b_list, g_list, gq_list, p_list = [], [], [], []
+        b_list, g_list, gq_list, p_list, k_list = [], [], [], [], []
         if name in ("naive", "oracle", "alg2"):
             for j, eta in enumerate(etas):
                 if name == "alg2":
@@ -181,6 +183,7 @@ def run_plugin(mode: str = "quick", seed: int = 0, *, n_seeds: Optional[int] = N
                 g, gq = gaps(K)
                 g_list.append(g)
                 gq_list.append(gq)
+                k_list.append(K)
         else:
             for j, n1 in enumerate(st.pns_n1):
                 def fn(stream, n1=n1):
@@ -190,6 +193,7 @@ def run_plugin(mode: str = "quick", seed: int = 0, *, n_seeds: Optional[int] = N
 
                 K = runs(q, j, fn)
                 g, gq = gaps(K)
+                k_list.append(K)
                 b_list.append(int(n1))
                 g_list.append(g)
                 gq_list.append(gq)
@@ -197,9 +201,24 @@ def run_plugin(mode: str = "quick", seed: int = 0, *, n_seeds: Optional[int] = N
         budget[name] = np.array(b_list, dtype=float)
         gap[name] = np.stack(g_list)
         gapq[name] = np.stack(gq_list)
+        khat[name] = np.stack(k_list)
         params[name] = tuple(p_list)
         secs[name] = time.perf_counter() - t0
-    return PluginResult(st, int(seed), ks, js, H, etas, budget, gap, gapq, params, secs)
+    return PluginResult(st, int(seed), ks, js, H, etas, budget, gap, gapq, params, secs, khat)
+
+
+def mp_reference_result(ctx: Any, r: PluginResult) -> tuple[PluginResult, float]:
+    """``r`` with its gaps recomputed by the mpmath reference at the same gains (every derived number of
+    this module then has an independent twin; :func:`verify.experiments.mp_gaps.mp_gaps_of`), and the
+    held-out error of the interpolant."""
+    import dataclasses
+
+    from verify.experiments.mp_gaps import mp_gaps_of
+
+    if r.k_hat is None:
+        raise ValueError("the plug-in run carries no gains (k_hat): rerun run_plugin")
+    g, hold = ctx.cached(("plugin mp gaps", id(r)), lambda: mp_gaps_of(ctx, DENSITY, r.k_hat))
+    return dataclasses.replace(r, gap=g), hold
 
 
 # ------------------------------------------------------------------ derived numbers
@@ -303,12 +322,18 @@ def hook_plugin_slope(ctx: Any, scheme: str) -> Any:
     detail = (f"{scheme}: slope {est.slope:.3f} [{est.ci[0]:.3f}, {est.ci[1]:.3f}] over budgets [{est.x_range[0]:.3g}, {est.x_range[1]:.3g}]"
               + (f"; over the whole range {whole.slope:.3f} [{whole.ci[0]:.3f}, {whole.ci[1]:.3f}]" if last else "")
               + f"; mean gaps {', '.join(f'{g:.2g}' for g in r.gap[scheme].mean(axis=1))}.")
-    reason = regime_reason(r, scheme)
+    from verify.experiments.mp_gaps import SLOPE_AGREEMENT, disagreement
+
+    rm, hold = mp_reference_result(ctx, r)
+    mp = scheme_slope(rm, scheme, last_decade=last).slope
+    reason = (disagreement(f"{scheme} slope", "exact gap numerics.cost", est.slope, "mp_reference J", mp, SLOPE_AGREEMENT, holdout=hold)
+              or regime_reason(r, scheme))
     if scheme == "naive":
         detail += (f" The naive schedule (same eps, N, n* as the oracle) is this suite's choice; the gap falls by a factor "
                    f"{r.gap[scheme].mean(axis=1)[0] / r.gap[scheme].mean(axis=1)[-1]:.2g} over the budget range, against "
                    f"{r.gap['oracle'].mean(axis=1)[0] / r.gap['oracle'].mean(axis=1)[-1]:.2g} for the oracle." if "oracle" in r.gap else "")
-    return Recomputed(value=est.slope, interval=est.ci, methods={"exact gap J(K)-J*": est.slope, "quadratic gap (H/2)(K-K*)^2": q.slope},
+    return Recomputed(value=est.slope, interval=est.ci, methods={"exact gap J(K)-J*": est.slope, "quadratic gap (H/2)(K-K*)^2": q.slope,
+                                                                 "exact gap J(K)-J* (mp_reference: mpmath J and K*)": mp},
                       settings=_settings(r, **{"fit": "last decade of budget" if last else "all points"}), detail=detail,
                       inconclusive_reason=reason)
 
@@ -318,10 +343,16 @@ def hook_gap_ratio(ctx: Any, which: str) -> Any:
     from verify.model import Recomputed
 
     r = cached_run(ctx, "plugin")
+    from verify.experiments.mp_gaps import RATIO_AGREEMENT, disagreement
+
     est, per = gap_ratio(r, which)
     q, _ = gap_ratio(r, which, quadratic=True)
-    return Recomputed(value=est.value, interval=est.ci, methods={"exact gap": est.value, "quadratic gap": q.value}, settings=_settings(r),
-                      inconclusive_reason=regime_reason(r), detail="E[J(K^)-J*]/eta per eta: " + ", ".join(f"{e:.2g}: {v:.3f}" for e, v in zip(r.etas, per)) + ".")
+    rm, hold = mp_reference_result(ctx, r)
+    mp = float((np.min if which == "min" else np.max)((rm.gap["alg2"] / rm.etas[:, None]).mean(axis=1)))  # gap_ratio's value, mpmath gaps
+    bad = disagreement(f"{which} gap ratio", "exact gap numerics.cost", est.value, "mp_reference J", mp, RATIO_AGREEMENT, relative=True, holdout=hold)
+    return Recomputed(value=est.value, interval=est.ci, methods={"exact gap": est.value, "quadratic gap": q.value,
+                                                                 "exact gap (mp_reference: mpmath J and K*)": mp}, settings=_settings(r),
+                      inconclusive_reason=bad or regime_reason(r), detail="E[J(K^)-J*]/eta per eta: " + ", ".join(f"{e:.2g}: {v:.3f}" for e, v in zip(r.etas, per)) + ".")
 
 
 def _offset_family():
@@ -345,17 +376,23 @@ def hook_budget_offset(ctx: Any, paper_value: Optional[float] = None, printed: O
     from verify.readings import judge_family, reproduced
 
     r = cached_run(ctx, "plugin")
+    from verify.experiments.mp_gaps import RATIO_AGREEMENT, disagreement
+
     off, offq = budget_offset(r), budget_offset(r, quadratic=True)
+    rm, hold = mp_reference_result(ctx, r)
+    offm = budget_offset(rm)
     labels = OFFSET_FAMILY.readings
     per = {labels[0]: (off["gap"], offq["gap"]), labels[1]: (off["budget"], offq["budget"])}
-    reason = regime_reason(r)
+    reason = disagreement("gap ratio at equal budget", "exact gap numerics.cost", off["gap"], "mp_reference J", offm["gap"], RATIO_AGREEMENT,
+                          relative=True, holdout=hold) or regime_reason(r)
     if reason is None and paper_value is not None:
         ok = {k: reproduced("value.approx", paper_value, Recomputed(value=v, methods={"exact gap": v, "quadratic gap": vq}),
                             printed=printed or repr(paper_value)) for k, (v, vq) in per.items()}
         reason = judge_family(OFFSET_FAMILY, ok, {k: f"{v:.3g}" for k, (v, _) in per.items()}).reason
     # "sits one decade below the policy-gradient trace at any fixed budget": the vertical offset
     return Recomputed(value=off["gap"], methods={"gap ratio at equal budget (exact gap J - J*)": off["gap"],
-                                                 "gap ratio at equal budget (quadratic gap)": offq["gap"]},
+                                                 "gap ratio at equal budget (quadratic gap)": offq["gap"],
+                                                 "gap ratio at equal budget (exact gap, mp_reference: mpmath J and K*)": offm["gap"]},
                       settings=_settings(r, offset="geometric means over the overlapping range (log-log interpolation)",
                                          **{"offset (natural reading)": OFFSET_FAMILY.natural,
                                             "budget ratio at equal gap (other reading)": off["budget"]}),

@@ -125,6 +125,8 @@ class SGDResult:
     tail_dense: np.ndarray  # (n_dens, n_seeds, n_dense) quadratic gaps of K_bar_n at n in dense
     samples_used: np.ndarray
     seconds: float
+    #: (n_dens, n_seeds, n_dense) the tail-averaged gains K_bar_n behind ``tail_dense`` (for an independent gap)
+    tail_dense_k: Optional[np.ndarray] = None
 
     def index(self, density: str) -> int:
         if density not in self.densities:
@@ -159,6 +161,7 @@ def run_sgd(mode: str = "quick", seed: int = 0, *, densities: tuple[str, ...] = 
     out = {k: np.empty(shp) for k in ("k_tail", "k_raw", "gap_tail", "gap_tail_exact", "gap_raw", "gap_raw_exact")}
     dense = np.unique(np.round(np.geomspace(1.0, ni, DENSE_POINTS)).astype(np.int64))
     tail_dense = np.empty((nd, ns, dense.size))
+    tail_dense_k = np.empty((nd, ns, dense.size))
     ks, js, hs, mus, used = (np.empty(nd) for _ in range(5))
     all_n = np.unique(np.concatenate([ck, dense]))
     for i, name in enumerate(densities):
@@ -185,13 +188,15 @@ def run_sgd(mode: str = "quick", seed: int = 0, *, densities: tuple[str, ...] = 
             used[i] = res.samples_used
         out["k_tail"][i] = path[:, np.searchsorted(all_n, ck)]
         out["k_raw"][i] = its[:, ck]
-        tail_dense[i] = kr.hessian / 2 * (path[:, np.searchsorted(all_n, dense)] - k) ** 2
+        tail_dense_k[i] = path[:, np.searchsorted(all_n, dense)]
+        tail_dense[i] = kr.hessian / 2 * (tail_dense_k[i] - k) ** 2
         for key, K in (("tail", out["k_tail"][i]), ("raw", out["k_raw"][i])):
             out[f"gap_{key}"][i] = kr.hessian / 2 * (K - k) ** 2
             out[f"gap_{key}_exact"][i] = np.asarray(numerics.cost(rho, K)) - kr.j_star
         del its, path
     return SGDResult(st, tuple(densities), int(seed), ks, js, hs, mus, ck, out["k_tail"], out["k_raw"], out["gap_tail"],
-                     out["gap_tail_exact"], out["gap_raw"], out["gap_raw_exact"], dense, tail_dense, used, time.perf_counter() - t0)
+                     out["gap_tail_exact"], out["gap_raw"], out["gap_raw_exact"], dense, tail_dense, used, time.perf_counter() - t0,
+                     tail_dense_k)
 
 
 # ------------------------------------------------------------------ derived numbers
