@@ -47,7 +47,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Optional
 
 import numpy as np
 
@@ -198,6 +198,7 @@ class MethodRun:
     seconds: np.ndarray
     params: tuple[Any, ...]
     sigma_sq: np.ndarray
+    k_hat: Optional[np.ndarray] = None  # (n_seeds, n_eta): the outputs K_hat whose gaps ``gaps`` are
 
     @property
     def n_seeds(self) -> int:
@@ -266,7 +267,7 @@ def _run_method(method: str, name: str, di: int, mi: int, st: ComparisonSettings
     ns = st.budgets[method].seeds(cost, name)
     k0 = zc.k_star + st.warm_start
     n_eta = len(etas)
-    gaps, gaps_t = np.empty((ns, n_eta)), np.empty((ns, n_eta))
+    gaps, gaps_t, k_hat = np.empty((ns, n_eta)), np.empty((ns, n_eta)), np.empty((ns, n_eta))
     samples, setup, nstar, secs = (np.zeros(n_eta) for _ in range(4))
     params = []
     for i, eta in enumerate(etas):
@@ -292,10 +293,11 @@ def _run_method(method: str, name: str, di: int, mi: int, st: ComparisonSettings
         samples[i] = r.samples_used
         secs[i] = time.perf_counter() - t0
         gaps[:, i] = _gap(rho, r.k_hat, zc.j_star)
+        k_hat[:, i] = r.k_hat
         gaps_t[:, i] = _gap(rho, r.k_tail_average, zc.j_star)
         params.append(r.params)
     return MethodRun(method, name, np.asarray(etas, dtype=float), samples, setup, nstar, gaps, gaps_t, secs, tuple(params),
-                     np.asarray(sig, dtype=float))
+                     np.asarray(sig, dtype=float), k_hat)
 
 
 def run_comparison(mode: str = "quick", seed: int = 0, *, densities: tuple[str, ...] = DENSITIES,

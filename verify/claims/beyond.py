@@ -58,6 +58,30 @@ def _comparison(ctx: AuditContext) -> Any:
     return cached_comparison(ctx)
 
 
+def _mp_gaps(ctx: AuditContext, run: Any) -> tuple[np.ndarray, float]:
+    """J(K_hat) - J* of ``run``'s outputs by the mpmath reference (mpmath J and K*, one interpolant per density over
+    every method's outputs: :func:`verify.experiments.mp_gaps.mp_gaps_of`) and the interpolant's held-out error."""
+    from verify.experiments.mp_gaps import mp_gaps_of
+
+    r = _comparison(ctx)
+    if run.k_hat is None:
+        raise ValueError("the comparison run carries no outputs (k_hat): rerun run_comparison")
+    g, hold = ctx.cached(("sec5.1 mp gaps", id(r), run.density),
+                         lambda: mp_gaps_of(ctx, run.density, {m: r.run(run.density, m).k_hat for m in r.methods if (run.density, m) in r.runs}))
+    return g[run.method], hold
+
+
+def _mp_slope(ctx: AuditContext, run: Any, judged: float) -> tuple[float, Any]:
+    """The claim's exponent 1/b (b: OLS slope of log E[gap] on log N~) from the mpmath gaps, and the disagreement reason."""
+    from verify.experiments.mp_gaps import SLOPE_AGREEMENT, disagreement
+
+    g, hold = _mp_gaps(ctx, run)
+    b = float(np.polyfit(np.log10(run.n_tilde()), np.log10(g.mean(axis=0)), 1)[0])
+    p = 1.0 / b if b != 0.0 else float("nan")
+    return p, disagreement(f"{run.method} {run.density} exponent", "exact gap numerics.cost", judged, "mp_reference J", p, SLOPE_AGREEMENT,
+                           holdout=hold)
+
+
 def _fmt_ci(ci: tuple[float, float]) -> str:
     return f"[{ci[0]:.3g}, {ci[1]:.3g}]"
 
@@ -98,6 +122,8 @@ def _slope(method: str, density: str):
             "parameter rule: N~ vs target eta": s.prescribed,
             "parameter rule: raw N vs target eta": raw.prescribed,
         }
+        mp_p, bad = _mp_slope(ctx, run, s.slope)
+        methods["measured: N~ vs achieved gap, exact gap by mp_reference (mpmath J and K*)"] = mp_p
         detail = (f"{density}, {run.n_seeds} seeds, eta in [{run.etas.min():.3g}, {run.etas.max():.3g}]: exponent "
                   f"{s.slope:.3g} {_fmt_ci(s.ci)} (achieved-gap slope b = {s.gap_slope:.3g} {_fmt_ci(s.gap_slope_ci)}); "
                   f"with logs {raw.slope:.3g} {_fmt_ci(raw.ci)}; the parameter rule gives {s.prescribed:.3g} "
@@ -122,6 +148,9 @@ def _slope(method: str, density: str):
                 n1 = float(fo.samples[np.isclose(fo.etas, e, rtol=1e-12)][0])
                 settings[f"N zeroth / N first-order at eta = {e:g}"] = nz / n1
                 detail += f" At eta = {e:g}: {nz:.3g} transitions against Algorithm 1's {n1:.3g} ({nz / n1:.3g}x)."
+        if bad:  # the independent gaps disagree with numerics': nothing else can be concluded
+            return Recomputed(value=s.slope, methods=methods, interval=s.ci if s.informative else None, detail=detail, settings=settings,
+                              inconclusive_reason=bad)
         regime = []
         if any(capped):
             regime.append(f"the zeroth-order radius is capped at delta/2 at {sum(capped)} of {len(capped)} eta")
@@ -163,10 +192,18 @@ def _guarantee(method: str, density: str):
         w = g.worst
         hi_all = float(g.ci[:, 1].max())
         tail = (run.gaps_tail / run.etas[None, :]).mean(axis=0)
+        from verify.experiments.mp_gaps import RATIO_AGREEMENT, disagreement
+
+        gm, hold = _mp_gaps(ctx, run)
+        mp = float((gm / run.etas[None, :]).mean(axis=0)[w])
+        bad = disagreement("E[gap]/eta at the worst eta", "exact gap numerics.cost", float(g.ratio[w]), "mp_reference J", mp, RATIO_AGREEMENT,
+                           relative=True, holdout=hold)
         detail = (f"{density}, {g.n_seeds} seeds: E[J(K_hat) - J*]/eta = "
                   + ", ".join(f"{x:.3g} {_fmt_ci(tuple(c))} at eta = {e:.3g}" for x, c, e in zip(g.ratio, g.ci, g.etas))
                   + f"; tail average of the last half: {', '.join(f'{x:.3g}' for x in tail)}.")
-        return Recomputed(value=float(g.ratio[w]), methods={"mean over seeds (worst eta)": float(g.ratio[w])},
+        return Recomputed(value=float(g.ratio[w]), methods={"mean over seeds (worst eta)": float(g.ratio[w]),
+                                                            "mean over seeds (worst eta), exact gap by mp_reference (mpmath J and K*)": mp},
+                          inconclusive_reason=bad,
                           interval=(float(g.ci[:, 0].max()), hi_all), detail=detail,
                           settings={"eta grid": [float(e) for e in g.etas], "n_seeds": g.n_seeds,
                                     "interval": "(max over eta of the lower 95% bounds, max over eta of the upper bounds)",
