@@ -50,7 +50,9 @@ import numpy as np
 import numerics
 from numerics.estimators import estimator_moments
 from numerics.streams import DirectStream
+from verify.experiments.mp_gaps import disagreement
 from verify.experiments.variance_mc import CHUNK_ELEMENTS, mc_moments
+from verify.experiments.variance_reference import EXACT_AGREEMENT, leading_constant, naive_variances
 from verify.experiments.stats import ScalarEstimate, SlopeEstimate, bootstrap_slope, bootstrap_statistic, loglog_slope, seed_sequence
 from verify.readings import ReadingFamily, judge_family, reproduced
 
@@ -322,13 +324,17 @@ def hook_naive_slope(ctx: Any, density: str, paper_value: Optional[float] = None
         ok[lab] = paper_value is not None and reproduced("rate", paper_value, Recomputed(value=qs, interval=band))
     fam = judge_family(FIT_RANGE_FAMILY, ok, vals)
     q, band, est = bands[FIT_RANGE_FAMILY.natural]
+    grid = r.eps[(r.eps >= FIT_RANGE[0] * (1 - 1e-9)) & (r.eps <= FIT_RANGE[1] * (1 + 1e-9))]
+    ref, how = naive_variances(ctx, density, grid)  # the same exact slope from an independent reference
+    qi = loglog_slope(grid, ref).slope
+    bad = disagreement("exact slope", "estimator_moments", q, "independent reference", qi, EXACT_AGREEMENT)
     return Recomputed(value=q, interval=band,
-                      methods={"quadrature (estimator_moments, exact)": q, "Monte Carlo (mean over seeds)": est.slope},
+                      methods={"quadrature (estimator_moments, exact)": q, "Monte Carlo (mean over seeds)": est.slope, f"exact: {how}": qi},
                       settings=_settings(r, **{"fit range (natural reading)": FIT_RANGE_FAMILY.natural, "slopes by fit range": alt,
                                                "readings reproducing the printed value": list(fam.reproducing)}),
                       detail=f"Fit over eps in {FIT_RANGE_FAMILY.natural} ({est.n_points} points): exact {q:.4f}, paper-scale band "
                              f"[{band[0]:.4f}, {band[1]:.4f}]; this run's Monte Carlo {est.slope:.4f} [{est.ci[0]:.4f}, {est.ci[1]:.4f}].",
-                      inconclusive_reason=fam.reason)
+                      inconclusive_reason=bad or fam.reason)
 
 
 def hook_leading_constant(ctx: Any, density: str) -> Any:
@@ -341,8 +347,12 @@ def hook_leading_constant(ctx: Any, density: str) -> Any:
     est, q = leading_constant_deviation(r, density)
     lo, hi = est.ci
     i = r.index(density)
-    return Recomputed(value=abs(q),
-                      methods={"quadrature |eps Var/C - 1| (exact)": abs(q), "Monte Carlo |eps Var/C - 1|": abs(est.value)},
+    ref, how = naive_variances(ctx, density, (EPS_REF,))
+    qi = abs(EPS_REF * float(ref[0]) / leading_constant(ctx, density) - 1.0)
+    bad = disagreement("|eps Var/C - 1|", "estimator_moments", abs(q), "independent reference", qi, EXACT_AGREEMENT)
+    return Recomputed(value=abs(q), inconclusive_reason=bad,
+                      methods={"quadrature |eps Var/C - 1| (exact)": abs(q), "Monte Carlo |eps Var/C - 1|": abs(est.value),
+                               f"exact: {how}, C from mpmath": qi},
                       settings=_settings(r, eps=EPS_REF, C="pi rho(b_sing(K*))/(2|K*|^3)"),
                       detail=f"C = {r.leading[i]:.6g}; the exact variance (quadrature) deviates by {q:+.2e}. Monte Carlo: {est.value:+.3g} "
                              f"(95% CI [{lo:+.3g}, {hi:+.3g}]) -- it cannot resolve 0.1% at eps = 1e-5 (relative s.e. ~ (eps M n_seeds)^(-1/2)).")

@@ -1,0 +1,69 @@
+"""The independent exact Var[psi] of fig:variance(a) (issue 11 point 8): Arb closed forms or mpmath, never numerics.
+
+The hooks of :mod:`verify.experiments.variance` judge the exact variance from numerics' graded
+Gauss-Legendre quadrature (numerics.estimators.estimator_moments).  Here the same integrals come from
+the independent references, at the reference K*:
+
+* D1, D2, D4 (piecewise polynomials): the Arb closed form (:func:`proofs_checks.certified.variance.naive_variance`)
+  at the certified K* ball (milliseconds);
+* D3 (truncated normal): mpmath complex pole subtraction
+  (:func:`proofs_checks.naive_variance.subtraction.naive_variance_subtracted`) at mpmath's K* (~25 ms per eps).
+
+:func:`naive_variances` returns the midpoints/values as floats with the method label; a hook compares
+them with its judged value through :func:`verify.experiments.mp_gaps.disagreement` at
+:data:`EXACT_AGREEMENT`.
+
+>>> EXACT_AGREEMENT
+1e-06
+"""
+
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+import numpy as np
+
+__all__ = ["EXACT_AGREEMENT", "naive_variances", "leading_constant"]
+
+#: two exact computations of the same integral (float64 graded Gauss-Legendre ~1e-10 relative, Arb/mpmath
+#: far better) agree to ~1e-10; 1e-6 leaves room for the float64 side, and is far below every tolerance judged
+EXACT_AGREEMENT = 1e-6
+_MP_DIGITS = 12  # mpmath digits for D3: 12 are ~1e-13 against the Arb/float64 values, and cheap
+
+
+def naive_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.ndarray, str]:
+    """(Var[psi](K*, eps) for each eps by an independent reference, the method label); cached per (density, eps)."""
+    from verify.claims import _sources as src
+
+    eps = tuple(float(e) for e in eps)
+
+    def build() -> tuple[np.ndarray, str]:
+        if density == "D3":
+            from proofs_checks.naive_variance.subtraction import naive_variance_subtracted
+
+            md, ks = src.mp_density(ctx, density), src.mp_kstar(ctx, density).k_star
+            vals = [float(naive_variance_subtracted(md, ks, e, dps=_MP_DIGITS)) for e in eps]
+            return np.array(vals), "mpmath complex pole subtraction (proofs_checks.naive_variance.subtraction) at the mpmath K*"
+        import flint
+        from flint import arb
+
+        from proofs_checks.certified import naive_variance, polynomial_density
+        from proofs_checks.references.arb import PREC
+
+        dens, ks = polynomial_density(density), src.arb(ctx, density).k_star
+        with flint.ctx.workprec(PREC):
+            vals = [float(naive_variance(dens, ks, arb(e)).mid()) for e in eps]
+        return np.array(vals), "Arb closed form (proofs_checks.certified.variance) at the certified K*"
+
+    return ctx.cached(("independent naive variance", density, eps), build)
+
+
+def leading_constant(ctx: Any, density: str) -> float:
+    """C = pi rho(b_sing(K*))/(2|K*|^3) from the mpmath density at mpmath's K* (thm:variance-scaling-naive-estimator)."""
+    import mpmath
+
+    from verify.claims import _sources as src
+
+    md, ks = src.mp_density(ctx, density), src.mp_kstar(ctx, density).k_star
+    with mpmath.workdps(20):
+        return float(mpmath.pi * md.pdf(-1 / ks) / (2 * abs(ks) ** 3))
