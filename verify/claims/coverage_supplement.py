@@ -208,20 +208,29 @@ def _sm5(what: str):
 
         r = cached_run(ctx, "sm5")
         if what == "floor":
-            res = np.asarray(r.run("parity_shell").residuals_true, dtype=float)
+            run = r.run("parity_shell")
+            res = np.asarray(run.residuals_true, dtype=float)
             tail = res[7:] if res.size > 7 else res[-1:]
-            return Recomputed(value=float(np.nanmax(tail)), methods={"parity-shell Newton residuals after iteration 6": str([f"{x:.1e}" for x in tail])},
-                              detail="the residual stays at the machine-precision floor after iteration 6.")
+            its = np.asarray(run.iterates, dtype=float)
+            its = its[7:] if its.size > 7 else its[-1:]
+            md = src.mp_density(ctx, "SM5")  # the true residual |J'(K)| at the same iterates, by the mpmath reference
+            mp = float(max(abs(float(mpr.grad(md, float(k), dps=15))) for k in its))
+            return Recomputed(value=max(float(np.nanmax(tail)), mp), methods={"parity-shell Newton residuals after iteration 6": str([f"{x:.1e}" for x in tail]),
+                                                                             "max true residual |mp_reference.grad| at those iterates": mp},
+                              detail="the residual stays at the machine-precision floor after iteration 6 (the larger of numerics' and the mpmath residual).")
         e = np.asarray(r.sweep.errors[what], dtype=float)
+        e2 = np.asarray(r.sweep.errors2[what], dtype=float)  # against the second reference, the mpmath parity shell
         band = {"cutoff": (1e-4, 1e-2), "quadpack": (1e1, 1e2)}[what]
         lo, hi = band[0] * 10 ** -0.5, band[1] * 10 ** 0.5  # "of order": half a decade either way (ORDER_OF_MAGNITUDE_DECADES)
-        inside = float(np.mean((e >= lo) & (e <= hi)))
+        inside = float(min(np.mean((e >= lo) & (e <= hi)), np.mean((e2 >= lo) & (e2 <= hi))))  # both references must agree
         reason = None
         if what == "quadpack" and inside < 1.0:
             reason = (f"the paper does not state the sweep's poles, and the black-box error is erratic in them: here {inside:.0%} of the errors "
                       f"lie in the band (median {np.median(e):.2g}), so 'uniformly of order 1e1-1e2' depends on the unstated sweep")
         return Recomputed(inconclusive_reason=reason, value=inside == 1.0, methods={f"{what} errors: min / median / max": f"{e.min():.2e} / {np.median(e):.2e} / {e.max():.2e}",
-                                                        "fraction of the sweep inside the band": inside},
+                                                        "fraction of the sweep inside the band": inside,
+                                                        "fraction inside, errors vs mp_reference.grad": float(np.mean((e >= lo) & (e <= hi))),
+                                                        "fraction inside, errors vs the mpmath parity shell": float(np.mean((e2 >= lo) & (e2 <= hi)))},
                           passed=inside == 1.0, detail=f"{what}: {inside:.0%} of the {e.size} sweep errors lie within half a decade of [{band[0]:g}, {band[1]:g}].")
 
     return recompute
@@ -239,13 +248,19 @@ def _sm5_extra(what: str):
             half = es.size // 2
             # "degrade as the pole nears the endpoint": a trend, not strict monotonicity (the 60-pole sweep has a
             # dip near mid-support): the errors of the half of the sweep nearest b_max exceed those of the half
-            # nearest mid-support (medians), and the last pole's error is in the top quarter
-            ok = bool(np.median(es[half:]) > np.median(es[:half]) and es[-1] >= np.quantile(es, 0.75))
+            # nearest mid-support (medians), and the last pole's error is in the top quarter -- against both references
+
+            def trend(x: np.ndarray) -> bool:
+                return bool(np.median(x[half:]) > np.median(x[:half]) and x[-1] >= np.quantile(x, 0.75))
+
+            e2 = np.asarray(r.sweep.errors2["cutoff"])[order]
+            ok = trend(es) and trend(e2)
             monotone = bool(np.all(np.diff(es) > 0))
             rho = src.density(ctx, "D2")
             pred = [2e-3 * abs(float(rho.pdf(b) + b * rho.dpdf(b)) * b) for b in bs[order][-1:]]  # 2h |f'(b_s)/K| with f = b rho, 1/|K| = b_s
             return Recomputed(value=ok, methods={"cutoff errors, pole from mid-support to b_max": str([f"{x:.2e}" for x in es]),
                                                  "median error, half nearest b_max / half nearest mid-support": float(np.median(es[half:]) / np.median(es[:half])),
+                                                 "the same ratio, errors vs the mpmath parity shell": float(np.median(e2[half:]) / np.median(e2[:half])),
                                                  "2h|f'(b_s)|/|K| at the last pole": pred[0]}, passed=ok,
                               detail=(f"the cutoff error's trend along the {es.size}-pole sweep rises toward b_max (strictly monotone: "
                                       f"{'yes' if monotone else 'no'}); its size matches the excluded linear term 2h|f'(b_s)/K| of the "
@@ -266,8 +281,13 @@ def _sm6_monotone(ctx: AuditContext) -> Recomputed:
     r = cached_run(ctx, "sm6")
     keep = np.asarray(r.deltas) <= 0.20 + 1e-12  # the sentence's range, 0.05..0.20 (at 0.25 mu0 < 0: sm6.basin.mu0_positive)
     c = np.asarray(r.condition_number)[keep]
-    ok = bool(np.all(np.diff(c) > 0))
-    return Recomputed(value=ok, methods={f"L0/mu0 at delta = {d:.2f}": float(x) for d, x in zip(np.asarray(r.deltas)[keep], c)}, passed=ok,
+    from proofs_checks.certified import hessian_extremes  # the certified ratio (Arb branch and bound on H's Taylor series)
+
+    balls = [hessian_extremes("D2", f"{d:.2f}")[2] for d in np.asarray(r.deltas)[keep]]
+    ok_arb = all(bool(a < b) for a, b in zip(balls[:-1], balls[1:]))  # certified strict increase
+    ok = bool(np.all(np.diff(c) > 0)) and ok_arb
+    arb_m = {f"L0/mu0 at delta = {d:.2f} (Arb certified, proofs_checks.certified)": float(b.mid()) for d, b in zip(np.asarray(r.deltas)[keep], balls)}
+    return Recomputed(value=ok, methods={f"L0/mu0 at delta = {d:.2f}": float(x) for d, x in zip(np.asarray(r.deltas)[keep], c)} | arb_m, passed=ok,
                       detail="the condition number L0/mu0 of N_delta (D2) increases with delta over the sweep points in [0.05, 0.20].")
 
 
