@@ -94,9 +94,13 @@ def _l3_scaling(ctx: AuditContext) -> Recomputed:
     for n in src.DENSITIES:
         rho = src.density(ctx, n)
         k_lo, d0 = _k_lo(rho), 0.01
-        H = _h1(rho, np.linspace(k_lo + d0, -d0, 2001))
+        Kg = np.linspace(k_lo + d0, -d0, 2001)
+        H = _h1(rho, Kg)
         methods[f"{n}: mu1 = min H1 on [k_lo + 0.01, -0.01]"] = float(H.min())
-        worst = min(worst, float(H.min()))
+        # the same Hessian of J_1 at the grid's argmin by the mpmath reference: mu1 <= 0 is concluded only when both say so
+        hm = float(ppre.hessian_j1(src.mp_density(ctx, n), float(Kg[int(np.argmin(H))]), dps=15))
+        methods[f"{n}: H1 at that argmin (mpmath)"] = hm
+        worst = min(worst, max(float(H.min()), hm))
     return Recomputed(value=worst, methods=methods,
                       detail="With L3's d0 = dist(K_0, boundary of K_stab), K_0 = [k_lo + d0, -d0] contains gains where d^2 J_1/dK^2 < 0 "
                              "(left of about -2.06) for every d0 <= 0.01: mu1 <= 0, so mu1 = Omega(d0^2) fails for this d0.")
