@@ -152,11 +152,20 @@ def _cauchy_variance_uniform(ctx: AuditContext) -> Recomputed:
     d = _comparison(ctx)
     growth = d.cauchy_var_naive[-1] / d.cauchy_var_naive[0]
     flat = max(d.cauchy_var_paired) / min(d.cauchy_var_paired)
-    holds = growth > 10 * (d.eps[0] / d.eps[-1]) ** 0.5 and flat < 2.0
+    from verify.experiments.variance_reference import naive_variances, paired_variances
+
+    # the same two variances by the independent Arb closed forms at the certified K* (numerics: at K_eps*): the
+    # criterion must hold for both
+    vn, how = naive_variances(ctx, d.density, d.eps)
+    vp, _ = paired_variances(ctx, d.density, d.eps)
+    holds_ref = vn[-1] / vn[0] > 10 * (d.eps[0] / d.eps[-1]) ** 0.5 and max(vp) / min(vp) < 2.0
+    holds = growth > 10 * (d.eps[0] / d.eps[-1]) ** 0.5 and flat < 2.0 and bool(holds_ref)
     return Recomputed(
         value="holds" if holds else "fails",
         methods={f"Var psi, eps={e:g}": v for e, v in zip(d.eps, d.cauchy_var_naive)}
-        | {f"Var psi~, eps={e:g}": v for e, v in zip(d.eps, d.cauchy_var_paired)},
+        | {f"Var psi~, eps={e:g}": v for e, v in zip(d.eps, d.cauchy_var_paired)}
+        | {f"Var psi, eps={e:g} ({how})": float(v) for e, v in zip(d.eps, vn)}
+        | {f"Var psi~, eps={e:g} (Arb, at the certified K*)": float(v) for e, v in zip(d.eps, vp)},
         passed=holds,
         detail=f"Cauchy form: Var[psi] grows {growth:.3g}x from eps={d.eps[0]:g} to {d.eps[-1]:g} while Var[psi~] stays within a "
                f"factor {flat:.3g}: the parity structure the paper credits to this regularization gives an O(1) estimator.",

@@ -149,6 +149,12 @@ def _integrator_family():
 INTEGRATOR_FAMILY = _integrator_family()
 
 
+def _mp_h4(ctx) -> float:
+    from verify.claims import _sources as src
+
+    return float(src.mp_kstar(ctx, "D4").hessian)
+
+
 def hook_kink_unaware_hessian(ctx, paper_value: Optional[float] = None, printed: Optional[str] = None):
     """SM6: what a kink-unaware integrator returns for H_4; the integrator is the open setting
     :data:`INTEGRATOR_FAMILY` (``paper_value``/``printed``: the claim's number, for the family rule)."""
@@ -172,7 +178,9 @@ def hook_kink_unaware_hessian(ctx, paper_value: Optional[float] = None, printed:
     return Recomputed(
         value=u["fixed_panels_no_kink"],
         methods={"parity-shell Gauss-Legendre without the break-point": u["fixed_panels_no_kink"],
-                 "adaptive QUADPACK (Cauchy weight) without break-points": u["quadpack_cauchy_no_points"]},
+                 "adaptive QUADPACK (Cauchy weight) without break-points": u["quadpack_cauchy_no_points"],
+                 # what a convergent integrator must return, kink or no kink: the true H_4 (mpmath, split at the kink)
+                 "the true H_4 (mp_reference.hessian at mpmath's K*)": _mp_h4(ctx)},
         settings={"K*": r.k_star_d4, "boundary term": "numerics.hessian_parts(...).boundary (0 for D4)",
                   "integrator (natural reading)": INTEGRATOR_FAMILY.natural},
         detail=f"Kink-aware H_4 = {r.hessian_kink_aware:.6g} (numerics.hessian), {u['quadpack_cauchy_split']:.6g} (QUADPACK split at b = 1), "

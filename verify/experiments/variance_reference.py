@@ -23,7 +23,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-__all__ = ["EXACT_AGREEMENT", "naive_variances", "leading_constant"]
+__all__ = ["EXACT_AGREEMENT", "naive_variances", "paired_variances", "leading_constant"]
 
 #: two exact computations of the same integral (float64 graded Gauss-Legendre ~1e-10 relative, Arb/mpmath
 #: far better) agree to ~1e-10; 1e-6 leaves room for the float64 side, and is far below every tolerance judged
@@ -56,6 +56,28 @@ def naive_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.nd
         return np.array(vals), "Arb closed form (proofs_checks.certified.variance) at the certified K*"
 
     return ctx.cached(("independent naive variance", density, eps), build)
+
+
+def paired_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.ndarray, str]:
+    """(Var[psi~](K*, eps) for each eps, the label): the Arb closed form off S_K + acb.integral on it
+    (:func:`proofs_checks.certified.variance.paired_variance`) at the certified K*; D1, D2, D4 only."""
+    from verify.claims import _sources as src
+
+    eps = tuple(float(e) for e in eps)
+
+    def build() -> tuple[np.ndarray, str]:
+        import flint
+        from flint import arb
+
+        from proofs_checks.certified import paired_variance, polynomial_density
+        from proofs_checks.references.arb import PREC
+
+        dens, ks = polynomial_density(density), src.arb(ctx, density).k_star
+        with flint.ctx.workprec(PREC):
+            vals = [float(paired_variance(dens, ks, arb(e)).mid()) for e in eps]
+        return np.array(vals), "Arb (proofs_checks.certified.variance) at the certified K*"
+
+    return ctx.cached(("independent paired variance", density, eps), build)
 
 
 def leading_constant(ctx: Any, density: str) -> float:
