@@ -98,9 +98,24 @@ def _rs_estimation(ctx: AuditContext) -> Recomputed:
     inf_thetas = [t for t, v in zip(d.theta, d.rs_numerator_var) if not math.isfinite(v)]
     fin = [(t, v) for t, v in zip(d.theta, d.rs_numerator_var) if math.isfinite(v)]
     holds = bool(inf_thetas) and all(t <= 0.5 for t in inf_thetas) and all(t > 0.5 for t, _ in fin)
+    # independently: near the pole the integrand of E[(|v|^theta B/v)^2] is rho(b_s) b_s^2 |K|^(2theta-2) |b - b_s|^(2theta-2),
+    # so it diverges iff 2 theta - 2 <= -1 (exact rationals); where finite, its value by mpmath at mpmath's K*
+    from fractions import Fraction
+
+    diverges = {t: 2 * Fraction(t).limit_denominator(10**6) - 2 <= -1 for t in d.theta}
+    md, km = src.mp_density(ctx, d.density), src.mp_kstar(ctx, d.density).k_star
+    with mpmath.workdps(15):
+        pts = [md.lo, -1 / km, md.hi]
+        mpvar = {t: float(mpmath.quad(lambda b: md.pdf(b) * b * b * abs(1 + b * km) ** (2 * t - 2), pts)
+                          - mpmath.quad(lambda b: md.pdf(b) * b * abs(1 + b * km) ** t / (1 + b * km), pts) ** 2)
+                 for t in d.theta if not diverges[t]}
+    holds = holds and all(diverges[t] == (not math.isfinite(v)) for t, v in zip(d.theta, d.rs_numerator_var)) and all(
+        math.isfinite(v) and v > 0 for v in mpvar.values())
     return Recomputed(
         value="holds" if holds else "fails",
         methods={f"Var single-sample numerator, theta={t:g}": v for t, v in zip(d.theta, d.rs_numerator_var)}
+        | {f"exact rationals: 2 theta - 2 <= -1 (divergent), theta={t:g}": str(v) for t, v in diverges.items()}
+        | {f"Var single-sample numerator at mpmath's K* (mpmath), theta={t:g}": v for t, v in mpvar.items()}
         | {f"MC Var ratio estimator (batch {d.rs_batch}), theta={t:g}": v for t, v in zip(d.theta, d.rs_ratio_var)},
         passed=holds,
         detail="The single-sample numerator |v|^theta B/v of the beta^theta gradient has infinite variance at K* for every "
