@@ -157,7 +157,11 @@ def _thm_vs_alg2_R(ctx: AuditContext) -> Recomputed:
 
 
 def _sd_rate(ctx: AuditContext) -> Recomputed:
-    return sd_error_slope(ctx, src.density(ctx, "D2"))
+    md = src.mp_density(ctx, "D2")  # sigma_B = sqrt(E B^2 - (E B)^2) by mpmath quadrature of the paper's density
+    with mpmath.workdps(20):
+        m1, m2 = (mpmath.quad(lambda b, k=k: md.pdf(b) * b**k, [md.lo, md.hi]) for k in (1, 2))
+        sigma = float(mpmath.sqrt(m2 - m1 * m1))
+    return sd_error_slope(ctx, src.density(ctx, "D2"), ("mpmath quadrature of rho (mp_reference density)", sigma))
 
 
 def _ny(which: str):

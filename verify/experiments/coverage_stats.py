@@ -22,7 +22,7 @@ True
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Optional
 
 import mpmath
 import numpy as np
@@ -46,17 +46,31 @@ def _slope_rec(x, Y, seed: np.random.SeedSequence, what: str, settings: dict) ->
                       settings=settings)
 
 
-def sd_error_slope(ctx: AuditContext, rho: Any) -> Recomputed:
-    """|stdev(B_1..B_n) - sigma_B| (ddof = 1, as Algorithm 2) for n = 2^7..2^13 (quick: ..2^12), slope in n (vectorized over seeds)."""
+def sd_error_slope(ctx: AuditContext, rho: Any, sigma_ref: Optional[tuple[str, float]] = None) -> Recomputed:
+    """|stdev(B_1..B_n) - sigma_B| (ddof = 1, as Algorithm 2) for n = 2^7..2^13 (quick: ..2^12), slope in n (vectorized over seeds).
+    ``sigma_ref`` = (label, sigma_B from an independent reference): the same slope with that sigma_B is a second method, and a
+    disagreement beyond SLOPE_AGREEMENT makes the claim inconclusive."""
     reps = 32 if ctx.quick else 400
     ns = 2 ** np.arange(7, 13) if ctx.quick else 2 ** np.arange(7, 14)
     rng = np.random.default_rng(seed_sequence(ctx.seed, 5301))
     sigma = float(rho.std())
-    Y = np.empty((reps, ns.size))
+    Y, S = np.empty((reps, ns.size)), np.empty((reps, ns.size))
     for j, n in enumerate(ns):
         x = np.asarray(rho.sample(rng, reps * int(n)), float).reshape(reps, int(n))
-        Y[:, j] = np.abs(x.std(axis=1, ddof=1) - sigma)
-    return _slope_rec(ns, Y, seed_sequence(ctx.seed, 5302), "|sigma_hat - sigma|", {"n": ns.tolist(), "seeds": reps})
+        S[:, j] = x.std(axis=1, ddof=1)
+        Y[:, j] = np.abs(S[:, j] - sigma)
+    rec = _slope_rec(ns, Y, seed_sequence(ctx.seed, 5302), "|sigma_hat - sigma|", {"n": ns.tolist(), "seeds": reps})
+    if sigma_ref is None:
+        return rec
+    import dataclasses
+
+    from verify.experiments.mp_gaps import SLOPE_AGREEMENT, disagreement
+    from verify.experiments.stats import loglog_slope
+
+    lab, sref = sigma_ref
+    v = loglog_slope(ns, np.median(np.abs(S - sref), axis=0)).slope
+    return dataclasses.replace(rec, methods={**rec.methods, f"the same slope with sigma_B by {lab}": v},
+                               inconclusive_reason=disagreement("slope", "numerics sigma_B", rec.value, lab, v, SLOPE_AGREEMENT))
 
 
 def mle_nu_prime(ctx: AuditContext) -> Recomputed:
