@@ -83,7 +83,19 @@ def _bias_vs_floor(ctx: AuditContext) -> Recomputed:
     sg = cached_run(ctx, "sgd")  # the fig:sgd-rate experiment (shared): the plotted tail-averaged gaps themselves
     i = sg.index("D2")
     measured = float(np.median(sg.gap_tail[i], axis=0)[-1])
-    return Recomputed(value=bias / floor_mu0, methods={f"median tail-averaged gap at n = {int(sg.checkpoints[-1])} (fig:sgd-rate experiment)": measured,"C_b eps (D2, eps = 1e-5)": bias, "sigma*^2(K*)/(2 mu0 n) at n = 1.2e5": floor_mu0,
+    # the same ratio from the independent references: C_b by mpmath at mpmath's K*, sigma^2 = Var[psi~] and mu0 in Arb
+    from proofs_checks.certified import hessian_extremes
+    from verify.experiments.mp_gaps import RATIO_AGREEMENT, disagreement
+    from verify.experiments.variance_reference import paired_variances
+
+    md, km = src.mp_density(ctx, "D2"), src.mp_kstar(ctx, "D2").k_star
+    cb_mp = float(mpmath.pi * md.pdf(-1 / km) / abs(km))
+    s2_arb = float(paired_variances(ctx, "D2", (EPS_FIG,))[0][0])
+    mu0_arb = float(hessian_extremes("D2", "0.14")[0].mid())
+    ref = cb_mp * EPS_FIG / (s2_arb / (2 * mu0_arb * n_max))
+    bad = disagreement("C_b eps / noise floor", "numerics", bias / floor_mu0, "mpmath C_b, Arb sigma^2 and mu0", ref, RATIO_AGREEMENT, relative=True)
+    return Recomputed(value=bias / floor_mu0, inconclusive_reason=bad, methods={
+                                                       "C_b eps / floor (mpmath C_b at mpmath's K*, Arb Var[psi~] and mu0)": ref,f"median tail-averaged gap at n = {int(sg.checkpoints[-1])} (fig:sgd-rate experiment)": measured,"C_b eps (D2, eps = 1e-5)": bias, "sigma*^2(K*)/(2 mu0 n) at n = 1.2e5": floor_mu0,
                                                        "sigma*^2(K*)/(2 H n) at n = 1.2e5": floor_H, "(H/2)(K_eps* - K*)^2": eff},
                       detail=f"C_b eps = {bias:.2e} exceeds the noise floor sigma^2/(2 mu0 n) = {floor_mu0:.2e} at the last plotted n by a factor "
                              f"{bias / floor_mu0:.0f} (factor {bias / (floor_mu0 * 10):.0f} at the first plotted n = 1.2e4). "
