@@ -52,7 +52,7 @@ from numerics.estimators import estimator_moments
 from numerics.streams import DirectStream
 from verify.experiments.mp_gaps import disagreement
 from verify.experiments.variance_mc import CHUNK_ELEMENTS, mc_moments
-from verify.experiments.variance_reference import EXACT_AGREEMENT, leading_constant, naive_variances
+from verify.experiments.variance_reference import EXACT_AGREEMENT, leading_constant, naive_variances, paired_variances
 from verify.experiments.stats import ScalarEstimate, SlopeEstimate, bootstrap_slope, bootstrap_statistic, loglog_slope, seed_sequence
 from verify.readings import ReadingFamily, judge_family, reproduced
 
@@ -366,7 +366,10 @@ def hook_plateau(ctx: Any, density: str) -> Any:
     est, q = paired_plateau(r, density)
     u = paired_unbiasedness(r, density)
     band = paper_scale_band(r, q, est.ci)
-    return Recomputed(value=q, interval=band, methods={"quadrature (estimator_moments, exact)": q, "Monte Carlo": est.value},
+    ref, how = paired_variances(ctx, density, (EPS_REF,))
+    bad = disagreement("Var[psi~]", "estimator_moments", q, "independent reference", float(ref[0]), EXACT_AGREEMENT, relative=True)
+    return Recomputed(value=q, interval=band, methods={"quadrature (estimator_moments, exact)": q, "Monte Carlo": est.value,
+                                                       f"exact: {how}": float(ref[0])}, inconclusive_reason=bad,
                       settings=_settings(r, eps=EPS_REF),
                       detail=f"Var[psi~](1e-5) = {q:.5f} (exact; paper-scale band [{band[0]:.4f}, {band[1]:.4f}]), Monte Carlo {est.value:.4f} "
                              f"[{est.ci[0]:.4f}, {est.ci[1]:.4f}]. Unbiasedness: MC mean {u['mc_mean']:.3g} +- {u['mc_se']:.2g} vs dJ_eps/dK = "
@@ -380,7 +383,11 @@ def hook_reduction(ctx: Any, density: str) -> Any:
     r = cached_run(ctx, "variance")
     est, q = reduction_factor(r, density)
     band = paper_scale_band(r, q, est.ci)
-    return Recomputed(value=q, interval=band, methods={"quadrature (exact)": q, "Monte Carlo": est.value},
+    (vn, hn), (vp, hp) = naive_variances(ctx, density, (EPS_REF,)), paired_variances(ctx, density, (EPS_REF,))
+    qi = float(vn[0] / vp[0])
+    bad = disagreement("Var[psi]/Var[psi~]", "estimator_moments", q, "independent references", qi, EXACT_AGREEMENT, relative=True)
+    return Recomputed(value=q, interval=band, methods={"quadrature (exact)": q, "Monte Carlo": est.value, f"exact: {hn} / {hp}": qi},
+                      inconclusive_reason=bad,
                       settings=_settings(r, eps=EPS_REF),
                       detail=f"Var[psi]/Var[psi~] at eps = 1e-5: exact {q:.4g} (paper-scale band [{band[0]:.3g}, {band[1]:.3g}]), "
                              f"Monte Carlo {est.value:.3g} [{est.ci[0]:.3g}, {est.ci[1]:.3g}].")

@@ -60,12 +60,19 @@ def naive_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.nd
 
 def paired_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.ndarray, str]:
     """(Var[psi~](K*, eps) for each eps, the label): the Arb closed form off S_K + acb.integral on it
-    (:func:`proofs_checks.certified.variance.paired_variance`) at the certified K*; D1, D2, D4 only."""
+    (:func:`proofs_checks.certified.variance.paired_variance`) at the certified K* for D1, D2, D4; mpmath
+    (:func:`proofs_checks.mp_paired_variance.paired_variance_mp`, ~0.14 s per eps) at mpmath's K* for D3."""
     from verify.claims import _sources as src
 
     eps = tuple(float(e) for e in eps)
 
     def build() -> tuple[np.ndarray, str]:
+        if density == "D3":
+            from proofs_checks.mp_paired_variance import paired_variance_mp
+
+            md, ks = src.mp_density(ctx, density), src.mp_kstar(ctx, density).k_star
+            vals = [float(paired_variance_mp(md, ks, e, dps=_MP_DIGITS)) for e in eps]
+            return np.array(vals), "mpmath (proofs_checks.mp_paired_variance) at the mpmath K*"
         import flint
         from flint import arb
 
