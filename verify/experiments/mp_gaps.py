@@ -13,8 +13,8 @@ Example
 -------
 >>> disagreement("slope", "numerics", -1.0, "mpmath", -1.0 + 1e-6, 1e-3) is None
 True
->>> disagreement("slope", "numerics", -1.0, "mpmath", -0.9, 1e-3)[:52]
-'the independent method disagrees: slope numerics -1 v'
+>>> disagreement("slope", "numerics", -1.0, "mpmath", -0.9, 1e-3).split(";")[0]
+'the independent method disagrees: slope numerics -1 vs mpmath -0.9 (difference 0.1 > 0.001)'
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from typing import Any, Mapping, Optional
 
 import numpy as np
 
-__all__ = ["GAP_NODES", "GAP_HOLDOUT_TOL", "SLOPE_AGREEMENT", "RATIO_AGREEMENT", "mp_gap_at", "mp_gap_reference", "mp_gaps_of", "disagreement"]
+__all__ = ["reference_density", "reference_kstar", "reference_arb", "GAP_NODES", "GAP_HOLDOUT_TOL", "SLOPE_AGREEMENT", "RATIO_AGREEMENT", "mp_gap_at", "mp_gap_reference", "mp_gaps_of", "disagreement"]
 
 #: Chebyshev nodes per piece of the mpmath gap interpolant (~0.1-0.25 s per density at 18 digits)
 GAP_NODES = 10
@@ -39,17 +39,39 @@ SLOPE_AGREEMENT = 1e-3
 RATIO_AGREEMENT = 1e-3
 
 
+# The accessors of verify.claims._sources, with the same cache keys (one computation per audit): verify.experiments
+# cannot import verify.claims (which imports it).
+def reference_density(ctx: Any, name: str) -> Any:
+    """proofs_checks.references.mp.mp_density(name), cached."""
+    from proofs_checks.references import mp as mpr
+
+    return ctx.cached(("mp_density", name), lambda: mpr.mp_density(name))
+
+
+def reference_kstar(ctx: Any, name: str) -> Any:
+    """proofs_checks.references.mp.k_star at ctx.mp_dps (K*, J*, H* in mpmath), cached."""
+    from proofs_checks.references import mp as mpr
+
+    return ctx.cached(("mp_kstar", name, ctx.mp_dps), lambda: mpr.k_star(reference_density(ctx, name), dps=ctx.mp_dps))
+
+
+def reference_arb(ctx: Any, name: str) -> Any:
+    """proofs_checks.references.arb.enclosures(name): certified balls of K*, H*, J*, cached."""
+    from proofs_checks.references.arb import enclosures
+
+    return ctx.cached(("arb", name), lambda: enclosures(name))
+
+
 def mp_gap_reference(ctx: Any, density: str, K: np.ndarray) -> Any:
     """The :class:`proofs_checks.mp_gap.MpGap` of ``density`` over the range of ``K`` (cached per range)."""
     from proofs_checks.mp_gap import mp_gap
-    from verify.claims import _sources as src
 
     k = np.asarray(K, dtype=float)
     lo, hi = float(np.min(k)), float(np.max(k))
     pad = max(1e-9, 1e-6 * (hi - lo))
     lo, hi = lo - pad, hi + pad
-    ks = src.mp_kstar(ctx, density).k_star
-    return ctx.cached(("mp_gap", density, lo, hi, GAP_NODES), lambda: mp_gap(src.mp_density(ctx, density), ks, lo, hi, nodes=GAP_NODES))
+    ks = reference_kstar(ctx, density).k_star
+    return ctx.cached(("mp_gap", density, lo, hi, GAP_NODES), lambda: mp_gap(reference_density(ctx, density), ks, lo, hi, nodes=GAP_NODES))
 
 
 def mp_gap_at(ctx: Any, density: str, K: np.ndarray) -> tuple[np.ndarray, Any]:

@@ -75,13 +75,13 @@ def _mp_gaps(ctx, r: SGDResult, density: str) -> dict:
     """The run's gaps recomputed with the mpmath reference (issue 11 point 8): the exact J(K) - J* (mpmath J and
     K*, :func:`verify.experiments.mp_gaps.mp_gap_at`) and the paper's (H/2)(K - K*)^2 with mpmath's K* and H, of
     the tail-averaged and raw iterates at the checkpoints and of the dense tail path (one interpolant per density)."""
-    from verify.claims import _sources as src
+    from verify.experiments import mp_gaps as src  # the cached reference accessors
 
     def build() -> dict:
         i = r.index(density)
         parts = [r.k_tail[i], r.k_raw[i]] + ([r.tail_dense_k[i]] if r.tail_dense_k is not None else [])
         gaps, ref = mp_gap_at(ctx, density, np.concatenate([p.ravel() for p in parts]))
-        km = src.mp_kstar(ctx, density)
+        km = src.reference_kstar(ctx, density)
         ks, H = float(km.k_star), float(km.hessian)
         out, at = {"ref": ref}, 0
         for key, p in zip(("tail", "raw", "dense"), parts):

@@ -150,9 +150,9 @@ INTEGRATOR_FAMILY = _integrator_family()
 
 
 def _mp_h4(ctx) -> float:
-    from verify.claims import _sources as src
+    from verify.experiments import mp_gaps as src  # the cached reference accessors
 
-    return float(src.mp_kstar(ctx, "D4").hessian)
+    return float(src.reference_kstar(ctx, "D4").hessian)
 
 
 def hook_kink_unaware_hessian(ctx, paper_value: Optional[float] = None, printed: Optional[str] = None):

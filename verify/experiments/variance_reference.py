@@ -33,7 +33,7 @@ _MP_DIGITS = 12  # mpmath digits for D3: 12 are ~1e-13 against the Arb/float64 v
 
 def naive_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.ndarray, str]:
     """(Var[psi](K*, eps) for each eps by an independent reference, the method label); cached per (density, eps)."""
-    from verify.claims import _sources as src
+    from verify.experiments import mp_gaps as src  # the cached reference accessors
 
     eps = tuple(float(e) for e in eps)
 
@@ -41,7 +41,7 @@ def naive_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.nd
         if density == "D3":
             from proofs_checks.naive_variance.subtraction import naive_variance_subtracted
 
-            md, ks = src.mp_density(ctx, density), src.mp_kstar(ctx, density).k_star
+            md, ks = src.reference_density(ctx, density), src.reference_kstar(ctx, density).k_star
             vals = [float(naive_variance_subtracted(md, ks, e, dps=_MP_DIGITS)) for e in eps]
             return np.array(vals), "mpmath complex pole subtraction (proofs_checks.naive_variance.subtraction) at the mpmath K*"
         import flint
@@ -50,7 +50,7 @@ def naive_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.nd
         from proofs_checks.certified import naive_variance, polynomial_density
         from proofs_checks.references.arb import PREC
 
-        dens, ks = polynomial_density(density), src.arb(ctx, density).k_star
+        dens, ks = polynomial_density(density), src.reference_arb(ctx, density).k_star
         with flint.ctx.workprec(PREC):
             vals = [float(naive_variance(dens, ks, arb(e)).mid()) for e in eps]
         return np.array(vals), "Arb closed form (proofs_checks.certified.variance) at the certified K*"
@@ -62,7 +62,7 @@ def paired_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.n
     """(Var[psi~](K*, eps) for each eps, the label): the Arb closed form off S_K + acb.integral on it
     (:func:`proofs_checks.certified.variance.paired_variance`) at the certified K* for D1, D2, D4; mpmath
     (:func:`proofs_checks.mp_paired_variance.paired_variance_mp`, ~0.14 s per eps) at mpmath's K* for D3."""
-    from verify.claims import _sources as src
+    from verify.experiments import mp_gaps as src  # the cached reference accessors
 
     eps = tuple(float(e) for e in eps)
 
@@ -70,7 +70,7 @@ def paired_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.n
         if density == "D3":
             from proofs_checks.mp_paired_variance import paired_variance_mp
 
-            md, ks = src.mp_density(ctx, density), src.mp_kstar(ctx, density).k_star
+            md, ks = src.reference_density(ctx, density), src.reference_kstar(ctx, density).k_star
             vals = [float(paired_variance_mp(md, ks, e, dps=_MP_DIGITS)) for e in eps]
             return np.array(vals), "mpmath (proofs_checks.mp_paired_variance) at the mpmath K*"
         import flint
@@ -79,7 +79,7 @@ def paired_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.n
         from proofs_checks.certified import paired_variance, polynomial_density
         from proofs_checks.references.arb import PREC
 
-        dens, ks = polynomial_density(density), src.arb(ctx, density).k_star
+        dens, ks = polynomial_density(density), src.reference_arb(ctx, density).k_star
         with flint.ctx.workprec(PREC):
             vals = [float(paired_variance(dens, ks, arb(e)).mid()) for e in eps]
         return np.array(vals), "Arb (proofs_checks.certified.variance) at the certified K*"
@@ -91,8 +91,8 @@ def leading_constant(ctx: Any, density: str) -> float:
     """C = pi rho(b_sing(K*))/(2|K*|^3) from the mpmath density at mpmath's K* (thm:variance-scaling-naive-estimator)."""
     import mpmath
 
-    from verify.claims import _sources as src
+    from verify.experiments import mp_gaps as src  # the cached reference accessors
 
-    md, ks = src.mp_density(ctx, density), src.mp_kstar(ctx, density).k_star
+    md, ks = src.reference_density(ctx, density), src.reference_kstar(ctx, density).k_star
     with mpmath.workdps(20):
         return float(mpmath.pi * md.pdf(-1 / ks) / (2 * abs(ks) ** 3))
