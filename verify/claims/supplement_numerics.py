@@ -15,7 +15,7 @@ import numerics
 from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims._build import grid_hessians, hessian_value, kstar_value, numerics_kstar
-from verify.experiments import sgd_rate_claims, sm5_quadrature, sm6_auxiliary, variance
+from verify.experiments import sgd_rate_claims, sm5_quadrature, sm5_residuals, sm6_auxiliary, variance
 from verify.model import FROM_QUOTE, AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
@@ -163,44 +163,13 @@ def claims() -> list[Claim]:
         Claim(id="sm5.newton.parity_residual", ref="fig:SM-quadrature(b); SM5 'Newton-on-PV'",
               statement="Parity-shell Newton reaches residual {printed} by iteration 6.",
               kind="inequality", section="SM5", printed=FROM_QUOTE, relation="<=",
-              recompute=partial(_newton_residual, scheme="parity_shell")),
+              recompute=partial(sm5_residuals.hook_newton_residual, scheme="parity_shell")),
         Claim(id="sm5.newton.naive_residual", ref="fig:SM-quadrature(b); SM5",
               statement="Naive black-box Newton: residual fluctuates near {printed} for twelve iterations.",
               kind="value", section="SM5", printed=FROM_QUOTE, rule="value.approx",
-              recompute=partial(_newton_residual, scheme="naive")),
+              recompute=partial(sm5_residuals.hook_newton_residual, scheme="naive")),
     ]
     return out
-
-
-def _newton_residual(ctx: AuditContext, scheme: str) -> Recomputed:
-    """sm5_quadrature.hook_newton_residual, with the true residual |J'(K)| at the same iterates by the mpmath
-    reference (mp_reference.grad on SM5): for the parity shell the value is the larger of the scheme's and the
-    mpmath residual at iteration 6 (a residual 'reached' must be reached by the true gradient too)."""
-    import dataclasses
-    import math
-
-    import numpy as np
-
-    from verify.experiments import cached_run
-
-    rec = sm5_quadrature.hook_newton_residual(ctx, scheme)
-    r, md = cached_run(ctx, "sm5"), src.mp_density(ctx, "SM5")
-
-    def true(k: float) -> float:
-        return abs(float(mpr.grad(md, float(k), dps=15))) if math.isfinite(k) and md.lo < -1 / k < md.hi else math.nan
-
-    if scheme == "parity_shell":
-        its = r.run("parity_shell").iterates
-        mp = true(its[6] if its.size > 6 else its[-1])
-        return dataclasses.replace(rec, value=max(float(rec.value), mp),
-                                   methods={**rec.methods, "true residual |mp_reference.grad| at iterate 6 (midpoint start)": mp})
-    vals = []
-    for n in r.newton:  # the iterates whose true residuals the hook's median is over (finite own residuals)
-        ro = n.residuals_own[1:sm5_quadrature.NEWTON_ITERS + 1]
-        if n.scheme == "naive" and ro.size and np.all(np.isfinite(ro)):
-            vals.extend(true(k) for k in n.iterates[1:sm5_quadrature.NEWTON_ITERS + 1])
-    mp = float(np.nanmedian(vals))
-    return dataclasses.replace(rec, methods={**rec.methods, "true residual |mp_reference.grad| at its iterates": mp})
 
 
 def _tau_kstar(ctx: AuditContext) -> Recomputed:
