@@ -26,8 +26,12 @@ import numpy as np
 
 __all__ = ["reference_density", "reference_kstar", "reference_arb", "GAP_NODES", "GAP_HOLDOUT_TOL", "SLOPE_AGREEMENT", "RATIO_AGREEMENT", "mp_gap_at", "mp_gap_reference", "mp_gaps_of", "disagreement"]
 
-#: Chebyshev nodes per piece of the mpmath gap interpolant (~0.1-0.25 s per density at 18 digits)
-GAP_NODES = 10
+#: Chebyshev nodes per piece of the mpmath gap interpolant (~20 ms per node at 18 digits): 8 on a range of
+#: width <= 0.1 (held-out error <= 3e-6 on the paper's densities), 12 on a wider one (up to all of N_0.14:
+#: <= 2e-5, D1, whose J is singular 0.03 beyond its end)
+GAP_NODES = (8, 12)
+#: the half-width of N_delta of section 6, onto which every run of these experiments is projected
+BASIN_DELTA = 0.14
 #: the interpolant is trusted when its held-out relative error is below this: a relative gap error e
 #: moves a log-log slope by ~e, far below the 1e-3 agreement asked of a slope
 GAP_HOLDOUT_TOL = 1e-4
@@ -71,7 +75,11 @@ def mp_gap_reference(ctx: Any, density: str, K: np.ndarray) -> Any:
     pad = max(1e-9, 1e-6 * (hi - lo))
     lo, hi = lo - pad, hi + pad
     ks = reference_kstar(ctx, density).k_star
-    return ctx.cached(("mp_gap", density, lo, hi, GAP_NODES), lambda: mp_gap(reference_density(ctx, density), ks, lo, hi, nodes=GAP_NODES))
+    c_lo, c_hi = float(ks) - BASIN_DELTA - 1e-6, float(ks) + BASIN_DELTA + 1e-6
+    if hi - lo > 0.1 and c_lo <= lo and hi <= c_hi:  # a wide range inside N_0.14 (every run is projected onto it): all
+        lo, hi = c_lo, c_hi                           # of N_0.14, one interpolant shared by every experiment
+    n = GAP_NODES[0] if hi - lo <= 0.1 else GAP_NODES[1]
+    return ctx.cached(("mp_gap", density, lo, hi, n), lambda: mp_gap(reference_density(ctx, density), ks, lo, hi, nodes=n))
 
 
 def mp_gap_at(ctx: Any, density: str, K: np.ndarray) -> tuple[np.ndarray, Any]:
