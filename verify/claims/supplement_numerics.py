@@ -15,7 +15,7 @@ import numerics
 from proofs_checks.references import mp as mpr
 from verify.claims import _sources as src
 from verify.claims._build import grid_hessians, hessian_value, kstar_value, numerics_kstar
-from verify.experiments import sgd_rate_claims, sm5_quadrature, sm6_auxiliary, variance
+from verify.experiments import sgd_rate_claims, sm5_quadrature, sm5_residuals, sm6_auxiliary, variance
 from verify.model import FROM_QUOTE, AuditContext, Claim, Recomputed
 
 __all__ = ["claims"]
@@ -163,11 +163,11 @@ def claims() -> list[Claim]:
         Claim(id="sm5.newton.parity_residual", ref="fig:SM-quadrature(b); SM5 'Newton-on-PV'",
               statement="Parity-shell Newton reaches residual {printed} by iteration 6.",
               kind="inequality", section="SM5", printed=FROM_QUOTE, relation="<=",
-              recompute=partial(sm5_quadrature.hook_newton_residual, scheme="parity_shell")),
+              recompute=partial(sm5_residuals.hook_newton_residual, scheme="parity_shell")),
         Claim(id="sm5.newton.naive_residual", ref="fig:SM-quadrature(b); SM5",
               statement="Naive black-box Newton: residual fluctuates near {printed} for twelve iterations.",
               kind="value", section="SM5", printed=FROM_QUOTE, rule="value.approx",
-              recompute=partial(sm5_quadrature.hook_newton_residual, scheme="naive")),
+              recompute=partial(sm5_residuals.hook_newton_residual, scheme="naive")),
     ]
     return out
 
