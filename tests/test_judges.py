@@ -309,3 +309,64 @@ def test_reproduced_uses_the_rule_judge() -> None:
     assert not reproduced("inequality", 1.0, rec, relation=">")
     with pytest.raises(ValueError, match="rule must be one of"):
         reproduced("nonsense", 0.5, rec)
+
+
+# ----------------------------------------------------------------------------- exact boundaries and reported differences
+def test_boundaries_hold_with_equality() -> None:
+    half = printed_half_unit("0.0")
+    at_spread = METHOD_SPREAD_FRACTION * half  # methods exactly a tenth of the half-unit apart: allowed
+    out = judge(_claim(paper_value=0.0, printed="0.0"), Recomputed(0.0, {"a": 0.0, "mpmath": at_spread}))
+    assert out.verdict == "confirmed"
+    x = half * (1 + 1e-9)  # exactly on the slackened half-unit: confirmed
+    assert judge(_claim(paper_value=0.0, printed="0.0"), Recomputed(x, {"a": x, "mpmath": x})).verdict == "confirmed"
+    rate = judge(_claim(kind="rate", paper_value=0.0, printed="0"), Recomputed(IDENTITY_RTOL, {}))
+    assert rate.verdict == "confirmed"  # |x - p| == IDENTITY_RTOL exactly
+    exact = judge(_claim(kind="identity", paper_value=0.0), Recomputed(IDENTITY_RTOL, {}))
+    assert exact.verdict == "confirmed"
+
+
+def test_reported_differences() -> None:
+    assert _mc((1.05, 1.2), x=1.1).difference == pytest.approx(0.1)  # confirmed by rounding
+    r = lambda x, passed=None: judge(_claim(kind="rate", paper_value=-0.5, printed="-0.5"), Recomputed(x, {}, passed=passed))
+    assert r(-0.5, passed=False).difference == 0.0
+    assert r(-0.5 + 0.5e-9).difference == pytest.approx(0.5e-9, rel=1e-3)
+    e = lambda x: judge(_claim(kind="identity", paper_value=2.0), Recomputed(x, {}))
+    out = e(2.0 + 1e-9)
+    assert out.difference == pytest.approx(1e-9, rel=1e-3) and "(difference +1e-09)" in out.detail
+    out = e(3.0)
+    assert out.difference == 1.0 and "(difference +1, tolerance 2e-09)" in out.detail
+    big = judge(_claim(kind="inequality", paper_value=1e308, relation="<"), Recomputed(1e308, {}))
+    assert big.verdict == "discrepancy" and big.difference == 0.0  # finite x - p although x + p overflows
+
+
+def test_numbers_the_judges_accept() -> None:
+    import mpmath
+
+    c = _claim(paper_value=1.0, printed="1.0")
+    assert judge(c, Recomputed(True, {"a": 1.0, "mpmath": 1.0})).verdict == "error"  # a bool is not a number
+    assert judge(c, Recomputed(mpmath.mpf("1.0"), {"a": 1.0, "mpmath": mpmath.mpf("1.0")})).verdict == "confirmed"
+    out = _mc((0.9, 1.1), x=None)
+    assert "(estimate None)" in out.detail
+    out = judge(_claim(rule="value.monte_carlo", paper_value=1.0, printed="1.0"), Recomputed("n/a", {}, interval=(0.9, 1.1)))
+    assert out.verdict == "confirmed" and "(estimate n/a)" in out.detail
+    assert "(estimate 1.04)" in _mc((0.9, 1.1), x=1.04).detail
+
+
+def test_approximately_near_one_and_errors() -> None:
+    assert _approx(1.5, pv=1.0).verdict == "confirmed"  # 1 is not 0: a factor 1.5
+    assert _approx(1.0, pv=1.5).verdict == "confirmed"
+    assert _approx(1.2, pv=1.5, methods={"a": 1.0, "mpmath": 1.2}).verdict == "confirmed"
+    assert _approx(0.0, pv=0.0).difference == 0.0
+    out = _approx(10.0, methods={"a": 10.0})
+    assert out.verdict == "error" and "only 1 independent method" in out.detail
+
+
+def test_exact_against_a_string_paper_value() -> None:
+    c = _claim(kind="algorithm", paper_value="3")
+    assert judge(c, Recomputed("abc", {})).verdict == "discrepancy"
+
+    class Three:
+        def __str__(self) -> str:
+            return "3"
+
+    assert judge(c, Recomputed(Three(), {})).verdict == "confirmed"

@@ -18,11 +18,18 @@ def f(x: int = 2) -> float:
     if x > 1:
         return x + 3 * x
     return -x
+
+
+def g(x):
+    y = x + 1 + 2
+    if y:
+        return None
+    return y
 '''
 
 
 def test_every_kind_of_mutant_and_its_lines() -> None:
-    ms = mutate.mutants(SOURCE)
+    ms = [m for m in mutate.mutants(SOURCE) if m.line < 7]
     kinds = sorted(m.description for m in ms)
     # the annotation's and default's constants: the default 2 is mutated, the annotations are not
     assert kinds == sorted([
@@ -35,13 +42,21 @@ def test_every_kind_of_mutant_and_its_lines() -> None:
     assert cond.lines() == {3, 4}
 
 
+def test_two_mutants_of_one_kind_on_one_line_have_distinct_keys_and_return_none_is_not_mutated() -> None:
+    ms = [m for m in mutate.mutants(SOURCE) if m.line >= 7]
+    keys = [m.key("g.py") for m in ms]
+    assert len(set(keys)) == len(keys)
+    assert sorted(k for k in keys if "Add" in k) == ["g.py:9:Add -> Sub", "g.py:9:Add -> Sub#2"]
+    assert [k for k in keys if "return" in k] == ["g.py:12:return value dropped"]
+
+
 @pytest.mark.parametrize(
     ("description", "x", "value", "original"),
     [("Add -> Sub", 2, 2 - 6, 8), ("Mult -> Div", 2, 2 + 3 / 2, 8), ("Gt -> GtE", 1, 4, -1), ("if condition negated", 2, -2, 8)],
 )
 def test_applied_mutant_changes_behaviour(description: str, x: int, value: float, original: float) -> None:
     tree = ast.parse(SOURCE)
-    m = next(m for m in mutate.mutants(SOURCE) if m.description == description)
+    m = next(m for m in mutate.mutants(SOURCE) if m.description == description and m.line < 7)
     ns: dict = {}
     exec(compile(ast.unparse(mutate._apply(tree, m.index)), "<mutant>", "exec"), ns)
     assert ns["f"](x) == value
@@ -82,8 +97,11 @@ def test_selection_fastest_first_slow_tests_left_out_import_time_lines() -> None
     # only a slow test runs line 4: it is kept rather than leaving the mutant untested
     assert mutate._selection(mutate.Mutant(0, 4, "x", 4, 4), "m.py", cov, [], 5.0) == ["t::slow"]
     # a line run only at import time selects every test that runs the module; mapped files stay in
+    sel = mutate._selection(mutate.Mutant(0, 1, "x", 1, 1), "m.py", cov, [], 5.0)
+    assert sel == ["t::fast", "t::mid"]
+    # ... or only the module's own test files when mutation.toml names them (slow ones included)
     sel = mutate._selection(mutate.Mutant(0, 1, "x", 1, 1), "m.py", cov, ["mapped::"], 5.0)
-    assert sel == ["t::fast", "t::mid", "mapped::slow"]
+    assert sel == ["mapped::slow"]
     assert mutate._selection(mutate.Mutant(0, 9, "x", 9, 9), "m.py", cov, [], 5.0) is None
 
 

@@ -20,7 +20,7 @@ and calls ``pytest.main``.  ``-j N`` runs N children at once.
 Results go to ``.mutation/results/<module>.json`` (status of every mutant, with the source's hash);
 ``--survivors`` re-runs the survivors of that file when the module is unchanged.  Equivalent mutants
 (no behavioural change) are listed in ``tools/mutation.toml`` (``[equivalent]``: ``"path:line:mutation"
-= "why"``) and are not counted.  Tests slower than ``--max-test-seconds`` (default 5 s: the
+= "why"``) and are not counted; ``return None`` is not mutated (dropping its value changes nothing).  Tests slower than ``--max-test-seconds`` (default 5 s: the
 whole-audit tests) are left out of a mutant's selection unless nothing else runs its line.
 """
 
@@ -63,8 +63,12 @@ class Mutant:
     end_line: int = 0
     stmt_line: int = 0
 
+    ordinal: int = 1
+
     def key(self, path: str) -> str:
-        return f"{path}:{self.line}:{self.description}"
+        """``path:line:mutation``, with ``#n`` for the n-th mutant of that kind on that line (n >= 2)."""
+        base = f"{path}:{self.line}:{self.description}"
+        return base if self.ordinal == 1 else f"{base}#{self.ordinal}"
 
     def lines(self) -> set[int]:
         """The source lines whose execution runs the mutated node (for the coverage map)."""
@@ -82,7 +86,7 @@ def _candidates(tree: ast.AST) -> list[tuple[int, ast.AST, str]]:
             out.append((i, node, f"constant {node.value!r} -> {_bumped(node.value)!r}"))
         elif isinstance(node, ast.If):
             out.append((i, node, "if condition negated"))
-        elif isinstance(node, ast.Return) and node.value is not None:
+        elif isinstance(node, ast.Return) and node.value is not None and not (isinstance(node.value, ast.Constant) and node.value.value is None):
             out.append((i, node, "return value dropped"))
     return out
 
@@ -140,11 +144,15 @@ def mutants(source: str) -> list[Mutant]:
     tree = ast.parse(source)
     skip = _skipped(tree)
     stmt = _statement_lines(tree)
-    return [
-        Mutant(i, getattr(n, "lineno", 0), d, getattr(n, "end_lineno", 0) or 0, stmt.get(id(n), 0))
-        for i, n, d in _candidates(tree)
-        if id(n) not in skip
-    ]
+    seen: dict[tuple[int, str], int] = {}
+    out = []
+    for i, n, d in _candidates(tree):
+        if id(n) in skip:
+            continue
+        line = getattr(n, "lineno", 0)
+        seen[(line, d)] = seen.get((line, d), 0) + 1
+        out.append(Mutant(i, line, d, getattr(n, "end_lineno", 0) or 0, stmt.get(id(n), 0), seen[(line, d)]))
+    return out
 
 
 def _config() -> tuple[dict[str, list[str]], dict[str, str]]:
@@ -168,7 +176,11 @@ def _selection(m: Mutant, rel: str, cov, mapped: list[str], max_s: float) -> lis
     for ln in m.lines():
         ids.update(per.get(ln, ()))
     if ids == {-1} or (not ids and -1 in per.get(m.stmt_line, ())):
-        ids = {i for v in per.values() for i in v}  # import-time code: every test that runs the module
+        # import-time code (a module constant): the module's own tests ([modules] of mutation.toml),
+        # else every test that runs the module
+        ids = {i for v in per.values() for i in v}
+        own = {i for i in ids if i >= 0 and any(names[i].startswith(t) for t in mapped)}
+        ids = own or ids
     ids.discard(-1)
     if not ids:
         return None
@@ -225,7 +237,7 @@ def run_module(rel: str, cov, jobs: int, max_s: float, only_survivors: bool, lis
             return 0, 0, 0, 0
     for m in ms:
         key = m.key(rel)
-        if key in equivalent:
+        if key.split("#")[0] in equivalent:
             status[key] = "equivalent"
             continue
         if previous and previous.get(key, "survived") not in ("survived", "not covered"):
