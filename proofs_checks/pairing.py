@@ -24,6 +24,8 @@ import sympy as sp
 import numerics
 from numerics.estimators import estimator_moments, paired_psi
 from proofs_checks.basin import BOUND_RTOL, EPS_GRID, INTEGRAL_RTOL, POINT_RTOL, Setup, psi, psi_s, rho_min_K, setup, zone
+from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import pairing as mp2
 from proofs_checks.references.graded_gl import one_sided, quad_pieces, sym_integral
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, check_name, equality_result, sweep_error, sweep_ratio, worse_ratio
@@ -113,6 +115,7 @@ def _paired_integral(st: Setup, K: float, eps: float) -> tuple[Callable[[np.ndar
     return N, sym_integral(lambda s: N(s) * st.rho.pdf(bs + s), 0.0, dk, eps / abs(K))
 
 
+@second_method(mp2.unbiased_split)
 def check_unbiased_split(density: str) -> CheckResult:
     """(a) E[psi~] = int_S N rho db + int_A psi rho db, against numerics.estimator_moments("paired").mean."""
     st = setup(density)
@@ -131,6 +134,7 @@ def check_unbiased_split(density: str) -> CheckResult:
                            "two quadratures of bounded integrands, ~1e-13 each", detail="error relative to max(1, |E|)")
 
 
+@second_method(mp2.unbiased_involution)
 def check_unbiased_involution(density: str) -> CheckResult:
     """(a) int_S N(b) rho(b) db = int_S N(b) rho(2 b_s - b) db (N symmetric, b -> 2b_s - b has Jacobian 1)."""
     st = setup(density)
@@ -145,6 +149,7 @@ def check_unbiased_involution(density: str) -> CheckResult:
                            "bounded integrands (N is O(1))")
 
 
+@second_method(mp2.unbiased_half_sum)
 def check_unbiased_half_sum(density: str) -> CheckResult:
     """(a) int_S N rho = 1/2 int_S [rho psi + rho_bar psi_bar] db."""
     st = setup(density)
@@ -161,6 +166,7 @@ def check_unbiased_half_sum(density: str) -> CheckResult:
                            "the right side cancels O(1/eps) peaks to O(1)")
 
 
+@second_method(mp2.unbiased_reflection)
 def check_unbiased_reflection(density: str) -> CheckResult:
     """(a) 1/2 int_S rho psi + 1/2 int_S rho(b') psi(b') db' = int_S rho psi db, and the conclusion E[psi~] = dJ_eps/dK."""
     st = setup(density)
@@ -181,6 +187,7 @@ def check_unbiased_reflection(density: str) -> CheckResult:
                            detail=f"conclusion (a) at K*: max_eps |E[psi~] - dJ_eps/dK| = {concl:.3g} (estimator_moments vs numerics.grad)")
 
 
+@second_method(mp2.closed_form_sum)
 def check_closed_form_sum(density: str) -> CheckResult:
     """(b) rho(b_s+s) psi(b_s+s) + rho(b_s-s) psi(b_s-s) = K s [h(b_s+s) - h(b_s-s)]/(K^2 s^2 + eps^2)."""
     st = setup(density)
@@ -202,6 +209,7 @@ def check_closed_form_sum(density: str) -> CheckResult:
                            detail="error relative to |rho psi| + |rho_bar psi_bar| + 1")
 
 
+@second_method(mp2.closed_form_tildepsi)
 def check_closed_form_tildepsi(density: str) -> CheckResult:
     """(b) eq. (tildepsi_s): numerics.paired_psi against the closed form (evaluated here)."""
     st = setup(density)
@@ -221,6 +229,7 @@ def check_closed_form_tildepsi(density: str) -> CheckResult:
                            "psi~ by ~1e-16/eps^2 * s^2 ~ 1e-10 near |s| ~ eps")
 
 
+@second_method(mp2.pointwise_mvt)
 def check_pointwise_mvt(density: str) -> CheckResult:
     """(c) |h(b_s+s) - h(b_s-s)| <= 2|s| ||h'||_inf (mean value theorem)."""
     st = setup(density)
@@ -237,6 +246,7 @@ def check_pointwise_mvt(density: str) -> CheckResult:
                         detail=f"||h'||_inf = {st.h_prime_sup:.6g}")
 
 
+@second_method(mp2.pointwise_ms_bound)
 def check_pointwise_ms_bound(density: str) -> CheckResult:
     """(c) eq. (tildepsi_bound): |psi~(B)| <= |K| s^2/(K^2 s^2 + eps^2) ||h'||/rho_min(K) <= M_S(K) = ||h'||/(|K| rho_min(K))."""
     st = setup(density)
@@ -278,6 +288,7 @@ def _second_moment_parts(st: Setup, K: float, eps: float) -> tuple[float, float,
     return iS, iA, pS
 
 
+@second_method(mp2.variance_paired_zone)
 def check_variance_paired_zone(density: str) -> CheckResult:
     """(d) int_S psi~^2 rho db <= M_S(K)^2 Pr(B in S_K)."""
     st = setup(density)
@@ -292,6 +303,7 @@ def check_variance_paired_zone(density: str) -> CheckResult:
                         "graded Gauss-Legendre of psi~^2 rho on S_K (numerics.paired_psi) vs the paper's constant")
 
 
+@second_method(mp2.variance_unpaired_zone)
 def check_variance_unpaired_zone(density: str) -> CheckResult:
     """(d) on A_K: inf |1+bK| >= |K| delta_K, |psi| <= |b|/|1+bK| <= sup_A |b/(1+bK)|; int_A psi^2 rho <= sup_A^2."""
     st = setup(density)
@@ -318,6 +330,7 @@ def check_variance_unpaired_zone(density: str) -> CheckResult:
                         sweep_ratio(at, st.gains), "grid of A_K; int_A psi^2 rho by graded Gauss-Legendre")
 
 
+@second_method(mp2.variance_sigma2_bound)
 def check_variance_sigma2_bound(density: str) -> CheckResult:
     """(d) Var[psi~] <= E[psi~^2] <= M_S^2 Pr(S_K) + sup_A |b/(1+bK)|^2 = eq. (sigma2_bound)."""
     st = setup(density)
@@ -335,6 +348,7 @@ def check_variance_sigma2_bound(density: str) -> CheckResult:
                         sweep_ratio(at, st.gains, EPS_GRID), "numerics.estimator_moments('paired') vs the bound from its definition")
 
 
+@second_method(mp2.sigma_star_sup)
 def check_sigma_star_sup(density: str) -> CheckResult:
     """(e) sigma_star^2(N_delta) = sup_{N_delta} of eq. (sigma2_bound) < inf (continuity of M_S, sup_A on N_delta)."""
     st = setup(density)

@@ -25,6 +25,9 @@ class CheckResult:
     method: how ``reference`` was obtained.
     undecided: set when a failure does not decide the paper's claim (it is measured at a constant the
         paper leaves free, so a larger one could meet it): the claim is then inconclusive with this reason.
+    independent: (label, value) of second methods outside numerics (the label names its source: mpmath,
+        sympy, exact rationals, ...; see :mod:`verify.independence`), attached by
+        :func:`proofs_checks.independent.attach`, which also makes ``passed`` require their agreement.
     """
 
     name: str
@@ -39,6 +42,7 @@ class CheckResult:
     error_kind: str = "abs"
     detail: str = ""
     undecided: str = ""
+    independent: tuple[tuple[str, Value], ...] = ()
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)

@@ -113,6 +113,8 @@ def wrap_checks(module: str, names: tuple[str, ...] = (), refs: tuple[str, ...] 
             raise CheckNotFound(f"no check in proofs_checks.suites[{module}] matches names={list(names)} refs={list(refs)}")
         failed = [r for r in res if not r.passed]
         methods = {f"{r.name} ({str(r.method)[:120]})": (float(r.error) if isinstance(r.error, (int, float)) else str(r.passed)) for r in res[:8]}
+        for r in res[:8]:  # the checks' second methods outside numerics (their label names the source)
+            methods.update({f"{r.name} {label}": v for label, v in getattr(r, "independent", ())})
         if failed:
             det = "; ".join(f"{r.name}: {getattr(r, 'detail', '') or getattr(r, 'reason', '')} (error {r.error}, tol {r.tolerance})" for r in failed[:3])
             return Recomputed(value=False, methods=methods, passed=False, detail=f"{len(failed)}/{len(res)} checks failed: {det}")

@@ -26,6 +26,8 @@ def _one(module: str, index: int):
         for r in rs[:6]:
             methods[f"{r.name} reference ({str(r.method)[:120]})"] = r.reference if isinstance(r.reference, (int, float, str)) else str(r.reference)
             methods[f"{r.name} value"] = r.value if isinstance(r.value, (int, float, str)) else str(r.value)
+            for label, v in getattr(r, "independent", ()):  # second methods outside numerics (their label names the source)
+                methods[f"{r.name} {label}"] = v
         if failed:
             det = " ".join(f"{r.name} [{r.ref}]: {r.detail or r.reason} (error {r.error}, tolerance {r.tolerance})." for r in failed[:3])
             free = [r.undecided for r in failed if r.undecided]

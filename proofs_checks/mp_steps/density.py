@@ -1,0 +1,106 @@
+"""The paper densities in closed form at mpmath precision, fast enough for pointwise sweeps.
+
+:class:`Rho` reads the exact parameters and the normalizing constant of an
+:class:`~proofs_checks.references.mp.MpDensity` once (at :data:`DPS` digits) and evaluates rho, rho',
+rho'' and the cdf in closed form per family (uniform, beta, truncated normal, triangular); rho'' of a
+beta is mpmath.diff of rho'.  Zero outside the support.
+
+Example
+-------
+>>> import mpmath
+>>> d2 = rho("D2")                       # 6 (b - 1/2)(3/2 - b) on [1/2, 3/2]
+>>> with mpmath.workdps(DPS):
+...     print(d2.pdf(1), mpmath.nstr(d2.cdf(1), 10), mpmath.nstr(d2.d2pdf(mpmath.mpf("1.2")), 10))
+1.5 0.5 -12.0
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+import mpmath
+from mpmath import mpf
+
+from proofs_checks.references import mp as mpr
+from proofs_checks.references.mp.precision import to_mpf
+
+__all__ = ["DPS", "Rho", "rho"]
+
+#: digits of the pointwise re-evaluations
+DPS = 30
+
+
+class Rho:
+    """rho, rho', rho'' and the cdf of an MpDensity, in closed form."""
+
+    def __init__(self, d: mpr.MpDensity) -> None:
+        with mpmath.workdps(DPS):
+            self.family = d.family
+            self.lo, self.hi = mpf(d.lo), mpf(d.hi)
+            self.c = d._const()
+            self.p = tuple(to_mpf(x) for x in d.params)
+
+    def _t(self, b: mpf) -> mpf:
+        return (b - self.lo) / (self.hi - self.lo)
+
+    def pdf(self, b: Any) -> mpf:
+        b = mpf(b)
+        if b < self.lo or b > self.hi:
+            return mpf(0)
+        f = self.family
+        if f == "uniform":
+            return self.c
+        if f == "beta":
+            t = self._t(b)
+            return self.c * t ** (self.p[0] - 1) * (1 - t) ** (self.p[1] - 1)
+        if f == "truncnorm":
+            return self.c * mpmath.exp(-((b - self.p[0]) / self.p[1]) ** 2 / 2)
+        apex = self.p[0]
+        if b < apex:
+            return self.c * (b - self.lo) / (apex - self.lo)
+        return self.c * (self.hi - b) / (self.hi - apex) if apex < self.hi else self.c
+
+    def dpdf(self, b: Any) -> mpf:
+        b = mpf(b)
+        if b < self.lo or b > self.hi:
+            return mpf(0)
+        f = self.family
+        if f == "uniform":
+            return mpf(0)
+        if f == "beta":
+            a, bb, L, t = self.p[0], self.p[1], self.hi - self.lo, self._t(b)
+            left = 0 if a == 1 else (a - 1) * t ** (a - 2) * (1 - t) ** (bb - 1)
+            right = 0 if bb == 1 else (bb - 1) * t ** (a - 1) * (1 - t) ** (bb - 2)
+            return self.c * (left - right) / L
+        if f == "truncnorm":
+            return -(b - self.p[0]) / self.p[1] ** 2 * self.pdf(b)
+        apex = self.p[0]
+        return self.c / (apex - self.lo) if b < apex else -self.c / (self.hi - apex)
+
+    def d2pdf(self, b: Any) -> mpf:
+        b = mpf(b)
+        if self.family in ("uniform", "triangular") or b < self.lo or b > self.hi:
+            return mpf(0)
+        if self.family == "truncnorm":
+            z = (b - self.p[0]) / self.p[1] ** 2
+            return (z * z - 1 / self.p[1] ** 2) * self.pdf(b)
+        return mpmath.diff(self.dpdf, b)
+
+    def cdf(self, b: Any) -> mpf:
+        b = min(max(mpf(b), self.lo), self.hi)
+        f = self.family
+        if f == "uniform":
+            return self._t(b)
+        if f == "beta":
+            return mpmath.betainc(self.p[0], self.p[1], 0, self._t(b), regularized=True)
+        if f == "truncnorm":
+            mu, sg = self.p
+            return (mpmath.ncdf((b - mu) / sg) - mpmath.ncdf((self.lo - mu) / sg)) * self.c * sg * mpmath.sqrt(2 * mpmath.pi)
+        return mpmath.quad(self.pdf, sorted({self.lo, min(max(self.p[0], self.lo), b), b})) if b > self.lo else mpf(0)
+
+
+@lru_cache(maxsize=None)
+def rho(name: str) -> Rho:
+    """The paper density ``name`` (exact parameters of :func:`proofs_checks.references.mp.mp_density`)."""
+    return Rho(mpr.mp_density(name))
