@@ -33,6 +33,8 @@ from proofs_checks.eps_limits import (ASYM_DPS, COEFF_RTOL, LIMIT_RTOL, NUM_ABS,
                                       eps_list, f_prime, fmt, keps_seq, kstar, over_eps, pers_seq, prediction_persistence, rel_err,
                                       richardson)
 from proofs_checks.references.graded_gl import sym_integral
+from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import budget as mp_budget
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import (bound_result, check_name, equality_result, sweep_error, sweep_ratio, worse_error,
                                  worse_ratio)
@@ -244,6 +246,7 @@ def check_persistence_numerics(density: Channel) -> CheckResult:
 _PE = "lem:persistence-regularized-minimizer"
 
 
+@second_method(mp_budget.persistence_sign_change)
 def check_persistence_sign_change(density: str) -> CheckResult:
     """(a) dJ/dK(K*-delta) < 0 < dJ/dK(K*+delta), and sup_{N_delta}|dJ_eps/dK - dJ/dK| < 1/2 min(...) for eps <= eps1."""
     st = setup(density)
@@ -268,6 +271,7 @@ def _f_pers(st: Setup, s: np.ndarray) -> np.ndarray:
     return st.rho.pdf(b) * b
 
 
+@second_method(mp_budget.persistence_far_identity)
 def check_persistence_far_identity(density: str) -> CheckResult:
     """(b.1) far region: rho b v/(v^2+eps^2) - rho b/v = -eps^2 rho b/(v (v^2+eps^2)), |v| >= |K*| R, and the far part is O(eps^2)."""
     st = setup(density)
@@ -296,6 +300,7 @@ def check_persistence_far_identity(density: str) -> CheckResult:
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and ok_far)})
 
 
+@second_method(mp_budget.persistence_linear_term)
 def check_persistence_linear_term(density: str) -> CheckResult:
     """(b.1) f'(0) int_{-R}^R K* s^2/(K*^2 s^2 + eps^2) ds = f'(0)/K* [2R - (2 eps/|K*|) arctan(|K*| R/eps)]."""
     st = setup(density)
@@ -310,6 +315,7 @@ def check_persistence_linear_term(density: str) -> CheckResult:
                            sweep_error(at, EPS_GRID), INTEGRAL_RTOL, "graded Gauss-Legendre vs the closed form", "smooth bounded integrand")
 
 
+@second_method(mp_budget.persistence_quadratic_term)
 def check_persistence_quadratic_term(density: str) -> CheckResult:
     """(b.1) |int r(s) K* s/(K*^2 s^2 + eps^2) ds| <= ||f''|| R^2/(2 K*^2) (as printed; the derivation gives ||f''|| R^2/(2|K*|))."""
     st = setup(density)
@@ -337,6 +343,7 @@ def _c_k(st: Setup) -> tuple[float, float]:
     return c1, 2 * c1 / st.mu0
 
 
+@second_method(mp_budget.persistence_ck)
 def check_persistence_ck(density: str) -> CheckResult:
     """(b) |K_eps* - K*| <= C_K eps, C_K = 2 pi |rho'(b*) b* + rho(b*)|/(mu0 K*^2); (b.2) MVT quotient's Hessian >= mu0."""
     st = setup(density)
@@ -356,6 +363,7 @@ def check_persistence_ck(density: str) -> CheckResult:
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and ok_mvt)})
 
 
+@second_method(mp_budget.persistence_gap_bound)
 def check_persistence_gap_bound(density: str) -> CheckResult:
     """(c) 0 <= J_eps(K*) - J_eps(K_eps*) <= L0/2 (K_eps* - K*)^2 <= L0 C_K^2 eps^2/2."""
     st = setup(density)

@@ -27,6 +27,8 @@ import numerics
 from proofs_checks.basin import (BOUND_RTOL, DELTA, EPS0, EPS_GRID, INTEGRAL_RTOL, PARITY_RTOL, QUAD_ABS, Setup, hess_g,
                                  hess_g1, setup, zone)
 from proofs_checks.references.graded_gl import graded_nodes, one_sided, sym_integral
+from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import pl as mp_pl
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import (bound_result, check_name, equality_result, sweep_error, sweep_ratio, worse_error,
                                  worse_ratio)
@@ -87,6 +89,7 @@ def _near_parts(st: Setup, K: float, eps: float) -> tuple[float, float, float, f
     return I_near, const, lin, quad
 
 
+@second_method(mp_pl.pl_edge_distance)
 def check_pl_edge_distance(density: str) -> CheckResult:
     """Step 1: |v(b_min,K)|, |v(b_max,K)| >= tau |K| >= tau (|K*| - delta) on N_delta."""
     st = setup(density)
@@ -98,6 +101,7 @@ def check_pl_edge_distance(density: str) -> CheckResult:
                         worst, "201 gains of N_delta", detail=f"tau = {st.tau:.6g}")
 
 
+@second_method(mp_pl.pl_boundary_bound)
 def check_pl_boundary_bound(density: str, C_B: Optional[float] = None) -> CheckResult:
     """Step 1: |B_eps(K)| <= C_B = rho_max (b_max^2 + b_min^2)/(tau (|K*| - delta)^2), eps in [0, 1]."""
     st = setup(density)
@@ -120,6 +124,7 @@ def check_pl_boundary_bound(density: str, C_B: Optional[float] = None) -> CheckR
                         "eq. (hess_B) written out here (and numerics.hessian_parts.boundary, to 1e-12) vs C_B", detail=f"C_B = {cb:.6g}")
 
 
+@second_method(mp_pl.pl_far_bound)
 def check_pl_far_bound(density: str) -> CheckResult:
     """Step 1: |I_eps^far(K)| <= C_I^far = (b_max - b_min) sup|g| / ((|K*|-delta)^2 tau/2); |v| >= |K| R on the far region."""
     st = setup(density)
@@ -143,6 +148,7 @@ def check_pl_far_bound(density: str) -> CheckResult:
                         detail=f"C_I^far = {cf:.6g}")
 
 
+@second_method(mp_pl.pl_constant_term)
 def check_pl_constant_term(density: str) -> CheckResult:
     """Step 1: -g(b_s)/K int_{-R}^{R} K s/(K^2 s^2 + eps^2) ds = 0 (odd parity), every eps."""
     st = setup(density)
@@ -158,6 +164,7 @@ def check_pl_constant_term(density: str) -> CheckResult:
                            "odd parity; error relative to int_0^R", detail="the two half-integrals are exact negatives up to rounding")
 
 
+@second_method(mp_pl.pl_linear_term)
 def check_pl_linear_term(density: str, bound: Optional[float] = None) -> CheckResult:
     """Step 1: linear term = -g'(b_s)/K^2 [2R - (2 eps/|K|) arctan(|K| R/eps)] (closed form), bounded by 2 sup|g'| R/(|K*|-delta)^2."""
     st = setup(density)
@@ -178,6 +185,7 @@ def check_pl_linear_term(density: str, bound: Optional[float] = None) -> CheckRe
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and worst_eq[2] <= INTEGRAL_RTOL)})
 
 
+@second_method(mp_pl.pl_quadratic_term)
 def check_pl_quadratic_term(density: str, bound: Optional[float] = None) -> CheckResult:
     """Step 1: |int_{-R}^R r(s) s/(K^2 s^2 + eps^2) ds| <= ||g''|| R^2/(2 (|K*|-delta)^2)."""
     st = setup(density)
@@ -192,6 +200,7 @@ def check_pl_quadratic_term(density: str, bound: Optional[float] = None) -> Chec
                         detail=f"bound = {cq:.6g}; ||g''|| = {st.g2_sup:.6g}")
 
 
+@second_method(mp_pl.pl_near_decomposition)
 def check_pl_near_decomposition(density: str) -> CheckResult:
     """Step 1: I_near = constant + linear + quadratic (Taylor split), and I_eps = I_near + I_far = numerics' I_eps."""
     st = setup(density)
@@ -215,6 +224,7 @@ def check_pl_near_decomposition(density: str) -> CheckResult:
                            "bounded integrands after the odd pairing")
 
 
+@second_method(mp_pl.pl_L0_bound)
 def check_pl_L0_bound(density: str) -> CheckResult:
     """Step 2: |d2J_eps/dK2| <= L0 := C_B + C_I^near + C_I^far on N_delta x [0, 1]."""
     st = setup(density)
@@ -230,6 +240,7 @@ def check_pl_L0_bound(density: str) -> CheckResult:
                         f"max Hessian (numerics.local_constants) = {st.L0:.6g}")
 
 
+@second_method(mp_pl.pl_joint_continuity)
 def check_pl_joint_continuity(density: str) -> CheckResult:
     """Step 2: (K, eps) -> d2J_eps/dK2 jointly continuous at eps = 0: sup_K |H(K, eps) - H(K, 0)| -> 0."""
     st = setup(density)
@@ -244,6 +255,7 @@ def check_pl_joint_continuity(density: str) -> CheckResult:
                        detail="sup_K |H_eps - H_0| = " + ", ".join(f"{s:.3g} (eps={e:g})" for s, e in zip(sups, EPS_GRID)))
 
 
+@second_method(mp_pl.pl_mu0_positive)
 def check_pl_mu0_positive(density: str) -> CheckResult:
     """Step 3: mu0 := inf_{N_delta x [0, eps0]} d2J_eps/dK2 > 0 (eps0 = 0.1), and the grid minimum >= mu0."""
     st = setup(density)

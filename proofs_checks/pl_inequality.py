@@ -20,6 +20,8 @@ import sympy as sp
 
 import numerics
 from proofs_checks.basin import DELTA, EPS_GRID, Setup, k_eps_star, setup
+from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import pl as mp_pl
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, sweep_ratio
 from proofs_checks.symbolic import make_result
@@ -83,6 +85,7 @@ def _pl_sweep(st: Setup, step: Callable[..., tuple[int, float, float]]) -> tuple
     return sweep_ratio(at, EPS_GRID)
 
 
+@second_method(mp_pl.plineq_taylor)
 def check_plineq_taylor(density: str) -> CheckResult:
     """J_eps(K) - J_eps* >= mu0/2 (K - K_eps*)^2 on N_delta."""
     st = setup(density)
@@ -97,6 +100,7 @@ def check_plineq_taylor(density: str) -> CheckResult:
                         detail=f"mu0 = {st.mu0:.6g}; reported as mu0/2 (K-K_eps*)^2 (value) vs J_eps - J_eps* (reference)")
 
 
+@second_method(mp_pl.plineq_mvt)
 def check_plineq_mvt(density: str) -> CheckResult:
     """|dJ_eps/dK(K)| >= mu0 |K - K_eps*| on N_delta."""
     st = setup(density)
@@ -109,6 +113,7 @@ def check_plineq_mvt(density: str) -> CheckResult:
                         "numerics.grad on 41 gains")
 
 
+@second_method(mp_pl.plineq_chain)
 def check_plineq_chain(density: str) -> CheckResult:
     """The proof's last display, second inequality: mu0^2/2 (K - K_eps*)^2 >= mu0 (J_eps(K) - J_eps*).
 
@@ -128,6 +133,7 @@ def check_plineq_chain(density: str) -> CheckResult:
                         "d2J_eps/dK2 <= mu0; with L0 in its place the chain gives the PL constant mu0^2/L0")
 
 
+@second_method(mp_pl.plineq_conclusion)
 def check_plineq_conclusion(density: str) -> CheckResult:
     """eq. (PL_ineq): 1/2 (dJ_eps/dK)^2 >= mu0 (J_eps(K) - J_eps*) (the conclusion, checked directly)."""
     st = setup(density)

@@ -25,6 +25,8 @@ from proofs_checks.basin import DELTA, EPS_GRID, N1_GRID, S_ORDER, Setup, k_eps_
 from proofs_checks.kde_cases import NO_EVENT, KdeCase, bias_gains, event_cases, kde_case, nu_on_pairs, seeded_kde, skipped
 from proofs_checks.plugin_variance import sigma_constant_for
 from proofs_checks.pointwise_delta import delta_constant
+from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import budget as mp_budget
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, sweep_ratio, worse_ratio
 
@@ -51,6 +53,7 @@ C_R, C_1, C_H = SECTION6_ALGORITHM2.c_R, SECTION6_ALGORITHM2.c_1, SECTION6_ALGOR
 _TT = "thm:total-sample-complexity-pl-basin"
 
 
+@second_method(mp_budget.budget_descent_lemma)
 def check_budget_descent_lemma(density: str) -> CheckResult:
     """Step 1, eq. (descent-lemma): J_eps(K') <= J_eps(K) + J_eps'(K)(K'-K) + L0/2 (K'-K)^2 on N_delta."""
     st = setup(density)
@@ -69,6 +72,7 @@ def check_budget_descent_lemma(density: str) -> CheckResult:
                         reason="bound on J_eps(K') - J_eps(K); 1e-14 floor: the rounding of the cost difference")
 
 
+@second_method(mp_budget.budget_projection)
 def check_budget_projection(density: str) -> CheckResult:
     """Step 2: J_eps(Pi[K~]) <= J_eps(K~) for K~ outside N_delta, and eq. (projected-descent) for K in N_delta, steps g."""
     st = setup(density)
@@ -153,6 +157,7 @@ def check_budget_worst_case(density: str) -> CheckResult:
                         "numerics.plugin_paired_psi on 4001 points of the support, every KDE (event or not)")
 
 
+@second_method(mp_budget.budget_unroll)
 def check_budget_unroll(density: str) -> CheckResult:
     """Step 4: a_{n+1} <= gamma a_n + c unrolls to a_n <= gamma^n Delta_init + c L0/mu0 (1/(1-gamma) = L0/mu0)."""
     st = setup(density)
@@ -168,6 +173,7 @@ def check_budget_unroll(density: str) -> CheckResult:
                         worst, "the recursion iterated with equality vs the unrolled bound", detail=f"gamma = 1 - mu0/L0 = {gamma:.6g}")
 
 
+@second_method(mp_budget.budget_delta_init)
 def check_budget_delta_init(density: str) -> CheckResult:
     """Delta_init = J_eps(K0) - J_eps* <= L0 delta^2/2 for K0 in N_delta (stated in the theorem)."""
     st = setup(density)
@@ -212,6 +218,7 @@ def check_budget_floors(density: str) -> CheckResult:
     return res
 
 
+@second_method(mp_budget.budget_regularization_bias)
 def check_budget_regularization_bias(density: str) -> CheckResult:
     """Step 5: |J_eps* - J*| <= eta/4 for eps = eta/(4 C_b_bar)."""
     st = setup(density)

@@ -72,9 +72,9 @@ def g1(r: Rho, b: Any) -> mpf:
 
 
 def g2(r: Rho, b: Any) -> mpf:
-    """g'' = 6 rho' + 6 b rho'' + b^2 rho''', the last by mpmath.diff of rho''."""
+    """g'' = 6 rho' + 6 b rho'' + b^2 rho''' (rho^(3) of :class:`~.density.Rho`)."""
     b = mpf(b)
-    return 6 * r.dpdf(b) + 6 * b * r.d2pdf(b) + b * b * mpmath.diff(r.d2pdf, b)
+    return 6 * r.dpdf(b) + 6 * b * r.d2pdf(b) + b * b * r.d3pdf(b)
 
 
 def sup_abs(f: Callable[[mpf], Any], a: Any, b: Any, n: int = 64, iters: int = 40) -> mpf:

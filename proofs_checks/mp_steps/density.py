@@ -2,8 +2,8 @@
 
 :class:`Rho` reads the exact parameters and the normalizing constant of an
 :class:`~proofs_checks.references.mp.MpDensity` once (at :data:`DPS` digits) and evaluates rho, rho',
-rho'' and the cdf in closed form per family (uniform, beta, truncated normal, triangular); rho'' of a
-beta is mpmath.diff of rho'.  Zero outside the support.
+rho'', rho^(3) and the cdf in closed form per family (uniform, beta by Leibniz's rule, truncated normal,
+triangular).  Zero outside the support.
 
 Example
 -------
@@ -83,9 +83,32 @@ class Rho:
         if self.family in ("uniform", "triangular") or b < self.lo or b > self.hi:
             return mpf(0)
         if self.family == "truncnorm":
-            z = (b - self.p[0]) / self.p[1] ** 2
-            return (z * z - 1 / self.p[1] ** 2) * self.pdf(b)
-        return mpmath.diff(self.dpdf, b)
+            u, sg = (b - self.p[0]) / self.p[1], self.p[1]
+            return (u * u - 1) / sg ** 2 * self.pdf(b)
+        return self._beta_derivative(b, 2)
+
+    def d3pdf(self, b: Any) -> mpf:
+        """rho^(3) in closed form (0 for the piecewise-linear families)."""
+        b = mpf(b)
+        if self.family in ("uniform", "triangular") or b < self.lo or b > self.hi:
+            return mpf(0)
+        if self.family == "truncnorm":
+            u, sg = (b - self.p[0]) / self.p[1], self.p[1]
+            return (3 * u - u ** 3) / sg ** 3 * self.pdf(b)
+        return self._beta_derivative(b, 3)
+
+    def _beta_derivative(self, b: mpf, n: int) -> mpf:
+        """d^n/db^n of c t^(a-1) (1-t)^(b-1), t = (b - lo)/L, by Leibniz's rule (a term with a zero coefficient is skipped,
+        so an integer exponent never meets 0^(negative))."""
+        a, bb, L, t = self.p[0], self.p[1], self.hi - self.lo, self._t(b)
+        out = mpf(0)
+        for k in range(n + 1):
+            ca = mpmath.ff(a - 1, k)  # d^k t^(a-1) = (a-1)_k t^(a-1-k)
+            cb = (-1) ** (n - k) * mpmath.ff(bb - 1, n - k)
+            coef = mpmath.binomial(n, k) * ca * cb
+            if coef != 0:
+                out += coef * t ** (a - 1 - k) * (1 - t) ** (bb - 1 - (n - k))
+        return self.c * out / L ** n
 
     def cdf(self, b: Any) -> mpf:
         b = min(max(mpf(b), self.lo), self.hi)
