@@ -25,6 +25,8 @@ from proofs_checks.basin import BOUND_RTOL, EPS_GRID, KDE_PANELS, MOMENTS_KDE_RT
 from proofs_checks.kde_cases import (NO_EVENT, KdeCase, bias_gains, event_cases, nu_at, nu_on_pairs, plugin_moments, sk_points,
                                      skipped)
 from proofs_checks.references.graded_gl import one_sided, sym_integral
+from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import kde_steps as mp_kde
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, equality_result, sweep_ratio, worse_error, worse_ratio
 from proofs_checks.symbolic import R, Kneg, definite, exact_check, s
@@ -94,6 +96,7 @@ def check_pvar_second_moment_split(density: str) -> CheckResult:
                            "relative; MOMENTS_KDE_RTOL: estimator_moments does not resolve the KDE's kinks", detail=skipped(density))
 
 
+@second_method(mp_kde.pvar_ms_hat)
 def check_pvar_ms_hat(density: str) -> CheckResult:
     """|psi~_{rho_hat,R}| <= M_S = (2||h||_{C^1} + O(nu'))/(|K| rho_min) on S_K(R), O(nu') = 2(nu + b_max nu')."""
     st = setup(density)
@@ -130,6 +133,7 @@ def check_pvar_paired_zone(density: str) -> CheckResult:
                         sweep_ratio(at, event_cases(density), bias_gains(st), empty=NO_EVENT), "graded Gauss-Legendre", detail=skipped(density))
 
 
+@second_method(mp_kde.pvar_unpaired_domain)
 def check_pvar_unpaired_domain(density: str) -> CheckResult:
     """"For b in A_K(R), |s| in [R, delta_K]": the largest |s| on A_K(R) against delta_K."""
     st = setup(density)
@@ -142,6 +146,7 @@ def check_pvar_unpaired_domain(density: str) -> CheckResult:
                         detail="A_K(R) reaches the far endpoint, |s| up to max(b_s - b_min, b_max - b_s) > delta_K unless b_s is the midpoint")
 
 
+@second_method(mp_kde.pvar_unpaired_bound)
 def check_pvar_unpaired_bound(density: str) -> CheckResult:
     """|psi|^2 <= b^2/(K^2 s^2); I_A <= 2 b_max^2 ||rho||/K_min^2 (1/R - 1/delta_K) <= 2 b_max^2 ||rho||/(K_min^2 R)."""
     st = setup(density)

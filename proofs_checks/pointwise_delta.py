@@ -23,6 +23,8 @@ import sympy as sp
 from numerics.estimators import weight_discrepancy
 from proofs_checks.basin import N1_GRID, POINT_RTOL, Setup, setup, zone
 from proofs_checks.kde_cases import NO_EVENT, KdeCase, event_cases, event_note, kde_case, nu_at, sk_points, skipped
+from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import kde_steps as mp_kde
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, check_name, equality_result, sweep_error, sweep_ratio, worse_ratio
 from proofs_checks.symbolic import METHOD_SIMPLIFY, b, delta_expr, is_identically_zero, make_result, rho, rho_hat, y
@@ -75,6 +77,7 @@ def check_delta_numerator_derivative() -> CheckResult:
 _D = "lem:pointwise-bound-delta"
 
 
+@second_method(mp_kde.kde_event)
 def check_kde_event(density: str) -> CheckResult:
     """The event hypotheses of lem:pointwise-bound-delta: nu <= rho_min/4 and nu <= nu' (at the largest n1)."""
     st = setup(density)
@@ -88,6 +91,7 @@ def check_kde_event(density: str) -> CheckResult:
                        + (" -> event nu <= 0 is empty with the paper's rho_min" if lit == 0 else ""))
 
 
+@second_method(mp_kde.delta_numerator)
 def check_delta_numerator(density: str) -> CheckResult:
     """N(b) = rho_hat(b) rho(b_bar) - rho_hat(b_bar) rho(b) = f(b) rho(b_bar) - f(b_bar) rho(b), f = rho_hat - rho; N(b_s) = 0."""
     st = setup(density)
@@ -106,6 +110,7 @@ def check_delta_numerator(density: str) -> CheckResult:
                            "pointwise on S_K(R), the KDE of each n1", "a difference of O(1) products")
 
 
+@second_method(mp_kde.delta_rho_hat_min)
 def check_delta_rho_hat_min(density: str) -> CheckResult:
     """On the event nu <= rho_min/4: rho_hat_min(K) >= rho_min(K)/2 (minima of the half sums over S_K(R) ⊂ I)."""
     st = setup(density)
@@ -121,6 +126,7 @@ def check_delta_rho_hat_min(density: str) -> CheckResult:
                         detail=skipped(density) + "; reported as rho_min/2 (value) vs rho_hat_min (reference)")
 
 
+@second_method(mp_kde.delta_rho_hat_min_literal)
 def check_delta_rho_hat_min_literal(density: str) -> CheckResult:
     """The same with the paper's literal rho_min(K) = min over |s| <= delta_K (reaching outside I, where nu says nothing)."""
     st = setup(density)
@@ -152,6 +158,7 @@ def _N_parts(c: KdeCase, st: Setup, K: float) -> tuple[np.ndarray, np.ndarray, n
     return s, N, Np, nu, nup
 
 
+@second_method(mp_kde.delta_nprime_bound)
 def check_delta_nprime_bound(density: str) -> CheckResult:
     """|N'(xi)| <= 2 nu' ||rho||_I + 2 nu ||rho'||_I (and |N(b_s+s)/s| <= sup|N'|: the mean value step)."""
     st = setup(density)
@@ -171,6 +178,7 @@ def check_delta_nprime_bound(density: str) -> CheckResult:
     return CheckResult(**{**r.as_dict(), "passed": bool(ok)})
 
 
+@second_method(mp_kde.delta_nprime_merged)
 def check_delta_nprime_merged(density: str) -> CheckResult:
     """For nu <= nu': 2 nu' ||rho|| + 2 nu ||rho'|| <= 2 (||rho|| + ||rho'||) nu'."""
     st = setup(density)
@@ -185,6 +193,7 @@ def check_delta_nprime_merged(density: str) -> CheckResult:
                         detail=event_note(density))
 
 
+@second_method(mp_kde.delta_denominator)
 def check_delta_denominator(density: str) -> CheckResult:
     """D(b) = [rho_hat(b) + rho_hat(b_bar)][rho(b) + rho(b_bar)] >= 4 rho_hat_min rho_min >= 2 rho_min^2."""
     st = setup(density)
@@ -207,6 +216,7 @@ def delta_constant(st: Setup, rho_min: Optional[float] = None) -> float:
     return math.inf if rm == 0 else (st.rho_inf_I + st.drho_inf_I) / rm ** 2
 
 
+@second_method(mp_kde.delta_conclusion)
 def check_delta_conclusion(density: str, C_Delta: Optional[float] = None) -> CheckResult:
     """|Delta(b_s + s)| <= C_Delta nu' |s| for |s| <= R, C_Delta = (||rho||_I + ||rho'||_I)/rho_min^2."""
     st = setup(density)

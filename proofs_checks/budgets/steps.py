@@ -27,6 +27,7 @@ from proofs_checks.plugin_variance import sigma_constant_for
 from proofs_checks.pointwise_delta import delta_constant
 from proofs_checks.independent import second_method
 from proofs_checks.mp_steps import budget as mp_budget
+from proofs_checks.mp_steps import kde_steps as mp_kde
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, sweep_ratio, worse_ratio
 
@@ -143,6 +144,7 @@ def check_budget_step3(density: str) -> CheckResult:
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and ident <= 1e-12)})
 
 
+@second_method(mp_kde.budget_worst_case)
 def check_budget_worst_case(density: str) -> CheckResult:
     """Step 3, complement event: |psi~_{rho_hat,R}| <= b_max/eps."""
     st = setup(density)

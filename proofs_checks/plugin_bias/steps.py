@@ -24,6 +24,8 @@ from proofs_checks.basin import EPS_GRID, INTEGRAL_RTOL, KDE_PANELS, Setup, psi_
 from proofs_checks.kde_cases import NO_EVENT, KdeCase, bias_gains, event_cases, nu_on_pairs, plugin_moments, skipped
 from proofs_checks.pointwise_delta import delta_constant
 from proofs_checks.references.graded_gl import one_sided, quad_pieces, sym_integral
+from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import kde_steps as mp_kde
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, equality_result, sweep_error, sweep_ratio, worse_error
 
@@ -87,6 +89,7 @@ def check_bias_representation(density: str) -> CheckResult:
                            "(its panels do not resolve the KDE's kinks)")
 
 
+@second_method(mp_kde.bias_parity)
 def check_bias_parity(density: str) -> CheckResult:
     """int Delta psi_e rho_tilde ds = 0 (odd), so beta = int_{-R}^R Delta psi_o rho_tilde ds."""
     st = setup(density)
@@ -124,6 +127,7 @@ def check_bias_delta_bound(density: str) -> CheckResult:
                         detail=skipped(density) + f"; C_Delta = {cd:.6g}")
 
 
+@second_method(mp_kde.bias_arctan_integral)
 def check_bias_arctan_integral(density: str) -> CheckResult:
     """int_{-R}^R s^2/(K^2 s^2+eps^2) ds = 2R/K^2 - (2 eps/|K|^3) arctan(|K|R/eps) <= 2R/K^2."""
     st = setup(density)
