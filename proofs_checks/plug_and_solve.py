@@ -28,6 +28,8 @@ from numerics.algorithms import plugin_pv_gradient, plugin_pv_hessian
 from proofs_checks.basin import DELTA, N1_GRID, setup
 from proofs_checks.exponent_algebra import METHOD_EXP, k, s, x
 from proofs_checks.kde_cases import NO_EVENT, kde_case, seeded_kde, skipped
+from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import budget as mp_budget
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, sweep_ratio
 from proofs_checks.symbolic import MPMATH_DPS, MPMATH_RTOL, exact_check, is_identically_zero, make_result, u, verified_antiderivative
@@ -205,6 +207,7 @@ def check_pas_derivative_floor(density: str) -> CheckResult:
                         + "; reported as mu0/2 (value) vs min |dF/dK| (reference)")
 
 
+@second_method(mp_budget.pas_J_bound)
 def check_pas_J_bound(density: str) -> CheckResult:
     """eq. (plug-and-solve-J): J(K_hat) - J* = 1/2 H(xi') (K_hat-K*)^2 <= L0/(2 mu0^2/4) |F(K*,rho_hat) - F(K*,rho)|^2."""
     st = setup(density)
@@ -220,6 +223,7 @@ def check_pas_J_bound(density: str) -> CheckResult:
                         detail=skipped(density))
 
 
+@second_method(mp_budget.pas_mse)
 def check_pas_mse(density: str) -> CheckResult:
     """eq. (plug-and-solve-MSE): mean over seeds of J(K_hat) - J* <= 2 L0/mu0^2 mean |F(K*,rho_hat) - F(K*,rho)|^2."""
     st = setup(density)

@@ -55,9 +55,18 @@ KNOWN_NUMERICS_ONLY: dict[str, str] = {
     "tab:complexity.row2": "Newton errors of numerics' PV gradient and Hessian",
     "prop:properties-J-epsilon.c.remainder_order": "slopes of numerics.cost differences",
     "appA.boundary_bound": "numerics.hessian_parts on a grid",
-    "lem:uniform-PL-constant.b.joint_continuity": "proofs_checks proof_steps checks whose references are numerics grids",
-    "*.checks": "proofs_checks checks citing a lemma whose references are numerics grids (proof_steps)",
-    "checks.proof_steps.*": "proof_steps checks evaluate the proof's inequalities on numerics grids (numerics.hessian, numerics.cost)",
+    # proof steps integrating a KDE integrand (n1 kinks of rho_hat'' inside S_K(R)) or the plug-in PV equation: the pointwise
+    # steps have exact-rational / mpmath second methods (proofs_checks.mp_steps); these integrals have none cheap enough yet
+    "checks.proof_steps.bias_representation": "E[psi~_(rho_hat,R)] and the integral of Delta psi rho_tilde: KDE integrands (graded float64 rule only)",
+    "checks.proof_steps.bias_delta_bound": "beta = int Delta psi_o rho_tilde over S_K(R): a KDE integrand (graded float64 rule only)",
+    "checks.proof_steps.bias_conclusion": "numerics.estimator_moments('plugin') mean minus numerics.grad (a KDE integrand)",
+    "checks.proof_steps.pvar_second_moment_split": "E[psi~^2] of the plug-in estimator against its split (KDE integrands)",
+    "checks.proof_steps.pvar_paired_zone": "I_S = int_S psi~_(rho_hat,R)^2 rho (a KDE integrand)",
+    "checks.proof_steps.pvar_conclusion": "Var of the plug-in estimator (numerics.estimator_moments with a KDE)",
+    "checks.proof_steps.budget_step3": "conditional moments of the plug-in estimator (numerics.estimator_moments with a KDE)",
+    "checks.proof_steps.budget_floors": "numerics.algorithm2_parameters and the sup error of a seeded KDE (the rule's exact-rational check is alg:density-unknown-pg.*)",
+    "checks.proof_steps.pas_ift": "numerics.plugin_pv_gradient / plugin_pv_hessian of a KDE (PV integrals of rho_hat)",
+    "checks.proof_steps.pas_derivative_floor": "numerics.plugin_pv_hessian of a KDE (a PV integral of rho_hat)",
     "checks.asymptotics.*": "asymptotics checks compare numerics evaluations at several eps",
 }
 

@@ -1,5 +1,5 @@
-"""mpmath / exact-rational second methods of the persistence steps (prop:persistence-minimizer) and of
-thm:total-sample-complexity-pl-basin Steps 1, 2, 4, 5 (the steps without a KDE).
+"""mpmath / exact-rational second methods of the steps built on J_eps: the persistence steps (prop:persistence-minimizer),
+thm:total-sample-complexity-pl-basin Steps 1, 2, 4, 5 and the gap bounds of prop:plug-and-solve-rate.
 
 Each function takes a float64 check of :mod:`proofs_checks.persistence` or :mod:`proofs_checks.budgets.steps`
 and its density, re-evaluates the step at the sweep's worst point with :mod:`~.refs` (mpmath J_eps,
@@ -31,7 +31,7 @@ from proofs_checks.result import CheckResult
 
 __all__ = ["persistence_sign_change", "persistence_far_identity", "persistence_linear_term", "persistence_quadratic_term",
            "persistence_ck", "persistence_gap_bound", "budget_descent_lemma", "budget_projection", "budget_unroll",
-           "budget_delta_init", "budget_regularization_bias"]
+           "budget_delta_init", "budget_regularization_bias", "pas_J_bound", "pas_mse"]
 
 
 def _eps(w: dict, grid=EPS_GRID) -> float:
@@ -200,3 +200,36 @@ def budget_regularization_bias(r: CheckResult, name: str) -> CheckResult:
     out = core.ratio_result(r, "mpmath: |J_eps(K_eps*) - J*| / (eta/4), mp_reference J_eps and J* at the worst eta",
                             abs(refs.cost(name, ke, e) - refs.j_star(name)), mpf(eta) / 4, rtol=1e-6)
     return _root_note(out, name, ke, e)
+
+
+def pas_J_bound(r: CheckResult, name: str) -> CheckResult:
+    """eq. (plug-and-solve-J) at the worst n1: the gap J(K_hat) - J* by mp_reference.cost (K_hat, F(K*, rho_hat) of the float64 run)."""
+    from proofs_checks.plug_and_solve import _pas
+
+    w = worst_where(r)
+    if "n1" not in w:
+        return attach(r, "mpmath: no n1 in the event", 0.0, True, "nothing to re-evaluate")
+    st = setup(name)
+    kh, F0, *_ = _pas(name, int(w["n1"]), 0)
+    gap = refs.cost(name, kh, 0.0) - refs.cost(name, st.k_star, 0.0)
+    if "Taylor" in (r.detail or "").split(";")[0]:
+        rhs = st.L0 / 2 * (kh - st.k_star) ** 2 + 1e-16
+    else:
+        rhs = st.L0 / (2 * st.mu0 ** 2 / 4) * F0 ** 2
+    return core.ratio_result(r, "mpmath: (J(K_hat) - J*) (mp_reference.cost, PV) over the step's bound at the worst n1", gap, rhs, rtol=1e-5)
+
+
+def pas_mse(r: CheckResult, name: str) -> CheckResult:
+    """eq. (plug-and-solve-MSE) at the worst n1: the mean gap over the seeded KDEs by mp_reference.cost."""
+    from proofs_checks.plug_and_solve import PAS_SEEDS, _pas
+
+    w = worst_where(r)
+    if "n1" not in w:
+        return attach(r, "mpmath: no seed in the event", 0.0, True, "nothing to re-evaluate")
+    st = setup(name)
+    ok_runs = [x for x in (_pas(name, int(w["n1"]), sd) for sd in range(PAS_SEEDS)) if x[5] and not np.isnan(x[0])]
+    j0 = refs.cost(name, st.k_star, 0.0)
+    mg = sum(refs.cost(name, x[0], 0.0) - j0 for x in ok_runs) / len(ok_runs)
+    mf = float(np.mean([x[1] ** 2 for x in ok_runs]))
+    return core.ratio_result(r, "mpmath: mean (J(K_hat) - J*) (mp_reference.cost) / (2 L0/mu0^2 mean F^2) at the worst n1", mg,
+                             2 * st.L0 / st.mu0 ** 2 * mf, rtol=1e-5)
