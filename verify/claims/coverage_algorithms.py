@@ -73,9 +73,19 @@ def _alg1_run(ctx: AuditContext) -> Recomputed:
     K = np.random.default_rng(ctx.seed + 1).uniform(lo, hi, 64)
     proj = Projected(lo, hi)(K, g, p.step)
     proj_ok = bool(np.array_equal(proj, np.clip(K - p.step * g, lo, hi)))
-    ok = inside and proj_ok and p.eps == RUN_ETA / (3 * c.cb_bar_sup) and r.samples_used == p.n_star * p.N and p.step == 1.0 / c.L0
+    # the paper's rule in exact rationals: Pi_N[K - g/L0] of the binary (K, g, 1/L0), eps = eta/(3 C_b), step 1/L0
+    from fractions import Fraction as F
+
+    flo, fhi = F(lo), F(hi)
+    ulp = max(abs(F(float(x)) - min(max(F(float(k0)) - F(p.step) * F(float(g0)), flo), fhi)) / F(math.ulp(max(abs(float(x)), 1e-300)))
+              for x, k0, g0 in zip(proj, K, g))
+    rule = max(abs(F(p.eps) / (F(RUN_ETA) / (3 * F(float(c.cb_bar_sup)))) - 1), abs(F(p.step) * F(float(c.L0)) - 1))
+    exact_ok = ulp <= 2 and rule <= F(1, 2 ** 50)
+    ok = inside and proj_ok and exact_ok and p.eps == RUN_ETA / (3 * c.cb_bar_sup) and r.samples_used == p.n_star * p.N and p.step == 1.0 / c.L0
     return Recomputed(value=ok, methods={"iterates inside N_delta": float(inside), "Projected == clip(K - g/L0)": float(proj_ok),
-                                         "samples used / n* N": f"{r.samples_used} / {p.n_star * p.N}"}, passed=ok,
+                                         "samples used / n* N": f"{r.samples_used} / {p.n_star * p.N}",
+                                         "exact rationals: max |Projected - Pi_N[K - g/L0]| in ulps (64 pairs)": float(ulp),
+                                         "exact rationals: max relative deviation of eps, step from eta/(3 C_b), 1/L0": float(rule)}, passed=ok,
                       detail=f"one run (eta = {RUN_ETA}, 2 seeds, D2): every iterate in N_delta, the update is the projection Pi_N[K - g/L0], step 1/L0.")
 
 
@@ -122,19 +132,44 @@ def _alg2_run(what: str):
             hs = [algorithm2_bandwidth(x, ac.s, ac.c_h) for x in first]
             ref = [ac.c_h * float(np.std(x, ddof=1)) * (math.log(x.size) / x.size) ** (1 / (2 * ac.s + 1)) for x in first]
             err = max(abs(a - b) / b for a, b in zip(r.h, ref))
+            from fractions import Fraction as F
+
+            with mpmath.workdps(30):  # the sample stdev in exact rationals, the power in mpmath
+                mp_err = 0.0
+                for x, hr in zip(first, r.h):
+                    xs = [F(float(v)) for v in x]
+                    m = sum(xs) / len(xs)
+                    var = sum((v - m) ** 2 for v in xs) / (len(xs) - 1)
+                    sd = mpmath.sqrt(mpmath.mpf(var.numerator) / var.denominator)
+                    href = _mp(ac.c_h) * sd * (mpmath.log(len(xs)) / len(xs)) ** (mpmath.mpf(1) / (2 * ac.s + 1))
+                    mp_err = max(mp_err, float(abs(hr - href) / href))
             return Recomputed(value=err, methods={"run's h": str(list(map(float, r.h))), "c_h stdev (log n1/n1)^(1/(2s+1)) of the KDE batch": str(ref),
-                                                  "numerics.kde.algorithm2_bandwidth": str(hs)}, passed=err <= IDENTITY_RTOL,
+                                                  "numerics.kde.algorithm2_bandwidth": str(hs),
+                                                  "exact rationals + mpmath: max relative deviation of the run's h from the rule": mp_err},
+                              passed=err <= IDENTITY_RTOL and mp_err <= IDENTITY_RTOL,
                               detail=f"h of each run equals c_h sd(B_1..B_n1)(log n1/n1)^(1/(2s+1)) with n1 = {p.n1} (relative deviation {err:.1e}).")
         if what == "kernel":
             orders = {int(getattr(k, "s", -1)) for k in r.kdes}
-            ok = orders == {ac.s}
-            return Recomputed(value=ok, methods={"kernel order of every KDE": str(sorted(orders)), "s": float(ac.s)}, passed=ok,
+            from proofs_checks import kernels as pk
+
+            exact = {pk.order_of(k.kernel.poly) for k in r.kdes}  # the first nonzero moment of each run's kernel, exactly
+            ok = orders == {ac.s} and exact == {ac.s}
+            return Recomputed(value=ok, methods={"kernel order of every KDE": str(sorted(orders)), "s": float(ac.s),
+                                                 "sympy: order (first nonzero moment) of every run's kernel": float(min(exact)) if len(exact) == 1 else str(sorted(exact))},
+                              passed=ok,
                               detail="the KDE of each run uses the order-s kernel of section 4.3.")
         # sample split and projection
         lo, hi = r.interval
         inside = bool(np.all((r.iterates >= lo - 1e-15) & (r.iterates <= hi + 1e-15)))
-        ok = inside and r.samples_used == p.n1 + p.n_star * p.N
-        return Recomputed(value=ok, methods={"iterates inside N_delta": float(inside), "samples used / n1 + n* N": f"{r.samples_used} / {p.n1 + p.n_star * p.N}"},
+        with mpmath.workdps(30):  # n1, N, n* by the paper's rules (the tau/2 cap on R), in mpmath
+            eta, s_ = mpmath.mpf(RUN_ETA), ac.s
+            R = min(_mp(ac.c_R) * eta ** (mpmath.mpf(1) / (2 * s_)), _mp(ac.tau) / 2)
+            n1 = int(mpmath.ceil(_mp(ac.c_1) * eta ** (-mpmath.mpf(2 * s_ + 1) / (2 * s_))))
+            N = int(mpmath.ceil(2 * _mp(ac.C_sigma) / (_mp(ac.mu0) * R * eta)))
+            ns = max(0, int(mpmath.ceil(_mp(ac.L0) / _mp(ac.mu0) * mpmath.log(4 * _mp(ac.L0) * _mp(ac.delta) ** 2 / 2 / eta))))
+        ok = inside and r.samples_used == p.n1 + p.n_star * p.N and r.samples_used == n1 + ns * N
+        return Recomputed(value=ok, methods={"iterates inside N_delta": float(inside), "samples used / n1 + n* N": f"{r.samples_used} / {p.n1 + p.n_star * p.N}",
+                                             "mpmath: n1 + n* N by the paper's rules": float(n1 + ns * N)},
                           passed=ok, detail="the KDE phase takes the first n1 samples, the n* iterations N fresh ones each; iterates stay in N_delta.")
 
     return recompute

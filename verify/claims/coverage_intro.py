@@ -213,7 +213,8 @@ def _lebesgue_lipschitz(ctx: AuditContext) -> Recomputed:
         lim = 2 * mrho.pdf(bs) * bs * bs / K**2
     r = [float(v * h) for v, h in zip(vals, hs)]
     ok = abs(r[-1] / float(lim) - 1) < 0.05
-    return Recomputed(value=ok, methods={f"h * int_(|b-b_s|>h) |d phi/dK| db, h=1e-{j}": x for j, x in zip((2, 3, 4), r)} | {"2 rho(b_s) b_s^2/K^2": float(lim)},
+    return Recomputed(value=ok, methods={f"mpmath: h * int_(|b-b_s|>h) |d phi/dK| db, h=1e-{j}": x for j, x in zip((2, 3, 4), r)}
+                      | {"mpmath: 2 rho(b_s) b_s^2/K^2": float(lim)},
                       passed=ok, detail="int |d_K phi_K| db over |b - b_s| > h grows like 2 rho(b_s) b_s^2/(K^2 h): no Lebesgue-integrable derivative, hence no Lebesgue Lipschitz constant.")
 
 
@@ -259,9 +260,11 @@ def _newton_zero_samples(ctx: AuditContext) -> Recomputed:
     params = set(inspect.signature(numerics.newton_pv).parameters)
     takes_samples = bool(params & {"stream", "samples", "sample", "data"})
     k_brent = float(src.kstar(ctx, "D2").k_star)  # Brent on the PV gradient: a different root finder
-    ok = r.converged and not takes_samples and abs(r.iterates[-1] - k_brent) <= 1e-12
+    k_mp = float(src.mp_kstar(ctx, "D2").k_star)  # the mpmath reference root (subtracted PV, Anderson-Bjorck)
+    ok = r.converged and not takes_samples and abs(r.iterates[-1] - k_brent) <= 1e-12 and abs(r.iterates[-1] - k_mp) <= 1e-12
     return Recomputed(value=0.0 if not takes_samples else math.nan, methods={"samples drawn by numerics.newton_pv": 0.0 if not takes_samples else math.nan,
-                                                                            "Newton K (numerics)": float(r.iterates[-1]), "K* (numerics.k_star, Brent)": k_brent},
+                                                                            "Newton K (numerics)": float(r.iterates[-1]), "K* (numerics.k_star, Brent)": k_brent,
+                                                                            "K* (mp_reference.k_star, mpmath)": k_mp},
                       passed=ok, detail=f"Newton on the PV equation reads rho only (no sample stream in its signature) and converges in {len(r.iterates) - 1} steps.")
 
 

@@ -110,9 +110,20 @@ def _r_log_divergence(ctx: AuditContext) -> Recomputed:
     # |R| / log(1/d) -> |f1(b_max)|/K^2 with f1 = 2 b rho(b) (rho' = 0 for the uniform)
     lim = 2 * rho.hi * float(rho.pdf(rho.hi)) * rho.hi**2
     ratios = [abs(v) / math.log(1 / d) for v, d in zip(vals, ds)]
-    ok = bool(abs(ratios[-1] / lim - 1) < 0.1 and abs(vals[-1]) > abs(vals[0]))
-    return Recomputed(value=ok, methods={f"|R|/log(1/d), d = {d:g}": r for d, r in zip(ds, ratios)} | {"predicted |f1(b_max)|/K^2": lim},
-                      passed=ok, detail="As b_sing -> b_max (D1) the leading R-term grows like log(1/dist): |R| -> inf logarithmically.")
+    mrho = src.mp_density(ctx, "D1")
+    with mpmath.workdps(ctx.mp_dps):  # the same leading term from the mpmath density, the pole at b_max - d exactly
+        mp_ratios, mp_lim = [], abs(2 * mrho.hi * mrho.pdf(mrho.hi) * mrho.hi ** 2)
+        for d in ds:
+            bs = mrho.hi - mpmath.mpf(d)
+            K = -1 / bs
+            f1 = mrho.dpdf(bs) * bs * bs + 2 * bs * mrho.pdf(bs)
+            mp_ratios.append(float(abs(f1 / K ** 2 * mpmath.log(abs((mrho.hi - bs) / (mrho.lo - bs)))) / mpmath.log(1 / mpmath.mpf(d))))
+    agree = all(abs(a - b) <= 1e-6 * abs(b) for a, b in zip(ratios, mp_ratios)) and abs(float(mp_lim) - lim) <= 1e-12 * lim
+    ok = bool(abs(ratios[-1] / lim - 1) < 0.1 and abs(vals[-1]) > abs(vals[0]) and agree and abs(mp_ratios[-1] / float(mp_lim) - 1) < 0.1)
+    return Recomputed(value=ok, methods={f"|R|/log(1/d), d = {d:g}": r for d, r in zip(ds, ratios)} | {"predicted |f1(b_max)|/K^2": lim}
+                      | {f"mpmath: |R|/log(1/d), d = {d:g}": r for d, r in zip(ds, mp_ratios)},
+                      passed=ok, detail="As b_sing -> b_max (D1) the leading R-term grows like log(1/dist): |R| -> inf logarithmically "
+                      f"(float64 and mpmath agree to 1e-6: {agree}).")
 
 
 def _case2(name: str):
@@ -179,7 +190,11 @@ def _reflection(ctx: AuditContext) -> Recomputed:
     corners = [F(float(-1 / x)) for x in (Ks[0], Ks[-1])]
     ft, fR = F(tau), F(R)
     ex = all(F(rho.lo) + ft / 2 <= c - fR and c + fR <= F(rho.hi) - ft / 2 for c in corners)
-    return Recomputed(value=slack, methods={"min distance of 2 b_sing - B to the ends of I (grid)": slack, "exact corners inside I": float(ex)},
+    # the same margin in exact rationals at the two extreme poles (the binding ones): min over them of the corners' distance to I
+    exact_slack = min(min(c - fR - (F(rho.lo) + ft / 2), F(rho.hi) - ft / 2 - (c + fR)) for c in corners)
+    ex = ex and abs(float(exact_slack) - slack) <= 1e-12
+    return Recomputed(value=slack, methods={"min distance of 2 b_sing - B to the ends of I (grid)": slack, "exact corners inside I": float(ex),
+                                            "exact rationals: min distance of the reflected corners b_sing -+ R to the ends of I": float(exact_slack)},
                       passed=slack >= -1e-15 and ex, detail=f"D2, N_delta = [K* - 0.14, K* + 0.14], tau = {tau:.4f}, R = tau/2: every reflection lies in I.")
 
 
