@@ -152,7 +152,7 @@ def check_hessian_eps_rate(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.hessian_eps_rate[{label}]", ref="thm:hessian-decomposition (limit eps -> 0 to eq. hess_Kstar)",
         reference=fmt(pred), value=fmt(lim), error=err, tolerance=COEFF_RTOL, passed=err <= COEFF_RTOL,
-        method="Richardson of (raw d2J_eps/dK2(K*) - (B_0+I_0))/eps", error_kind="rel",
+        method="mpmath: Richardson of (raw d2J_eps/dK2(K*) - (B_0+I_0))/eps", error_kind="rel",
         reason="a rate coefficient: one division by eps", detail=f"rate: H_eps - H_0 = O(eps^1) (coefficient {fmt(lim, 16)}); "
         f"estimate {fmt(est, 3)}; rho''(b*) by mpmath.diff",
     )

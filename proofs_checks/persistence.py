@@ -171,7 +171,7 @@ def check_persistence_k_shift(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.persistence_k_shift[{label}]", ref="lem:persistence-regularized-minimizer (b.2)",
         reference=fmt(pred), value=fmt(lim), error=err, tolerance=COEFF_RTOL, passed=err <= COEFF_RTOL,
-        method="Richardson of (K_eps* - K*)/eps; K_eps* by the secant method to 41 digits", error_kind="rel",
+        method="mpmath: Richardson of (K_eps* - K*)/eps; K_eps* by the secant method to 41 digits", error_kind="rel",
         reason="K_eps* is a root to 41 digits; quotient by eps", detail=f"estimate {fmt(est, 3)}",
     )
 
@@ -195,7 +195,7 @@ def check_persistence_ck_bound(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.persistence_ck_bound[{label}]", ref="lem:persistence-regularized-minimizer (b), (c)",
         reference=fmt(ck, 20), value=fmt(worst, 20), error=float(worst / ck), tolerance=1.0, passed=bool(ok),
-        method="max over eps_k of |K_eps*-K*|/eps against C_K with mu_0 = H; gap/eps^2 against L_0 C_K^2/2 with L_0 = H",
+        method="mpmath: max over eps_k of |K_eps*-K*|/eps against C_K with mu_0 = H; gap/eps^2 against L_0 C_K^2/2 with L_0 = H",
         error_kind="ratio", reason="a bound: ratio <= 1",
         detail=f"ratio |K_eps*-K*|/(C_K eps) = {float(worst / ck):.6f} (asymptotically 1/2); max gap/eps^2 = {fmt(max(gaps), 12)} "
         f"<= L_0 C_K^2/2 = {fmt(gap_bound, 12)}",
@@ -219,7 +219,7 @@ def check_persistence_gap(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.persistence_gap[{label}]", ref="lem:persistence-regularized-minimizer (c)",
         reference=fmt(pred), value=fmt(lim), error=err, tolerance=COEFF_RTOL, passed=err <= COEFF_RTOL,
-        method="Richardson of (J_eps(K*)-J_eps*)/eps^2", error_kind="rel",
+        method="mpmath: Richardson of (J_eps(K*)-J_eps*)/eps^2", error_kind="rel",
         reason="a difference of two O(1) costs divided by eps^2 (~1e-10 .. 1e-13): ~28 of 41 digits survive",
         detail=f"estimate {fmt(est, 3)}",
     )

@@ -165,7 +165,7 @@ def check_nonlebesgue_log_slope(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.nonlebesgue_log_slope[{label}]", ref="prop:non-lebesgue-gradient(a), eq. (phi_limit)",
         reference=fmt(pred), value=fmt(lim), error=err, tolerance=LIMIT_RTOL, passed=err <= LIMIT_RTOL,
-        method="Richardson of the slope of int_{|s|>h}|phi_K| against log(1/h), h = 1e-5*2^-k", error_kind="rel",
+        method="mpmath: Richardson of the slope of int_{|s|>h}|phi_K| against log(1/h), h = 1e-5*2^-k", error_kind="rel",
         reason="6-level Richardson on 41-digit data", detail=f"estimate {fmt(est, 3)}; A(1e-3) = {fmt(A[0], 12)}",
     )
 

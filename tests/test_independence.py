@@ -28,12 +28,7 @@ from verify.model import AuditContext
 KNOWN_NUMERICS_ONLY: dict[str, str] = {
     # the coverage pass (issue 13): checks of numerics' own behaviour or of a measured property, whose
     # second method is plain numpy/scipy in the claim module (not a labelled mpmath/sympy/Arb method yet)
-    "tab:complexity.newton_zero_samples": "Newton's sample count and iterate against Brent's K*: both numerics (a property of the implementation)",
-    "sec2.3.no_lebesgue_lipschitz": "the predicted 2 rho(b_s) b_s^2/K^2 (closed form in the claim) against numerics' integrals at three h",
     "rem:A3-generic.open": "difference quotients of numerics.hessian along explicit perturbations of D2",
-    "thm:variance-scaling-naive-estimator.R_log_divergence": "numerics' remainder against the predicted log slope (closed form in the claim)",
-    "sec4.3.reflection_in_I": "exact corner arithmetic in the claim and a numpy grid",
-    "alg:density-*-pg.impl.*": "properties of numerics' runs (projection, split, bandwidth, kernel order) against the paper's rule in plain numpy",
     "sec5.3.bandwidth.sd_rate": "a Monte-Carlo slope of numpy's sample standard deviation",
     "prop:plug-and-solve-rate.uniqueness.D2": "monotonicity of numerics' plug-in F on a grid",
     "sec7.L3.mu1_scaling": "min of numerics' Hessian of J_1 on a grid (the mpmath cross-check of the same minimum is on sm2.prelim.convex_away_from_edges)",
@@ -52,9 +47,6 @@ KNOWN_NUMERICS_ONLY: dict[str, str] = {
     "sm6.kink.kink_unaware": "the kink-unaware integrator is the object under test (a numerics/scipy scheme)",
     "sec5.6.why_regularization.risk_sensitive_estimation": "Monte-Carlo variance of the ratio estimator",
     "sec5.6.why_regularization.cauchy_parity": "estimator_moments quadrature of Var[psi], Var[psi~] (numerics)",
-    "tab:complexity.row2": "Newton errors of numerics' PV gradient and Hessian",
-    "prop:properties-J-epsilon.c.remainder_order": "slopes of numerics.cost differences",
-    "appA.boundary_bound": "numerics.hessian_parts on a grid",
     # proof steps integrating a KDE integrand (n1 kinks of rho_hat'' inside S_K(R)) or the plug-in PV equation: the pointwise
     # steps have exact-rational / mpmath second methods (proofs_checks.mp_steps); these integrals have none cheap enough yet
     "checks.proof_steps.bias_representation": "E[psi~_(rho_hat,R)] and the integral of Delta psi rho_tilde: KDE integrands (graded float64 rule only)",
@@ -67,7 +59,6 @@ KNOWN_NUMERICS_ONLY: dict[str, str] = {
     "checks.proof_steps.budget_floors": "numerics.algorithm2_parameters and the sup error of a seeded KDE (the rule's exact-rational check is alg:density-unknown-pg.*)",
     "checks.proof_steps.pas_ift": "numerics.plugin_pv_gradient / plugin_pv_hessian of a KDE (PV integrals of rho_hat)",
     "checks.proof_steps.pas_derivative_floor": "numerics.plugin_pv_hessian of a KDE (a PV integral of rho_hat)",
-    "checks.asymptotics.*": "asymptotics checks compare numerics evaluations at several eps",
 }
 
 

@@ -121,7 +121,7 @@ def check_variance_remainder(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.variance_remainder[{label}]", ref="thm:variance-scaling-naive-estimator eq. (R-form); App. B.2; SM4",
         reference=fmt(cf["R"]), value=fmt(R), error=err, tolerance=COEFF_RTOL, passed=err <= COEFF_RTOL,
-        method="Richardson of Var - pi rho/(2|K|^3 eps) vs derived closed form (quadrature of the regular part)",
+        method="mpmath: Richardson of Var - pi rho/(2|K|^3 eps) vs derived closed form (quadrature of the regular part)",
         reason="a remainder after removing the 1/eps term: one power of eps less accuracy than a limit", error_kind="rel",
         detail=f"b* = {fmt(cf['b_sing'], 12)}, s+ = {fmt(cf['s_plus'], 12)}, s- = {fmt(cf['s_minus'], 12)}; "
         f"paper's named term sgn(K) f1/K^2 log|s+/s-| = {fmt(cf['paper_named'], 16)}; "
@@ -157,7 +157,7 @@ def check_variance_named_term(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.variance_named_term[{label}]", ref="thm:variance-scaling-naive-estimator eq. (R-form); SM4 'Linear-in-t term'",
         reference=fmt(paper, 20), value=fmt(lim, 20), error=err, tolerance=LIMIT_RTOL, passed=err <= LIMIT_RTOL,
-        method="Richardson of the linear-term integral computed in b (no t-substitution)", error_kind="rel",
+        method="mpmath: Richardson of the linear-term integral computed in b (no t-substitution)", error_kind="rel",
         reason="6-level Richardson on 46-digit data",
         detail=f"K* = {fmt(k, 12)} < 0: measured limit = {fmt(lim, 16)} = f1/K^2 log|s+/s-| (no sgn(K)); the paper's "
         "sgn(K) comes from ds = eps dt/|K| with the limits T+- = K s+-/eps kept in order, which reverses "
@@ -183,7 +183,7 @@ def check_variance_endpoint_growth(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.variance_endpoint_growth[{label}]", ref="thm:variance-scaling-naive-estimator ('|R(K)| -> inf logarithmically')",
         reference="exponent 0 (logarithmic growth)", value=f"{float(p):.4f}", error=float(p), tolerance=0.5, passed=float(p) < 0.5,
-        method="closed-form R at b_s = b_max - d, d = 1e-3, 1e-4; exponent log(R2/R1)/log(d1/d2)", error_kind="abs",
+        method="mpmath: closed-form R at b_s = b_max - d, d = 1e-3, 1e-4; exponent log(R2/R1)/log(d1/d2)", error_kind="abs",
         reason="logarithmic growth has exponent 0; 1/d growth has exponent 1",
         detail=f"R(d=1e-3) = {fmt(Rs[0], 10)}, R(d=1e-4) = {fmt(Rs[1], 10)}; d*R = {fmt(coef, 8)} vs -F(b_max)/K^2 = {fmt(pred, 8)}",
     )

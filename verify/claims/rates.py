@@ -277,7 +277,21 @@ def _newton_iterations(ctx: AuditContext) -> Recomputed:
         k = k - float(grad(rho, k)) / float(hess(rho, k))
         errs.append(abs(k - kstar))
     ratios = [errs[i + 1] / errs[i] ** 2 for i in range(3) if errs[i] > 1e-7]
-    ok = all(r < 100 for r in ratios) and errs[3] < 1e-12
-    return Recomputed(value=2.0 if ok else 1.0, methods={"errors": ", ".join(f"{e:.1e}" for e in errs[:4])}, passed=bool(ok),
+    # the same iteration in mpmath (mp_reference.grad / hessian at 20 digits) against the mpmath K*: quadratic there too
+    import mpmath
+
+    from proofs_checks.references import mp as mpr
+
+    md, kmp = src.mp_density(ctx, "D2"), src.mp_kstar(ctx, "D2").k_star
+    with mpmath.workdps(25):
+        km, mp_errs = mpmath.mpf(kstar + 0.05), []
+        for _ in range(4):
+            km = km - mpr.grad(md, km, 0, dps=20) / mpr.hessian(md, km, 0, dps=20)
+            mp_errs.append(abs(km - kmp))
+        mp_ratios = [float(mp_errs[i + 1] / mp_errs[i] ** 2) for i in range(3) if mp_errs[i] > 1e-16]
+    agree = all(abs(a - float(b)) <= 1e-6 * float(b) for a, b in zip(errs[:2], mp_errs[:2]))
+    ok = all(r < 100 for r in ratios) and errs[3] < 1e-12 and all(r < 100 for r in mp_ratios) and agree
+    return Recomputed(value=2.0 if ok else 1.0, methods={"errors": ", ".join(f"{e:.1e}" for e in errs[:4]),
+                                                         "mpmath Newton (mp_reference.grad/hessian): max e_(k+1)/e_k^2": max(mp_ratios)}, passed=bool(ok),
                       detail=f"Newton with the PV gradient and the Hadamard Hessian from K*+0.05 on D2: errors {', '.join(f'{e:.1e}' for e in errs[:4])}; "
                              f"e_(k+1)/e_k^2 = {', '.join(f'{r:.2g}' for r in ratios)} (quadratic => O(log log 1/eta) iterations).")

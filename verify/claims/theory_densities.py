@@ -208,12 +208,26 @@ def boundary_bound(ctx: AuditContext) -> Recomputed:
     xs = np.linspace(rho.lo, rho.hi, 2001)
     rmax = float(rho.pdf(xs).max())
     CB = rmax * (rho.hi ** 2 + rho.lo ** 2) / (tau * (abs(k) - DELTA) ** 2)
-    worst = 0.0
+    worst, at = 0.0, (float(Ks[0]), 0.0)
     hp = numerics.hessian_parts
     for e in (0.0, 1e-3, 1.0):
-        worst = max(worst, float(np.max(np.abs(np.asarray(hp(rho, Ks, e).boundary)))))
-    return Recomputed(value=worst - CB, methods={"numerics": worst - CB},
-                      detail=f"D2, N_0.14: sup|B_eps| = {worst:.4g} vs C_B = {CB:.4g} (tau = {tau:.4g} from lem (a)).")
+        B = np.abs(np.asarray(hp(rho, Ks, e).boundary))
+        if float(np.max(B)) > worst:
+            worst, at = float(np.max(B)), (float(Ks[int(np.argmax(B))]), e)
+    # mpmath: B_eps at the worst (K, eps) by mp_reference.boundary_term, C_B with rho_max = max rho (golden-refined) and the exact tau
+    from proofs_checks.mp_steps.core import sup_abs
+
+    md = src.mp_density(ctx, "D2")
+    with mpmath.workdps(30):
+        bm = abs(mpr.boundary_term(md, at[0], at[1], dps=20))
+        tau_mp = min(min(-1 / mpmath.mpf(x) - md.lo, md.hi + 1 / mpmath.mpf(x)) for x in (float(Ks[0]), float(Ks[-1])))
+        cb_mp = sup_abs(md.pdf, md.lo, md.hi, n=200) * (md.hi ** 2 + md.lo ** 2) / (tau_mp * (abs(mpmath.mpf(k)) - mpmath.mpf(DELTA)) ** 2)
+        mp_val = float(bm - cb_mp)
+    agree = abs(mp_val - (worst - CB)) <= 1e-9 * max(1.0, abs(CB))
+    return Recomputed(value=worst - CB, methods={"numerics": worst - CB, "mpmath (mp_reference.boundary_term at the worst (K, eps)) - C_B": mp_val},
+                      passed=bool(agree and worst - CB <= 0 and mp_val <= 0),
+                      detail=f"D2, N_0.14: sup|B_eps| = {worst:.4g} vs C_B = {CB:.4g} (tau = {tau:.4g} from lem (a)); mpmath at K = {at[0]:.6g}, "
+                             f"eps = {at[1]:g}: {mp_val:.6g} (agrees to 1e-9: {agree}).")
 
 
 def persistence(part: str):
@@ -251,7 +265,8 @@ def bias_rate(ctx: AuditContext) -> Recomputed:
     for e in epss:
         rem.append(abs(mpr.cost_eps(md, k, mpmath.nstr(e, 3), dps=ctx.mp_dps) - ks.j_star - C * e))
     sl = [float(mpmath.log(rem[i + 1] / rem[i]) / mpmath.log(epss[i + 1] / epss[i])) for i in range(2)]
-    return Recomputed(value=sl[-1], methods={"slope 1e-2..1e-3": sl[0], "slope 1e-3..1e-4": sl[1]}, interval=(min(sl) - 0.05, max(sl) + 0.05),
+    return Recomputed(value=sl[-1], methods={"mpmath (mp_reference.cost_eps): slope 1e-2..1e-3": sl[0], "mpmath (mp_reference.cost_eps): slope 1e-3..1e-4": sl[1]},
+                      interval=(min(sl) - 0.05, max(sl) + 0.05),
                       detail=f"D2: |J_eps(K*) - J* - (pi rho(b*)/|K*|) eps| has local log-log slopes {sl[0]:.3f}, {sl[1]:.3f} (mpmath).",
                       settings={"interval": "range of the two local slopes widened by 0.05 (deterministic curvature of the log-log curve)"})
 
