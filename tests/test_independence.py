@@ -32,7 +32,6 @@ KNOWN_NUMERICS_ONLY: dict[str, str] = {
     "sec5.3.bandwidth.sd_rate": "a Monte-Carlo slope of numpy's sample standard deviation",
     "prop:plug-and-solve-rate.uniqueness.D2": "monotonicity of numerics' plug-in F on a grid",
     "sec7.L3.mu1_scaling": "min of numerics' Hessian of J_1 on a grid (the mpmath cross-check of the same minimum is on sm2.prelim.convex_away_from_edges)",
-    "sm2.prelim.enters_N_delta.D*": "runs of numerics' preliminary phase (a random run has no mpmath counterpart)",
     "sm5.sweep.*_band": "error bands of the schemes of SM5 against numerics' parity-shell reference",
     "sm5.sweep.cutoff_grows_near_endpoint": "the cutoff scheme's errors along the sweep against the predicted 2h|f'|/|K| (closed form)",
     "sm6.basin.condition_monotone": "L0/mu0 from numerics' Hessian at four deltas (certified by Arb on sm6.basin.ratio.*)",

@@ -111,9 +111,18 @@ def _enters(name: str):
         k0 = np.repeat(np.array(K0_START), seeds // 2)
         r = preliminary_phase(DirectStream(rho, np.random.SeedSequence([ctx.seed, 5601, src.DENSITIES.index(name)]), n_seeds=seeds), k0,
                               target=(k - 0.14, k + 0.14), step=1.0 / pc.L1, batch=32, max_iter=400, record=False)
-        ok = bool(np.all(r.entered))
+        # mu1, L1 (the run's step 1/L1) in mpmath: d2J_1/dK2 by mp_reference.hessian at the grid's argmin and argmax
+        from proofs_checks.references import mp as mpr
+
+        Kg = np.linspace(K0_START[0], K0_START[1], pc.n_grid)
+        H = np.asarray(numerics.hessian(rho, Kg, 1.0))
+        md = src.mp_density(ctx, name)
+        mu1_mp, L1_mp = (float(mpr.hessian(md, float(Kg[i]), 1, dps=15)) for i in (int(np.argmin(H)), int(np.argmax(H))))
+        agree = abs(mu1_mp - pc.mu1) <= 1e-9 * abs(pc.L1) and abs(L1_mp - pc.L1) <= 1e-9 * abs(pc.L1)
+        ok = bool(np.all(r.entered)) and agree
         return Recomputed(value=ok, methods={"runs entered / runs": f"{int(r.entered.sum())} / {seeds}", "largest iterations to entry": float(r.iterations.max()),
-                                             "mu1, L1 on K_0": f"{pc.mu1:.4f}, {pc.L1:.4f}"}, passed=ok,
+                                             "mu1, L1 on K_0": f"{pc.mu1:.4f}, {pc.L1:.4f}", "mpmath (mp_reference.hessian, eps = 1): L1 on K_0": L1_mp,
+                                             "mpmath (mp_reference.hessian, eps = 1): mu1 on K_0": mu1_mp}, passed=ok,
                           detail=f"{name}: SGD on J_1 (step 1/L1, batch 32) from K0 in {K0_START} enters N_delta = [K* - 0.14, K* + 0.14].")
 
     return recompute
