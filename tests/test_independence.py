@@ -28,7 +28,6 @@ from verify.model import AuditContext
 KNOWN_NUMERICS_ONLY: dict[str, str] = {
     # the coverage pass (issue 13): checks of numerics' own behaviour or of a measured property, whose
     # second method is plain numpy/scipy in the claim module (not a labelled mpmath/sympy/Arb method yet)
-    "rem:A3-generic.open": "difference quotients of numerics.hessian along explicit perturbations of D2",
     "sec5.3.bandwidth.sd_rate": "a Monte-Carlo slope of numpy's sample standard deviation",
     "prop:plug-and-solve-rate.uniqueness.D2": "monotonicity of numerics' plug-in F on a grid",
     "sec7.L3.mu1_scaling": "min of numerics' Hessian of J_1 on a grid (the mpmath cross-check of the same minimum is on sm2.prelim.convex_away_from_edges)",

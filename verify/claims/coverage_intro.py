@@ -246,8 +246,13 @@ def _a3_open(ctx: AuditContext) -> Recomputed:
         Ht = float(numerics.hessian(d, float(numerics.k_star(d).k_star)))
         ratios[f"(H(rho_t) - H(rho))/t, t = {t:g}"] = (Ht - H0) / t
     vals = list(ratios.values())
-    ok = max(vals) - min(vals) <= 0.1 * max(1.0, max(abs(v) for v in vals))
-    return Recomputed(value=ok, methods=ratios | {"H(K*) of D2": H0}, passed=ok,
+    # the same quotients in mpmath (proofs_checks.perturbed_hessian: PV root and eq. hess_Kstar by subtraction) at t = +-1e-2
+    from proofs_checks.perturbed_hessian import slopes
+
+    mp_sl = {t: float(v) for t, v in slopes(src.mp_density(ctx, "D2"), (1e-2, -1e-2), dps=12).items()}
+    agree = all(abs(ratios[f"(H(rho_t) - H(rho))/t, t = {t:g}"] - v) <= 1e-6 * abs(v) for t, v in mp_sl.items())
+    ok = max(vals) - min(vals) <= 0.1 * max(1.0, max(abs(v) for v in vals)) and agree
+    return Recomputed(value=ok, methods=ratios | {"H(K*) of D2": H0} | {f"mpmath: (H(rho_t) - H(rho))/t, t = {t:g}": v for t, v in mp_sl.items()}, passed=ok,
                       detail="Along the C^2 (indeed C^inf) perturbation rho + t sin(2 pi (b - b_min)/(b_max - b_min)) the Hessian at the "
                              "moving K* changes linearly in t with a bounded slope: continuity in the C^2 topology, so {H > 0} is open along it.")
 
