@@ -207,7 +207,7 @@ def check_pas_derivative_floor(density: str) -> CheckResult:
                         + "; reported as mu0/2 (value) vs min |dF/dK| (reference)")
 
 
-@second_method(mp_budget.pas_J_bound)
+@second_method(lambda r, d: mp_budget.pas_J_bound(r, d, _pas))
 def check_pas_J_bound(density: str) -> CheckResult:
     """eq. (plug-and-solve-J): J(K_hat) - J* = 1/2 H(xi') (K_hat-K*)^2 <= L0/(2 mu0^2/4) |F(K*,rho_hat) - F(K*,rho)|^2."""
     st = setup(density)
@@ -223,7 +223,7 @@ def check_pas_J_bound(density: str) -> CheckResult:
                         detail=skipped(density))
 
 
-@second_method(mp_budget.pas_mse)
+@second_method(lambda r, d: mp_budget.pas_mse(r, d, _pas, PAS_SEEDS))
 def check_pas_mse(density: str) -> CheckResult:
     """eq. (plug-and-solve-MSE): mean over seeds of J(K_hat) - J* <= 2 L0/mu0^2 mean |F(K*,rho_hat) - F(K*,rho)|^2."""
     st = setup(density)

@@ -220,7 +220,7 @@ def check_budget_floors(density: str) -> CheckResult:
     return res
 
 
-@second_method(mp_budget.budget_regularization_bias)
+@second_method(lambda r, d: mp_budget.budget_regularization_bias(r, d, _cb_bar))
 def check_budget_regularization_bias(density: str) -> CheckResult:
     """Step 5: |J_eps* - J*| <= eta/4 for eps = eta/(4 C_b_bar)."""
     st = setup(density)

@@ -18,6 +18,7 @@ Example
 from __future__ import annotations
 
 from fractions import Fraction
+from typing import Callable
 
 import mpmath
 import numpy as np
@@ -189,28 +190,26 @@ def budget_delta_init(r: CheckResult, name: str) -> CheckResult:
     return _root_note(out, name, ke, e)
 
 
-def budget_regularization_bias(r: CheckResult, name: str) -> CheckResult:
+def budget_regularization_bias(r: CheckResult, name: str, cb_bar: Callable[..., float]) -> CheckResult:
+    """``cb_bar(setup)``: the float64 side's C_b_bar, which fixes the eps of each eta (eps = eta/(4 C_b_bar))."""
     w = worst_where(r)
     eta = core.nearest((1e-1, 1e-2, 1e-3), w["eta"])
-    from proofs_checks.budgets.steps import _cb_bar  # C_b_bar of the float64 side fixes the eps of this eta
-
     st = setup(name)
-    e = eta / (4 * _cb_bar(st))
+    e = eta / (4 * cb_bar(st))
     ke, _ = k_eps_star(name, e)
     out = core.ratio_result(r, "mpmath: |J_eps(K_eps*) - J*| / (eta/4), mp_reference J_eps and J* at the worst eta",
                             abs(refs.cost(name, ke, e) - refs.j_star(name)), mpf(eta) / 4, rtol=1e-6)
     return _root_note(out, name, ke, e)
 
 
-def pas_J_bound(r: CheckResult, name: str) -> CheckResult:
-    """eq. (plug-and-solve-J) at the worst n1: the gap J(K_hat) - J* by mp_reference.cost (K_hat, F(K*, rho_hat) of the float64 run)."""
-    from proofs_checks.plug_and_solve import _pas
-
+def pas_J_bound(r: CheckResult, name: str, pas: Callable[..., tuple]) -> CheckResult:
+    """eq. (plug-and-solve-J) at the worst n1: the gap J(K_hat) - J* by mp_reference.cost (K_hat, F(K*, rho_hat) of the float64
+    run ``pas(name, n1, seed)``)."""
     w = worst_where(r)
     if "n1" not in w:
         return attach(r, "mpmath: no n1 in the event", 0.0, True, "nothing to re-evaluate")
     st = setup(name)
-    kh, F0, *_ = _pas(name, int(w["n1"]), 0)
+    kh, F0, *_ = pas(name, int(w["n1"]), 0)
     gap = refs.cost(name, kh, 0.0) - refs.cost(name, st.k_star, 0.0)
     if "Taylor" in (r.detail or "").split(";")[0]:
         rhs = st.L0 / 2 * (kh - st.k_star) ** 2 + 1e-16
@@ -219,15 +218,13 @@ def pas_J_bound(r: CheckResult, name: str) -> CheckResult:
     return core.ratio_result(r, "mpmath: (J(K_hat) - J*) (mp_reference.cost, PV) over the step's bound at the worst n1", gap, rhs, rtol=1e-5)
 
 
-def pas_mse(r: CheckResult, name: str) -> CheckResult:
-    """eq. (plug-and-solve-MSE) at the worst n1: the mean gap over the seeded KDEs by mp_reference.cost."""
-    from proofs_checks.plug_and_solve import PAS_SEEDS, _pas
-
+def pas_mse(r: CheckResult, name: str, pas: Callable[..., tuple], seeds: int) -> CheckResult:
+    """eq. (plug-and-solve-MSE) at the worst n1: the mean gap over the ``seeds`` seeded KDEs (``pas(name, n1, seed)``) by mp_reference.cost."""
     w = worst_where(r)
     if "n1" not in w:
         return attach(r, "mpmath: no seed in the event", 0.0, True, "nothing to re-evaluate")
     st = setup(name)
-    ok_runs = [x for x in (_pas(name, int(w["n1"]), sd) for sd in range(PAS_SEEDS)) if x[5] and not np.isnan(x[0])]
+    ok_runs = [x for x in (pas(name, int(w["n1"]), sd) for sd in range(seeds)) if x[5] and not np.isnan(x[0])]
     j0 = refs.cost(name, st.k_star, 0.0)
     mg = sum(refs.cost(name, x[0], 0.0) - j0 for x in ok_runs) / len(ok_runs)
     mf = float(np.mean([x[1] ** 2 for x in ok_runs]))

@@ -1,0 +1,84 @@
+"""The second methods of the proof steps (proofs_checks.mp_steps): they agree on the paper densities, and a
+disagreement turns a passing check into a failure (each second method can change the verdict)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import mpmath
+import numpy as np
+import pytest
+
+from proofs_checks import independent
+from proofs_checks.mp_steps import core, kde, refs
+from proofs_checks.mp_steps.density import rho
+from proofs_checks.result import CheckResult
+
+
+def test_attach_requires_agreement() -> None:
+    r = CheckResult("demo", "ref", 1.0, 1.0, 0.0, 1e-9, True, "float64")
+    assert independent.attach(r, "mpmath: x", 1.0, True).passed
+    bad = independent.attach(r, "mpmath: x", 2.0, False, "differs")
+    assert not bad.passed and "INDEPENDENT METHOD DISAGREES" in bad.detail
+    assert independent.where_point("n1=1000, K=-0.9, K'=-1.1, eps=1e-06") == {"n1": 1000.0, "K": -0.9, "K'": -1.1, "eps": 1e-6}
+
+
+def test_ratio_result_rejects_a_different_ratio_and_the_wrong_side() -> None:
+    r = CheckResult("demo", "ref", 1.0, 0.5, 0.5, 1.0 + 1e-9, True, "float64", error_kind="ratio")
+    assert core.ratio_result(r, "mpmath: d", 0.5, 1.0).passed
+    assert not core.ratio_result(r, "mpmath: d", 0.6, 1.0).passed
+    near = CheckResult("demo", "ref", 1.0, 1.0, 0.9999999, 1.0 + 1e-9, True, "float64", error_kind="ratio")
+    assert not core.ratio_result(near, "mpmath: d", 1.0000005, 1.0, rtol=1e-3).passed  # close, but the bound fails in mpmath
+
+
+def test_density_derivatives_match_mpmath_diff() -> None:
+    with mpmath.workdps(30):
+        for name in ("D1", "D2", "D3", "D4"):
+            r = rho(name)
+            for b in ("0.73", "1.21"):
+                x = mpmath.mpf(b)
+                assert abs(r.dpdf(x) - mpmath.diff(r.pdf, x)) < 1e-20
+                assert abs(r.d2pdf(x) - mpmath.diff(r.dpdf, x)) < 1e-18
+                assert abs(r.d3pdf(x) - mpmath.diff(r.d2pdf, x)) < 1e-15
+                assert abs(r.cdf(x) - mpmath.quad(r.pdf, [r.lo, x] if x < 1 else [r.lo, 1, x])) < 1e-20  # D4's apex at 1
+
+
+def test_exact_kde_matches_the_direct_sum() -> None:
+    from numerics.kde import kde as make_kde
+
+    x = np.random.default_rng(3).uniform(0.5, 1.5, 500)
+    est = make_kde(x, 0.1, 2)
+    ex = kde.ExactKde(est)
+    for b in (0.55, 0.9, 1.3):
+        assert abs(float(ex.pdf(b)) - est.pdf_exact(b)) <= 1e-14
+        assert abs(float(ex.dpdf(b)) - est.dpdf_exact(b)) <= 1e-12
+    t = Fraction(1, 4)  # one sample at 1, h = 1/2: rho_hat(1 + 1/8) = 15/16 (1 - 1/16)^2 / (1/2)
+    one = kde.ExactKde(make_kde(np.array([1.0]), 0.5, 2))
+    assert one.pdf(1.125) == Fraction(15, 16) * (1 - t ** 2) ** 2 / Fraction(1, 2)
+
+
+def test_a_wrong_mpmath_density_fails_the_paired_closed_form(monkeypatch: pytest.MonkeyPatch) -> None:
+    from proofs_checks.pairing import check_closed_form_tildepsi
+
+    assert check_closed_form_tildepsi("D2").passed
+    monkeypatch.setattr(core, "rho", lambda name: rho("D3"))  # the second method now evaluates another density
+    assert not check_closed_form_tildepsi("D2").passed
+
+
+def test_a_shifted_mpmath_cost_fails_a_pl_step(monkeypatch: pytest.MonkeyPatch) -> None:
+    from proofs_checks.pl_inequality import check_plineq_conclusion
+
+    assert check_plineq_conclusion("D1").passed
+    real = refs.cost
+    monkeypatch.setattr(refs, "cost", lambda name, K, e: real(name, K, e) * (1 + 1e-4))
+    assert not check_plineq_conclusion("D1").passed
+
+
+def test_a_wrong_exact_kde_fails_a_kde_step(monkeypatch: pytest.MonkeyPatch) -> None:
+    from proofs_checks.mp_steps import kde_steps
+    from proofs_checks.pointwise_delta import check_delta_conclusion
+
+    assert check_delta_conclusion("D1").passed
+    other = kde.exact_kde("D3", 100000)  # the exact KDE of another sample
+    monkeypatch.setattr(kde_steps, "exact_kde", lambda name, n1: other)
+    assert not check_delta_conclusion("D1").passed
