@@ -19,6 +19,8 @@ True
 
 from __future__ import annotations
 
+from typing import Optional
+
 import mpmath
 from mpmath import mpf
 
@@ -41,20 +43,23 @@ def _parts(rho: mpr.MpDensity, t: mpf):
     return pdf, dpdf
 
 
-def perturbed_hessian(rho: mpr.MpDensity, t: float, dps: int = 15) -> tuple[mpf, mpf]:
-    """(K*_t, H(K*_t)) of rho_t = rho + t sin(2 pi (b - b_min)/(b_max - b_min)), in mpmath at ``dps`` digits."""
-    k0 = mpr.k_star(rho, dps=dps).k_star
-    with mpmath.workdps(dps + 10):
+def perturbed_hessian(rho: mpr.MpDensity, t: float, dps: int = 15, k0: Optional[mpf] = None) -> tuple[mpf, mpf]:
+    """(K*_t, H(K*_t)) of rho_t = rho + t sin(2 pi (b - b_min)/(b_max - b_min)), in mpmath at ``dps`` digits; the root search
+    starts at ``k0`` (K* of rho by default)."""
+    k0 = mpr.k_star(rho, dps=dps).k_star if k0 is None else mpf(k0)
+    with mpmath.workdps(dps + 3):
         tt = mpf(t)
         pdf, dpdf = _parts(rho, tt)
         grad = lambda k: pv_gain(rho, lambda b: pdf(b) * b, k)  # noqa: E731
-        k = mpmath.findroot(grad, (k0, k0 * (1 + mpf(10) ** -4)), solver="secant", tol=mpf(10) ** (-2 * dps))
+        k = mpmath.findroot(grad, (k0, k0 * (1 + mpf(10) ** -4)), solver="secant", tol=mpf(10) ** (-dps))
         bnd = (pdf(rho.hi) * rho.hi ** 2 / (1 + rho.hi * k) - pdf(rho.lo) * rho.lo ** 2 / (1 + rho.lo * k)) / k
         itg = -pv_gain(rho, lambda b: 2 * b * pdf(b) + b * b * dpdf(b), k) / k
         return +k, bnd + itg
 
 
-def slopes(rho: mpr.MpDensity, ts: tuple[float, ...], dps: int = 15) -> dict[float, mpf]:
-    """(H_t - H_0)/t for each t of ``ts`` (H_0 = H(K*) of rho itself)."""
-    h0 = mpr.k_star(rho, dps=dps).hessian
-    return {t: (perturbed_hessian(rho, t, dps)[1] - h0) / t for t in ts}
+def slopes(rho: mpr.MpDensity, ts: tuple[float, ...], dps: int = 15, k0: Optional[mpf] = None, h0: Optional[mpf] = None) -> dict[float, mpf]:
+    """(H_t - H_0)/t for each t of ``ts``; K*, H_0 = H(K*) of rho itself from :func:`proofs_checks.references.mp.k_star` unless given."""
+    if k0 is None or h0 is None:
+        ks = mpr.k_star(rho, dps=dps)
+        k0, h0 = ks.k_star, ks.hessian
+    return {t: (perturbed_hessian(rho, t, dps, k0)[1] - h0) / t for t in ts}

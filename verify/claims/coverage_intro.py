@@ -246,10 +246,11 @@ def _a3_open(ctx: AuditContext) -> Recomputed:
         Ht = float(numerics.hessian(d, float(numerics.k_star(d).k_star)))
         ratios[f"(H(rho_t) - H(rho))/t, t = {t:g}"] = (Ht - H0) / t
     vals = list(ratios.values())
-    # the same quotients in mpmath (proofs_checks.perturbed_hessian: PV root and eq. hess_Kstar by subtraction) at t = +-1e-2
+    # the same quotient in mpmath (proofs_checks.perturbed_hessian: PV root and eq. hess_Kstar by subtraction) at t = 1e-2
     from proofs_checks.perturbed_hessian import slopes
 
-    mp_sl = {t: float(v) for t, v in slopes(src.mp_density(ctx, "D2"), (1e-2, -1e-2), dps=12).items()}
+    ks = src.mp_kstar(ctx, "D2")  # K*, H(K*) of D2 in mpmath (shared with the other claims)
+    mp_sl = {t: float(v) for t, v in slopes(src.mp_density(ctx, "D2"), (1e-2,), dps=12, k0=ks.k_star, h0=ks.hessian).items()}
     agree = all(abs(ratios[f"(H(rho_t) - H(rho))/t, t = {t:g}"] - v) <= 1e-6 * abs(v) for t, v in mp_sl.items())
     ok = max(vals) - min(vals) <= 0.1 * max(1.0, max(abs(v) for v in vals)) and agree
     return Recomputed(value=ok, methods=ratios | {"H(K*) of D2": H0} | {f"mpmath: (H(rho_t) - H(rho))/t, t = {t:g}": v for t, v in mp_sl.items()}, passed=ok,

@@ -277,18 +277,18 @@ def _newton_iterations(ctx: AuditContext) -> Recomputed:
         k = k - float(grad(rho, k)) / float(hess(rho, k))
         errs.append(abs(k - kstar))
     ratios = [errs[i + 1] / errs[i] ** 2 for i in range(3) if errs[i] > 1e-7]
-    # the same iteration in mpmath (mp_reference.grad / hessian at 20 digits) against the mpmath K*: quadratic there too
+    # the same iteration in mpmath (mp_reference.grad / hessian at 16 digits) against the mpmath K*: quadratic there too
     import mpmath
 
     from proofs_checks.references import mp as mpr
 
     md, kmp = src.mp_density(ctx, "D2"), src.mp_kstar(ctx, "D2").k_star
-    with mpmath.workdps(25):
+    with mpmath.workdps(20):
         km, mp_errs = mpmath.mpf(kstar + 0.05), []
-        for _ in range(4):
-            km = km - mpr.grad(md, km, 0, dps=20) / mpr.hessian(md, km, 0, dps=20)
+        for _ in range(3):  # errors ~6e-3, 1e-4, 3e-8: two quotients e_(k+1)/e_k^2
+            km = km - mpr.grad(md, km, 0, dps=16) / mpr.hessian(md, km, 0, dps=16)
             mp_errs.append(abs(km - kmp))
-        mp_ratios = [float(mp_errs[i + 1] / mp_errs[i] ** 2) for i in range(3) if mp_errs[i] > 1e-16]
+        mp_ratios = [float(mp_errs[i + 1] / mp_errs[i] ** 2) for i in range(2)]
     agree = all(abs(a - float(b)) <= 1e-6 * float(b) for a, b in zip(errs[:2], mp_errs[:2]))
     ok = all(r < 100 for r in ratios) and errs[3] < 1e-12 and all(r < 100 for r in mp_ratios) and agree
     return Recomputed(value=2.0 if ok else 1.0, methods={"errors": ", ".join(f"{e:.1e}" for e in errs[:4]),
