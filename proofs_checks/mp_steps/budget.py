@@ -108,7 +108,7 @@ def _c_k(name: str) -> mpf:
 def persistence_ck(r: CheckResult, name: str) -> CheckResult:
     e = _eps(worst_where(r))
     ke, _ = k_eps_star(name, e)
-    out = core.ratio_result(r, "mpmath: |K_eps* - K*| / (C_K eps) with mp_reference K* and C_K at the worst eps", abs(mpf(ke) - refs.k_star(name)),
+    out = core.ratio_result(r, "mpmath: |K_eps* - K*| / (C_K eps), K* a Newton step on mp_reference.grad from the float K*, C_K in mpmath, at the worst eps", abs(mpf(ke) - refs.k_star(name)),
                             _c_k(name) * e, rtol=1e-6)
     return _root_note(out, name, ke, e)
 
@@ -118,16 +118,21 @@ def persistence_gap_bound(r: CheckResult, name: str) -> CheckResult:
     st = setup(name)
     e = _eps(w)
     ke, _ = k_eps_star(name, e)
-    # the gap is O(L0 eps^2) ~ 1e-13 at eps = 1e-6: J_eps at 24 digits (the float64 difference carries ~1e-16 |J| of rounding)
-    j0, j1 = (mpr.cost(refs.density(name), k, e, dps=24) for k in (st.k_star, ke))
-    gap = j0 - j1
+    # the gap is O(L0 eps^2) ~ 1e-13 at eps = 1e-6 (the float64 difference carries ~1e-16 |J| of rounding): in mpmath it is
+    # int_{K_eps*}^{K*} J_eps'(k) dk by 2-point Gauss-Legendre on the mpmath gradient (J_eps' is smooth and nearly linear on that
+    # O(eps) segment: the rule's error is O(|K* - K_eps*|^5), far below the gap's O(|K* - K_eps*|^2))
+    with mpmath.workdps(20):
+        a, b = mpf(ke), mpf(st.k_star)
+        x = 1 / mpmath.sqrt(3)
+        gap = (b - a) / 2 * sum(mpr.grad(refs.density(name), (a + b) / 2 + (b - a) / 2 * xi, e, dps=refs.REF_DPS) for xi in (-x, x))
+    j0 = refs.j_star(name)  # only the scale of the float64 rounding
     if "vs L0 C_K^2" in (r.detail or "").split(";")[0]:
         out = core.ratio_result(r, "mpmath: L0/2 (K_eps* - K*)^2 / (L0 C_K^2 eps^2/2), mp_reference K* and C_K, at the worst eps",
                                 (mpf(ke) - refs.k_star(name)) ** 2, _c_k(name) ** 2 * mpf(e) ** 2, rtol=1e-5)
     else:
         rhs = st.L0 / 2 * (ke - st.k_star) ** 2 + 1e-16
         rounding = 4.5e-16 * float(abs(j0)) / rhs  # the float64 ratio's own uncertainty
-        out = core.ratio_result(r, "mpmath: (J_eps(K*) - J_eps(K_eps*)) / (L0/2 (K_eps*-K*)^2) (mp_reference.cost, 24 digits) at the worst eps", gap,
+        out = core.ratio_result(r, "mpmath: (J_eps(K*) - J_eps(K_eps*)) = int J_eps' (Gauss-Legendre on mp_reference.grad) / (L0/2 (K_eps*-K*)^2) at the worst eps", gap,
                                 rhs, rtol=1e-4 + rounding, note=f"float64 rounding of the gap: {rounding:.2g} of the ratio")
     ok = gap >= -1e-15 or not r.passed
     return _root_note(out if ok else attach(out, "mpmath: the gap J_eps(K*) - J_eps*", float(gap), False, "negative in mpmath"), name, ke, e)
@@ -170,12 +175,12 @@ def budget_unroll(r: CheckResult, name: str) -> CheckResult:
     worst = Fraction(0)
     for c in (Fraction(1, 10 ** 6), Fraction(1, 10 ** 3), Fraction(1, 10)):
         a0 = L0 * Fraction(DELTA) ** 2 / 2
-        a, gn = a0, Fraction(1)
-        for _ in range(1, 200):
-            a, gn = gamma * a + c, gn * gamma
-            worst = max(worst, a / (gn * a0 + c * L0 / mu0))
+        # a_n = gamma^n a0 + c (1 - gamma^n)/(1 - gamma) exactly; the ratio a_n / (gamma^n a0 + c/(1 - gamma)) increases with n
+        # (the numerator's deficit c gamma^n/(1 - gamma) shrinks), so its sup over n <= 199 is at n = 199
+        gn = gamma ** 199
+        worst = max(worst, (gn * a0 + c * (1 - gn) / (1 - gamma)) / (gn * a0 + c * L0 / mu0))
     ok = abs(float(worst) - float(r.error)) <= 1e-9 and (worst <= 1 or not r.passed)
-    return attach(r, "exact rationals: max_n a_n / (gamma^n Delta_init + c L0/mu0), the recursion iterated exactly", float(worst), bool(ok),
+    return attach(r, "exact rationals: max_n a_n / (gamma^n Delta_init + c L0/mu0), a_n of the recursion in closed form", float(worst), bool(ok),
                   f"exact worst ratio {float(worst):.15g} (mu0, L0 and delta at their binary values; c = 1e-6, 1e-3, 1e-1 exactly)")
 
 

@@ -124,9 +124,9 @@ def nearest(grid: Any, x: float) -> float:
     return float(min((float(v) for v in grid), key=lambda v: abs(v - x)))
 
 
-def quad_split(f: Callable[[mpf], Any], a: Any, b: Any, center: Any = None, width: Any = 0) -> mpf:
-    """int_a^b f by tanh-sinh, split at ``center`` and center +- width 10^j inside (a, b)."""
-    with mpmath.workdps(QUAD_DPS):
+def quad_split(f: Callable[[mpf], Any], a: Any, b: Any, center: Any = None, width: Any = 0, dps: int = QUAD_DPS) -> mpf:
+    """int_a^b f by tanh-sinh at ``dps`` digits, split at ``center`` and center +- width 10^j inside (a, b)."""
+    with mpmath.workdps(dps):
         a, b = mpf(a), mpf(b)
         pts = {a, b}
         if center is not None:

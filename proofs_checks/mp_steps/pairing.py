@@ -82,26 +82,26 @@ def _peak(K: float, e: float) -> mpf:
 
 
 @lru_cache(maxsize=None)
-def mean_paired(name: str, K: float, e: float) -> tuple[mpf, mpf]:
-    """(int_S N rho, int_A psi rho): E[psi~] = their sum (prop (a))."""
+def mean_paired(name: str, K: float, e: float, dps: int = 12) -> tuple[mpf, mpf]:
+    """(int_S N rho, int_A psi rho): E[psi~] = their sum (prop (a)), at ``dps`` digits."""
     r = core.rho(name)
-    with mpmath.workdps(core.QUAD_DPS):
+    with mpmath.workdps(dps):
         bs, dk, sm, sp = zone(name, K)
-        iS = core.quad_split(lambda s: paired(name, K, e, s) * r.pdf(bs + s), -dk, dk, 0, _peak(K, e))
-        iA = core.quad_split(lambda b: core.psi(b, K, e) * r.pdf(b), r.lo, bs - dk) if sm > dk else mpf(0)
-        iA += core.quad_split(lambda b: core.psi(b, K, e) * r.pdf(b), bs + dk, r.hi) if sp > dk else 0
+        iS = core.quad_split(lambda s: paired(name, K, e, s) * r.pdf(bs + s), -dk, dk, 0, _peak(K, e), dps=dps)
+        iA = core.quad_split(lambda b: core.psi(b, K, e) * r.pdf(b), r.lo, bs - dk, dps=dps) if sm > dk else mpf(0)
+        iA += core.quad_split(lambda b: core.psi(b, K, e) * r.pdf(b), bs + dk, r.hi, dps=dps) if sp > dk else 0
         return iS, iA
 
 
 @lru_cache(maxsize=None)
 def second_moment_parts(name: str, K: float, e: float) -> tuple[mpf, mpf, mpf]:
-    """(int_S psi~^2 rho, int_A psi^2 rho, Pr(S_K))."""
+    """(int_S psi~^2 rho, int_A psi^2 rho, Pr(S_K)) at 9 digits (the bounds using them are compared to 1e-6)."""
     r = core.rho(name)
-    with mpmath.workdps(core.QUAD_DPS):
+    with mpmath.workdps(9):
         bs, dk, sm, sp = zone(name, K)
-        iS = core.quad_split(lambda s: paired(name, K, e, s) ** 2 * r.pdf(bs + s), -dk, dk, 0, _peak(K, e))
+        iS = core.quad_split(lambda s: paired(name, K, e, s) ** 2 * r.pdf(bs + s), -dk, dk, 0, _peak(K, e), dps=9)
         f = lambda b: core.psi(b, K, e) ** 2 * r.pdf(b)  # noqa: E731
-        iA = (core.quad_split(f, r.lo, bs - dk) if sm > dk else mpf(0)) + (core.quad_split(f, bs + dk, r.hi) if sp > dk else 0)
+        iA = (core.quad_split(f, r.lo, bs - dk, dps=9) if sm > dk else mpf(0)) + (core.quad_split(f, bs + dk, r.hi, dps=9) if sp > dk else 0)
         pS = r.cdf(bs + dk) - r.cdf(bs - dk)
         return iS, iA, pS
 
@@ -230,7 +230,7 @@ def variance_unpaired_zone(r: CheckResult, name: str) -> CheckResult:
 def variance_sigma2_bound(r: CheckResult, name: str) -> CheckResult:
     K, e = _point(r, name)
     iS, iA, pS = second_moment_parts(name, K, e)
-    m1 = sum(mean_paired(name, K, e))
+    m1 = sum(mean_paired(name, K, e, 9))
     second = iS + iA
     if "Var vs" in (r.detail or ""):
         return core.ratio_result(r, "mpmath: Var[psi~] / E[psi~^2] (tanh-sinh) at the worst (K, eps)", second - m1 * m1, second, rtol=1e-6)

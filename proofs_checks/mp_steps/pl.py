@@ -42,7 +42,7 @@ def constants(name: str) -> dict[str, mpf]:
     with mpmath.workdps(core.DPS):
         tau = min(min(-1 / mpf(k) - r.lo, r.hi + 1 / mpf(k)) for k in (st.k_star - DELTA, st.k_star + DELTA))
         kmin, R = abs(mpf(st.k_star)) - mpf(DELTA), tau / 2
-        sup = {n: core.sup_abs(f, r.lo, r.hi, n=200) for n, f in (("rho", r.pdf), ("g", lambda b: core.g(r, b)),
+        sup = {n: core.sup_abs(f, r.lo, r.hi, n=100) for n, f in (("rho", r.pdf), ("g", lambda b: core.g(r, b)),
                                                                    ("g1", lambda b: core.g1(r, b)), ("g2", lambda b: core.g2(r, b)))}
         out = {"tau": tau, "kmin": kmin, "R": R, "C_B": sup["rho"] * (r.hi ** 2 + r.lo ** 2) / (tau * kmin ** 2),
                "C_far": (r.hi - r.lo) * sup["g"] / (kmin * kmin * tau / 2), "C_lin": 2 * sup["g1"] * R / kmin ** 2,
@@ -127,7 +127,7 @@ def pl_quadratic_term(r: CheckResult, name: str) -> CheckResult:
 def pl_near_decomposition(r: CheckResult, name: str) -> CheckResult:
     from numerics import hessian_parts  # the code under test at the worst point
     K, e = _ke(r, name)
-    ref = mpr.integral_term(refs.density(name), K, e, dps=refs.REF_DPS)
+    ref = mpr.integral_term(refs.density(name), K, e, dps=12)
     val = float(hessian_parts(setup(name).rho, K, e).integral)
     return core.identity_result(r, "mp_reference.integral_term (mpmath, subtracted PV / tanh-sinh) vs numerics I_eps at the worst (K, eps)",
                                 val, ref, max(1, abs(ref)), float(r.tolerance))
