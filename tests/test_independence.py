@@ -77,6 +77,9 @@ FIXED = (
     "alg:density-known-pg.[!i]*", "alg:density-unknown-pg.[!i]*", "tab:complexity.row1", "tab:complexity.row5", "lem:uniform-kde-rates.*",
     "prop:uniform-variance-bound.R_exponent", "prop:non-lebesgue-gradient.*", "thm:hessian-decomposition.D2", "sm3.*", "sm4.*",
     "sec6.setup.assumptions.D4.A2.c2", "sec6.setup.gap_quadratic", "thm:uniform-epsilon-pl-inequality.eps0", "lem:parity-weight-discrepancy.odd",
+    "tab:complexity.newton_zero_samples", "tab:complexity.row2", "sec2.3.no_lebesgue_lipschitz", "rem:A3-generic.open", "sec4.3.reflection_in_I",
+    "thm:variance-scaling-naive-estimator.R_log_divergence", "alg:density-*-pg.impl.*", "appA.boundary_bound",
+    "prop:properties-J-epsilon.c.remainder_order", "sm2.prelim.enters_N_delta.*",
 )
 
 

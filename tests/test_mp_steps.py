@@ -82,3 +82,16 @@ def test_a_wrong_exact_kde_fails_a_kde_step(monkeypatch: pytest.MonkeyPatch) -> 
     other = kde.exact_kde("D3", 100000)  # the exact KDE of another sample
     monkeypatch.setattr(kde_steps, "exact_kde", lambda name, n1: other)
     assert not check_delta_conclusion("D1").passed
+
+
+def test_a_wrong_mpmath_reference_fails_a_claim(monkeypatch: pytest.MonkeyPatch) -> None:
+    """appA.boundary_bound: its mpmath B_eps must agree with numerics' (a shifted reference fails the claim)."""
+    from proofs_checks.references import mp as mpr
+    from verify.model import AuditContext
+    from verify.selection import all_claims
+
+    claim = next(c for c in all_claims() if c.id == "appA.boundary_bound")
+    assert claim.recompute(AuditContext(parallel=False)).passed
+    real = mpr.boundary_term
+    monkeypatch.setattr(mpr, "boundary_term", lambda *a, **k: real(*a, **k) + 1e-6)
+    assert claim.recompute(AuditContext(parallel=False)).passed is False
