@@ -21,6 +21,8 @@ Example
 False
 >>> where_point("K=-1.25, eps=0.001, s=1e-05 (J vs K)")
 {'K': -1.25, 'eps': 0.001, 's': 1e-05}
+>>> where_point("K~=-0.7, eps=0.1 (J(Pi K~) vs J(K~))")
+{'K~': -0.7, 'eps': 0.1}
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ from proofs_checks.result import CheckResult
 
 __all__ = ["attach", "where_point", "worst_where", "second_method"]
 
-_NUM = re.compile(r"(?<![A-Za-z0-9_'])([A-Za-z_][A-Za-z0-9_']*)=([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)")
+_NUM = re.compile(r"(?<![A-Za-z0-9_'~])([A-Za-z_][A-Za-z0-9_'~]*)=([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)")
 
 
 def attach(r: CheckResult, label: str, value: Union[float, int, str, None], agrees: bool, note: str = "") -> CheckResult:
