@@ -33,6 +33,8 @@ from proofs_checks.eps_limits import (ASYM_DPS, COEFF_RTOL, LIMIT_RTOL, NUM_ABS,
                                       eps_list, f_prime, fmt, keps_seq, kstar, over_eps, pers_seq, prediction_persistence, rel_err,
                                       richardson)
 from proofs_checks.references.graded_gl import sym_integral
+from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import budget as mp_budget
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import (bound_result, check_name, equality_result, sweep_error, sweep_ratio, worse_error,
                                  worse_ratio)
@@ -169,7 +171,7 @@ def check_persistence_k_shift(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.persistence_k_shift[{label}]", ref="lem:persistence-regularized-minimizer (b.2)",
         reference=fmt(pred), value=fmt(lim), error=err, tolerance=COEFF_RTOL, passed=err <= COEFF_RTOL,
-        method="Richardson of (K_eps* - K*)/eps; K_eps* by the secant method to 41 digits", error_kind="rel",
+        method="mpmath: Richardson of (K_eps* - K*)/eps; K_eps* by the secant method to 41 digits", error_kind="rel",
         reason="K_eps* is a root to 41 digits; quotient by eps", detail=f"estimate {fmt(est, 3)}",
     )
 
@@ -193,7 +195,7 @@ def check_persistence_ck_bound(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.persistence_ck_bound[{label}]", ref="lem:persistence-regularized-minimizer (b), (c)",
         reference=fmt(ck, 20), value=fmt(worst, 20), error=float(worst / ck), tolerance=1.0, passed=bool(ok),
-        method="max over eps_k of |K_eps*-K*|/eps against C_K with mu_0 = H; gap/eps^2 against L_0 C_K^2/2 with L_0 = H",
+        method="mpmath: max over eps_k of |K_eps*-K*|/eps against C_K with mu_0 = H; gap/eps^2 against L_0 C_K^2/2 with L_0 = H",
         error_kind="ratio", reason="a bound: ratio <= 1",
         detail=f"ratio |K_eps*-K*|/(C_K eps) = {float(worst / ck):.6f} (asymptotically 1/2); max gap/eps^2 = {fmt(max(gaps), 12)} "
         f"<= L_0 C_K^2/2 = {fmt(gap_bound, 12)}",
@@ -217,7 +219,7 @@ def check_persistence_gap(density: Channel) -> CheckResult:
     return CheckResult(
         name=f"asymptotics.persistence_gap[{label}]", ref="lem:persistence-regularized-minimizer (c)",
         reference=fmt(pred), value=fmt(lim), error=err, tolerance=COEFF_RTOL, passed=err <= COEFF_RTOL,
-        method="Richardson of (J_eps(K*)-J_eps*)/eps^2", error_kind="rel",
+        method="mpmath: Richardson of (J_eps(K*)-J_eps*)/eps^2", error_kind="rel",
         reason="a difference of two O(1) costs divided by eps^2 (~1e-10 .. 1e-13): ~28 of 41 digits survive",
         detail=f"estimate {fmt(est, 3)}",
     )
@@ -244,6 +246,7 @@ def check_persistence_numerics(density: Channel) -> CheckResult:
 _PE = "lem:persistence-regularized-minimizer"
 
 
+@second_method(mp_budget.persistence_sign_change)
 def check_persistence_sign_change(density: str) -> CheckResult:
     """(a) dJ/dK(K*-delta) < 0 < dJ/dK(K*+delta), and sup_{N_delta}|dJ_eps/dK - dJ/dK| < 1/2 min(...) for eps <= eps1."""
     st = setup(density)
@@ -268,6 +271,7 @@ def _f_pers(st: Setup, s: np.ndarray) -> np.ndarray:
     return st.rho.pdf(b) * b
 
 
+@second_method(mp_budget.persistence_far_identity)
 def check_persistence_far_identity(density: str) -> CheckResult:
     """(b.1) far region: rho b v/(v^2+eps^2) - rho b/v = -eps^2 rho b/(v (v^2+eps^2)), |v| >= |K*| R, and the far part is O(eps^2)."""
     st = setup(density)
@@ -296,6 +300,7 @@ def check_persistence_far_identity(density: str) -> CheckResult:
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and ok_far)})
 
 
+@second_method(mp_budget.persistence_linear_term)
 def check_persistence_linear_term(density: str) -> CheckResult:
     """(b.1) f'(0) int_{-R}^R K* s^2/(K*^2 s^2 + eps^2) ds = f'(0)/K* [2R - (2 eps/|K*|) arctan(|K*| R/eps)]."""
     st = setup(density)
@@ -310,6 +315,7 @@ def check_persistence_linear_term(density: str) -> CheckResult:
                            sweep_error(at, EPS_GRID), INTEGRAL_RTOL, "graded Gauss-Legendre vs the closed form", "smooth bounded integrand")
 
 
+@second_method(mp_budget.persistence_quadratic_term)
 def check_persistence_quadratic_term(density: str) -> CheckResult:
     """(b.1) |int r(s) K* s/(K*^2 s^2 + eps^2) ds| <= ||f''|| R^2/(2 K*^2) (as printed; the derivation gives ||f''|| R^2/(2|K*|))."""
     st = setup(density)
@@ -337,6 +343,7 @@ def _c_k(st: Setup) -> tuple[float, float]:
     return c1, 2 * c1 / st.mu0
 
 
+@second_method(mp_budget.persistence_ck)
 def check_persistence_ck(density: str) -> CheckResult:
     """(b) |K_eps* - K*| <= C_K eps, C_K = 2 pi |rho'(b*) b* + rho(b*)|/(mu0 K*^2); (b.2) MVT quotient's Hessian >= mu0."""
     st = setup(density)
@@ -356,6 +363,7 @@ def check_persistence_ck(density: str) -> CheckResult:
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and ok_mvt)})
 
 
+@second_method(mp_budget.persistence_gap_bound)
 def check_persistence_gap_bound(density: str) -> CheckResult:
     """(c) 0 <= J_eps(K*) - J_eps(K_eps*) <= L0/2 (K_eps* - K*)^2 <= L0 C_K^2 eps^2/2."""
     st = setup(density)

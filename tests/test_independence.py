@@ -28,21 +28,19 @@ from verify.model import AuditContext
 KNOWN_NUMERICS_ONLY: dict[str, str] = {
     # the coverage pass (issue 13): checks of numerics' own behaviour or of a measured property, whose
     # second method is plain numpy/scipy in the claim module (not a labelled mpmath/sympy/Arb method yet)
-    "tab:complexity.newton_zero_samples": "Newton's sample count and iterate against Brent's K*: both numerics (a property of the implementation)",
-    "sec2.3.no_lebesgue_lipschitz": "the predicted 2 rho(b_s) b_s^2/K^2 (closed form in the claim) against numerics' integrals at three h",
-    "rem:A3-generic.open": "difference quotients of numerics.hessian along explicit perturbations of D2",
-    "thm:variance-scaling-naive-estimator.R_log_divergence": "numerics' remainder against the predicted log slope (closed form in the claim)",
-    "sec4.3.reflection_in_I": "exact corner arithmetic in the claim and a numpy grid",
-    "alg:density-*-pg.impl.*": "properties of numerics' runs (projection, split, bandwidth, kernel order) against the paper's rule in plain numpy",
     "prop:plug-and-solve-rate.uniqueness.D2": "monotonicity of numerics' plug-in F on a grid",
-    "sm2.prelim.enters_N_delta.D*": "runs of numerics' preliminary phase (a random run has no mpmath counterpart)",
-    "tab:complexity.row2": "Newton errors of numerics' PV gradient and Hessian",
-    "prop:properties-J-epsilon.c.remainder_order": "slopes of numerics.cost differences",
-    "appA.boundary_bound": "numerics.hessian_parts on a grid",
-    "lem:uniform-PL-constant.b.joint_continuity": "proofs_checks proof_steps checks whose references are numerics grids",
-    "*.checks": "proofs_checks checks citing a lemma whose references are numerics grids (proof_steps)",
-    "checks.proof_steps.*": "proof_steps checks evaluate the proof's inequalities on numerics grids (numerics.hessian, numerics.cost)",
-    "checks.asymptotics.*": "asymptotics checks compare numerics evaluations at several eps",
+    # proof steps integrating a KDE integrand (n1 kinks of rho_hat'' inside S_K(R)) or the plug-in PV equation: the pointwise
+    # steps have exact-rational / mpmath second methods (proofs_checks.mp_steps); these integrals have none cheap enough yet
+    "checks.proof_steps.bias_representation": "E[psi~_(rho_hat,R)] and the integral of Delta psi rho_tilde: KDE integrands (graded float64 rule only)",
+    "checks.proof_steps.bias_delta_bound": "beta = int Delta psi_o rho_tilde over S_K(R): a KDE integrand (graded float64 rule only)",
+    "checks.proof_steps.bias_conclusion": "numerics.estimator_moments('plugin') mean minus numerics.grad (a KDE integrand)",
+    "checks.proof_steps.pvar_second_moment_split": "E[psi~^2] of the plug-in estimator against its split (KDE integrands)",
+    "checks.proof_steps.pvar_paired_zone": "I_S = int_S psi~_(rho_hat,R)^2 rho (a KDE integrand)",
+    "checks.proof_steps.pvar_conclusion": "Var of the plug-in estimator (numerics.estimator_moments with a KDE)",
+    "checks.proof_steps.budget_step3": "conditional moments of the plug-in estimator (numerics.estimator_moments with a KDE)",
+    "checks.proof_steps.budget_floors": "numerics.algorithm2_parameters and the sup error of a seeded KDE (the rule's exact-rational check is alg:density-unknown-pg.*)",
+    "checks.proof_steps.pas_ift": "numerics.plugin_pv_gradient / plugin_pv_hessian of a KDE (PV integrals of rho_hat)",
+    "checks.proof_steps.pas_derivative_floor": "numerics.plugin_pv_hessian of a KDE (a PV integral of rho_hat)",
 }
 
 
@@ -64,6 +62,9 @@ FIXED = (
     "prop:uniform-variance-bound.R_exponent", "prop:non-lebesgue-gradient.*", "thm:hessian-decomposition.D2", "sm3.*", "sm4.*",
     "sec6.setup.assumptions.D4.A2.c2", "sec6.setup.gap_quadratic", "thm:uniform-epsilon-pl-inequality.eps0", "lem:parity-weight-discrepancy.odd",
     "sec5.3.bandwidth.sd_rate", "sec7.L3.mu1_scaling", "sm6.basin.condition_monotone", "fig:variance.*",
+    "tab:complexity.newton_zero_samples", "tab:complexity.row2", "sec2.3.no_lebesgue_lipschitz", "rem:A3-generic.open", "sec4.3.reflection_in_I",
+    "thm:variance-scaling-naive-estimator.R_log_divergence", "alg:density-*-pg.impl.*", "appA.boundary_bound",
+    "prop:properties-J-epsilon.c.remainder_order", "sm2.prelim.enters_N_delta.*",
 )
 
 
