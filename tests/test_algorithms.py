@@ -238,8 +238,9 @@ def test_algorithm2_constants_object_equals_the_keyword_call():
 def test_guarantee_ratios_moved_to_verify_with_a_deprecation_warning():
     from verify.experiments.guarantee_ratios import guarantee_ratios
 
-    with pytest.warns(DeprecationWarning, match="verify.experiments.guarantee_ratios"):
+    with pytest.warns(DeprecationWarning, match="verify.experiments.guarantee_ratios") as caught:
         assert numerics.guarantee_ratios is guarantee_ratios
+    assert caught[0].filename == __file__  # the warning points at the caller (stacklevel)
     with pytest.raises(AttributeError, match="no attribute"):
         numerics.no_such_name  # noqa: B018
 

@@ -88,7 +88,7 @@ def test_printed_half_units() -> None:
     assert printed_half_unit("1.1e5") == 5000.0
     assert printed_half_unit("2e-3") == 0.0005
     assert printed_half_unit("\u22121.25") == 0.005
-    for bad in ("", ".", "abc", "1.2.3"):
+    for bad in ("", ".", "abc", "1.2.3", "e5", ".e3"):
         with pytest.raises(ValueError, match="printed must be"):
             printed_half_unit(bad)
 
@@ -337,6 +337,7 @@ def test_reported_differences() -> None:
     assert out.difference == 1.0 and "(difference +1, tolerance 2e-09)" in out.detail
     big = judge(_claim(kind="inequality", paper_value=1e308, relation="<"), Recomputed(1e308, {}))
     assert big.verdict == "discrepancy" and big.difference == 0.0  # finite x - p although x + p overflows
+    assert "(violated by 0)" in big.detail
 
 
 def test_numbers_the_judges_accept() -> None:
@@ -370,3 +371,14 @@ def test_exact_against_a_string_paper_value() -> None:
             return "3"
 
     assert judge(c, Recomputed(Three(), {})).verdict == "confirmed"
+
+
+def test_the_stated_tolerances() -> None:
+    """Each tolerance is stated once, with its reason, in verify/tolerances.py; changing one changes
+    verdicts, so it must be a deliberate edit of this list too (the values the reasons justify)."""
+    from verify import tolerances as t
+
+    assert (t.METHOD_SPREAD_FRACTION, t.IDENTITY_RTOL, t.APPROX_FACTOR, t.ONE_SIDED_RTOL, t.EXPONENT_FIT_ATOL) == (0.1, 1e-9, 2.0, 1e-10, 0.02)
+    # the spread rule at literal numbers: a tenth of the half-unit 0.05 of "0.5"
+    assert _value(0.5, methods={"a": 0.5, "mpmath": 0.5049}).verdict == "confirmed"
+    assert _value(0.5, methods={"a": 0.5, "mpmath": 0.5051}).verdict == "error"
