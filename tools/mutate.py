@@ -19,7 +19,7 @@ and calls ``pytest.main``.  ``-j N`` runs N children at once.
 
 Results go to ``.mutation/results/<module>.json`` (status of every mutant, with the source's hash);
 ``--survivors`` re-runs the survivors of that file when the module is unchanged.  Equivalent mutants
-(no behavioural change) are listed in ``tools/mutation.toml`` (``[equivalent]``: ``"path:line:mutation"
+(no behavioural change) are listed in ``tools/mutation.toml`` and ``tools/equivalent/*.toml`` (``[equivalent]``: ``"path:line:mutation"
 = "why"``) and are not counted; ``return None`` is not mutated (dropping its value changes nothing).  Tests slower than ``--max-test-seconds`` (default 5 s: the
 whole-audit tests) are left out of a mutant's selection unless nothing else runs its line.
 """
@@ -156,10 +156,14 @@ def mutants(source: str) -> list[Mutant]:
 
 
 def _config() -> tuple[dict[str, list[str]], dict[str, str]]:
+    """([modules] of tools/mutation.toml, the equivalent mutants of it and of tools/equivalent/*.toml)."""
     if not CONFIG.exists():
         return {}, {}
     data = tomllib.loads(CONFIG.read_text())
-    return dict(data.get("modules", {})), dict(data.get("equivalent", {}))
+    equivalent = dict(data.get("equivalent", {}))
+    for extra in sorted((CONFIG.parent / "equivalent").glob("*.toml")):
+        equivalent.update(tomllib.loads(extra.read_text()).get("equivalent", {}))
+    return dict(data.get("modules", {})), equivalent
 
 
 def every_module() -> list[str]:
