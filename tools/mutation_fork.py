@@ -2,11 +2,14 @@
 mutant runs in a fork that imports the repository afresh with the mutated module served from memory.
 
 pytest runs with ``--assert=plain``: the repository is an installed distribution with a pytest11
-plugin, so pytest's assertion rewriter would otherwise claim (and load from disk) its modules.
+plugin, so pytest's assertion rewriter would otherwise claim (and load from disk) its modules; and
+without the unraisable-exception plugin, whose five ``gc.collect()`` calls at the end of a session
+cost more than most selections (the preloaded heap is also frozen out of the collector).
 """
 
 from __future__ import annotations
 
+import gc
 import importlib
 import importlib.abc
 import importlib.util
@@ -55,7 +58,7 @@ def _child(rel: str, source: str, tests: list[str]) -> None:  # pragma: no cover
         sys.meta_path.insert(0, Served(module_name(rel), ROOT / rel, source))
         import pytest
 
-        args = ["-x", "-q", "-p", "no:cacheprovider", "-p", "no:xdist", "-p", "no:randomly", "-o", "addopts=", "--assert=plain", "--doctest-modules", *tests]
+        args = ["-x", "-q", "-p", "no:cacheprovider", "-p", "no:xdist", "-p", "no:randomly", "-p", "no:unraisableexception", "-o", "addopts=", "--assert=plain", "--doctest-modules", *tests]
         code = int(pytest.main(args))
     except BaseException:
         code = 3
@@ -80,6 +83,8 @@ def preload() -> None:
     for name in list(sys.modules):
         if name.split(".")[0] in _OWN:  # a third-party import pulled one in: drop it, the child re-imports
             del sys.modules[name]
+    gc.collect()
+    gc.freeze()  # the preloaded heap is never traversed again: a child's collections stay cheap
 
 
 class Pool:
