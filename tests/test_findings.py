@@ -137,5 +137,5 @@ def test_classify_formats_the_interval_and_yes_no_values():
 def test_corrections_show_four_significant_digits():
     o = classify(Outcome(_claim("fig:plugin.naive_no_improvement"), "discrepancy", "d",
                          Recomputed(-0.1423456, interval=(-0.2012345, -0.0612345))))
-    assert "-0.1423" in o.correction and "-0.14234" not in o.correction
+    assert "slope -0.1423 over" in o.correction
     assert "[-0.2012, -0.06123]" in o.correction
