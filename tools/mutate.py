@@ -47,7 +47,7 @@ ROOT = Path(__file__).resolve().parent.parent
 CONFIG = ROOT / "tools" / "mutation.toml"
 RESULTS = ROOT / ".mutation" / "results"
 #: modules of verify whose mutants --all runs: the judges, tolerances, readings and severity rules
-VERDICT_LOGIC = ("verify/judges.py", "verify/tolerances.py", "verify/readings.py", "verify/findings.py")
+VERDICT_LOGIC = ("verify/judges.py", "verify/tolerances.py", "verify/readings.py", "verify/findings.py", "verify/causes.py")
 
 _BINOP_SWAP = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult}
 _CMP_SWAP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt, ast.Eq: ast.NotEq, ast.NotEq: ast.Eq}
