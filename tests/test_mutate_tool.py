@@ -110,3 +110,18 @@ def test_exit_codes() -> None:
     assert fork.status_of(1) == "killed"
     assert fork.status_of(5).startswith("error")
     assert fork.status_of(-9).startswith("killed")
+
+
+def test_score_table_takes_the_newest_results(tmp_path: Path) -> None:
+    import json
+    import os
+
+    old, new = tmp_path / "old", tmp_path / "new"
+    for d, status, t in ((old, {"a": "survived", "b": "killed"}, 1_000_000), (new, {"a": "killed", "b": "killed", "c": "equivalent"}, 2_000_000)):
+        d.mkdir()
+        f = d / "m.json"
+        f.write_text(json.dumps({"module": "no/such/module.py", "sha256": "x", "seconds": 1.0, "status": status}))
+        os.utime(f, (t, t))
+    table = mutate.score_table([new, old])
+    assert "| no/such/module.py | 2 / 2 | 100 % | 0 | 0 | 1 | 1.0 |" in table
+    assert "| **total** | 2 / 2 | 100.0 % |" in table

@@ -269,6 +269,31 @@ def run_module(rel: str, cov, jobs: int, max_s: float, only_survivors: bool, lis
     return killed, survived, uncovered, equiv
 
 
+def score_table(dirs: list[Path]) -> str:
+    """Markdown table of the results files in ``dirs`` (per module, the newest file); a module whose
+    source changed since its run is marked stale."""
+    rows: dict[str, dict] = {}
+    newest: dict[str, float] = {}
+    for d in dirs:
+        for f in sorted(Path(d).glob("*.json")):
+            data = json.loads(f.read_text())
+            if f.stat().st_mtime >= newest.get(data["module"], 0.0):
+                rows[data["module"]], newest[data["module"]] = data, f.stat().st_mtime
+    out = ["| module | killed / non-equivalent | score | survived | not covered | equivalent | run (s) |", "|---|---|---|---|---|---|---|"]
+    tk = tn = 0
+    for rel in sorted(rows):
+        st = list(rows[rel]["status"].values())
+        k = sum(s.startswith("killed") for s in st)
+        n = k + sum(s in ("survived", "not covered") for s in st)
+        tk, tn = tk + k, tn + n
+        now = hashlib.sha256((ROOT / rel).read_text().encode()).hexdigest() if (ROOT / rel).exists() else None
+        stale = "" if now in (None, rows[rel].get("sha256")) else " (stale)"
+        out.append(f"| {rel}{stale} | {k} / {n} | {100.0 * k / n:.0f} % | {st.count('survived')} | {st.count('not covered')} | "
+                   f"{st.count('equivalent')} | {rows[rel].get('seconds', '')} |" if n else f"| {rel} | 0 / 0 | n/a | | | {st.count('equivalent')} | |")
+    out.append(f"| **total** | {tk} / {tn} | {100.0 * tk / tn:.1f} % | | | | |" if tn else "| **total** | 0 / 0 | | | | | |")
+    return "\n".join(out)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description="AST mutation testing against the tests that run each mutated line.")
     p.add_argument("modules", nargs="*", help="module paths relative to the repository root")
@@ -280,7 +305,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--survivors", action="store_true", help="re-run only the survivors of the last run of an unchanged module")
     p.add_argument("--resume", action="store_true", help="skip modules whose unchanged source already has results")
     p.add_argument("--list", action="store_true", help="list the mutants and exit")
+    p.add_argument("--table", nargs="*", type=Path, metavar="DIR",
+                   help="print the per-module score table of the results in DIR (default .mutation/results) and exit")
     a = p.parse_args(argv)
+    if a.table is not None:
+        print(score_table(a.table or [RESULTS]))
+        return 0
     mods = list(a.modules) + (every_module() if a.all else [])
     if not mods:
         p.error("name a module or pass --all")
