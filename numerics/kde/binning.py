@@ -56,7 +56,7 @@ MAX_TABLE_ENTRIES = 2**23
 _MAX_REFINEMENTS = 4
 
 #: query chunk of the binned evaluation (memory bound).
-_QUERY_CHUNK = 2**16
+_QUERY_CHUNK = 2**15
 
 
 def _max_window_count(xs: np.ndarray, width: float) -> int:
@@ -71,20 +71,6 @@ def _taylor_rows(kernel: Kernel, M: int, nrows: int) -> np.ndarray:
     for m in range(nrows):
         rows[m] = np.polynomial.polynomial.polyval(lgrid, kernel.poly_derivative(m)) / (math.factorial(m) * float(M) ** m)
     return rows
-
-
-def _cell_polynomial(coef: np.ndarray, u: np.ndarray, deriv: bool, spacing: float) -> np.ndarray:
-    """Horner evaluation of the cell polynomials sum_m coef[:, m] u^m (or its b-derivative)."""
-    D = coef.shape[1] - 1
-    if deriv:
-        val = D * coef[:, D]
-        for m in range(D - 1, 0, -1):
-            val = val * u + m * coef[:, m]
-        return val / spacing
-    val = coef[:, D].copy()
-    for m in range(D - 1, -1, -1):
-        val = val * u + coef[:, m]
-    return val
 
 
 @dataclass(frozen=True)
@@ -104,6 +90,7 @@ class BinnedGrid:
     xpos: np.ndarray
     h: float
     kernel: Kernel
+    start_padded: np.ndarray
 
     def node_maxima(self) -> tuple[float, float]:
         """(max_k a_0[k], max_k |a_1[k]| / Delta): rho_hat and |rho_hat'| at the grid nodes."""
@@ -111,54 +98,82 @@ class BinnedGrid:
 
     def evaluate(self, q_all: np.ndarray, deriv: bool, estimate_support: tuple[float, float]) -> np.ndarray:
         """rho_tilde (or rho_tilde') at the flat queries ``q_all``; 0 outside ``estimate_support``."""
-        out = np.zeros(q_all.size)
-        lo_s, hi_s = estimate_support
-        for c0 in range(0, q_all.size, _QUERY_CHUNK):
+        return self._evaluate(q_all, estimate_support, not deriv, deriv)[1 if deriv else 0]
+
+    def evaluate_both(self, q_all: np.ndarray, estimate_support: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+        """(rho_tilde, rho_tilde') at the flat queries from one cell look-up each; 0 outside ``estimate_support``."""
+        p, d = self._evaluate(q_all, estimate_support, True, True)
+        return p, d
+
+    def _evaluate(self, q_all: np.ndarray, support: tuple[float, float], want_pdf: bool, want_dpdf: bool) -> tuple:
+        """Chunked Horner evaluation of the cell polynomials (and rho_tilde' with its breakpoint correction)."""
+        n = q_all.size
+        p_out = np.empty(n) if want_pdf else None
+        d_out = np.empty(n) if want_dpdf else None
+        lo_s, hi_s = support
+        D = self.table.shape[1] - 1
+        for c0 in range(0, n, _QUERY_CHUNK):
             qb = q_all[c0 : c0 + _QUERY_CHUNK]
-            inside = (qb > lo_s) & (qb < hi_s)
-            if not np.any(inside):
-                continue
-            idx_in = np.flatnonzero(inside)
-            qq = (qb[idx_in] - self.origin) / self.spacing
-            k = np.clip(np.floor(qq).astype(np.int64), 0, self.n_cells - 1)
+            inside = None
+            if not (qb.min() > lo_s and qb.max() < hi_s):  # some queries outside: evaluate a safe point, zero them below
+                inside = (qb > lo_s) & (qb < hi_s)
+                qb = np.where(inside, qb, 0.5 * (lo_s + hi_s))
+            qq = (qb - self.origin) / self.spacing  # > 1 inside the support: truncation is floor
+            k = qq.astype(np.int64)
+            np.clip(k, 0, self.n_cells - 1, out=k)
             u = qq - k
-            val = _cell_polynomial(self.table[k], u, deriv, self.spacing)
-            if deriv:  # kappa is C^1 with bounded kappa'': the pdf needs no breakpoint correction
-                val = val + self._kink_correction(qq, k, u, deriv)
-            res = np.zeros(qb.size)
-            res[idx_in] = val
-            out[c0 : c0 + qb.size] = res
-        return out
+            rows = np.take(self.table, k, axis=0)
+            if want_pdf:
+                val = rows[:, D].copy()
+                for m in range(D - 1, -1, -1):
+                    val *= u
+                    val += rows[:, m]
+                p_out[c0 : c0 + qb.size] = val if inside is None else np.where(inside, val, 0.0)
+            if want_dpdf:
+                val = D * rows[:, D]
+                for m in range(D - 1, 0, -1):
+                    val *= u
+                    val += m * rows[:, m]
+                val /= self.spacing
+                # kappa is C^1 with bounded kappa'': the pdf needs no breakpoint correction
+                val += self._kink_correction(qq, k, u, True)
+                d_out[c0 : c0 + qb.size] = val if inside is None else np.where(inside, val, 0.0)
+        return p_out, d_out
 
     def _kink_correction(self, qq: np.ndarray, k: np.ndarray, u: np.ndarray, deriv: bool) -> np.ndarray:
-        """exact minus binned contribution of the samples in cells k -+ M (those contain b -+ h)."""
-        M = self.M
-        cells = np.concatenate([k - M, k + M])
-        qid = np.concatenate([np.arange(k.size), np.arange(k.size)])
-        ok = (cells >= 0) & (cells < self.n_cells)
-        cells, qid = cells[ok], qid[ok]
-        start = self.cell_start[cells]
-        cnt = self.cell_start[cells + 1] - start
-        total = int(cnt.sum())
-        if total == 0:
-            return np.zeros(k.size)
-        rep = np.repeat(np.arange(cells.size), cnt)
-        offs = np.arange(total) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-        sidx = start[rep] + offs
-        qi = qid[rep]
-        x = self.xpos[sidx]
-        j = np.floor(x)
-        ui = x - j
-        pos = qq[qi]
-        kk = k[qi] + u[qi]  # == pos up to rounding; the table is built in these index units
-        # kappa (or kappa') at the exact offsets and at the two grid nodes of the binned sample, in one call
-        m = x.size
-        vals = self.kernel._eval_near(np.concatenate([pos - x, kk - j, kk - j - 1.0]) / M, deriv)
-        exact, left, right = vals[:m], vals[m : 2 * m], vals[2 * m :]
-        binned = (1.0 - ui) * left + ui * right
+        """exact minus binned contribution of the samples in cells k -+ M (those contain b -+ h).
+
+        A sample at x = j + w (index units) in cell j = k - M enters the binned rho_tilde' through its
+        right node only, w kappa'((M + u - 1)/M) (kappa' vanishes beyond 1); one in cell j = k + M through
+        its left node only, (1 - w) kappa'((u - M)/M).  The samples of a cell are consecutive in the
+        sorted sample: slot r of every cell is visited at once (cells hold O(1) samples).
+        """
+        M, xpos, kernel = self.M, self.xpos, self.kernel
+        sp = self.start_padded  # sp[c + M] = cell_start[c]; empty cells beyond both ends
+        total = np.zeros(k.size)
+        for off, node_t, left in ((0, (M - 1.0 + u) / M, False), (2 * M, (u - M) / M, True)):
+            ko = k + off
+            start = np.take(sp, ko)
+            ko += 1
+            cnt = np.take(sp, ko)
+            cnt -= start
+            node = kernel._eval_near(node_t, deriv)  # kappa' at the one node of the binned sample
+            sel = (cnt > 0).nonzero()[0]
+            r = 0
+            while sel.size:
+                x = np.take(xpos, np.take(start, sel) + r)
+                corr = kernel._eval_near((np.take(qq, sel) - x) / M, deriv)
+                w = x - np.floor(x)
+                if left:
+                    w = 1.0 - w
+                w *= np.take(node, sel)
+                corr -= w
+                total[sel] += corr  # sel holds each query once
+                r += 1
+                sel = sel[np.take(cnt, sel) > r]
         n1, h = self.xpos.size, self.h
-        scale = 1.0 / (n1 * h * h) if deriv else 1.0 / (n1 * h)
-        return np.bincount(qi, weights=(exact - binned) * scale, minlength=k.size)
+        total *= 1.0 / (n1 * h * h) if deriv else 1.0 / (n1 * h)
+        return total
 
 
 def build_grid(xs: np.ndarray, h: float, kernel: Kernel, M: int, nrows: int) -> BinnedGrid:
@@ -180,8 +195,9 @@ def build_grid(xs: np.ndarray, h: float, kernel: Kernel, M: int, nrows: int) -> 
         full = np.fft.irfft(fc * np.fft.rfft(rows[m], nfft), nfft)
         table[:, m] = full[M : M + n_cells] * scale
     cell_start = np.concatenate([[0], np.cumsum(np.bincount(j, minlength=n_cells))])
+    start_padded = np.concatenate([np.zeros(M, dtype=np.int64), cell_start, np.full(M, n, dtype=np.int64)])
     table.setflags(write=False)
-    return BinnedGrid(origin, delta, M, n_cells, table, cell_start, xpos, h, kernel)
+    return BinnedGrid(origin, delta, M, n_cells, table, cell_start, xpos, h, kernel, start_padded)
 
 
 def binning_bounds(xs: np.ndarray, h: float, kernel: Kernel, M: int) -> tuple[float, float]:

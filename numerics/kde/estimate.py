@@ -137,6 +137,19 @@ class KDE:
         """Binned-FFT rho_hat'(b): O(1) per query; |dpdf - dpdf_exact| <= dpdf_error_bound."""
         return self._binned(b, deriv=True)
 
+    def pdf_and_dpdf(self, b: Any) -> tuple[Any, Any]:
+        """``(pdf(b), dpdf(b))`` from one cell look-up per query (the same values, faster than two calls).
+
+        >>> import numpy as np
+        >>> est = kde(np.array([0.9, 1.0, 1.3]), 0.25)
+        >>> p, d = est.pdf_and_dpdf(np.array([1.0, 1.1]))
+        >>> bool(np.all(p == est.pdf(np.array([1.0, 1.1])))), bool(np.all(d == est.dpdf(np.array([1.0, 1.1]))))
+        (True, True)
+        """
+        arr = check_finite_array("b", b)
+        p, d = self._grid.evaluate_both(arr.ravel(), self.estimate_support)
+        return _as_output(b, arr, p), _as_output(b, arr, d)
+
 
 def _sorted_sample(x: np.ndarray, sup: Optional[tuple[float, float]]) -> np.ndarray:
     """The (validated) sample sorted and read-only; a value outside the known support ``sup`` is a ValueError."""

@@ -121,6 +121,12 @@ class Kernel:
     def _p_f(self) -> np.ndarray:
         return np.array([float(c) for c in self.coeffs])
 
+    @functools.cached_property
+    def _dp_f(self) -> np.ndarray:
+        """Float coefficients of p' (P_s(t) = p(t^2)); [0] for s = 2."""
+        c = self._p_f
+        return np.polynomial.polynomial.polyder(c) if c.size > 1 else np.zeros(1)
+
     def poly_derivative(self, m: int) -> np.ndarray:
         """Float monomial coefficients of kappa^(m) on [-1, 1] (the polynomial, not cut off)."""
         c = self._poly_f
@@ -158,7 +164,7 @@ class Kernel:
             p *= one
             return p
         # kappa' = 2t(1 - t^2)[p'(t^2)(1 - t^2) - 2 p(t^2)]
-        dc = np.polynomial.polynomial.polyder(c) if c.size > 1 else np.zeros(1)
+        dc = self._dp_f
         dp = np.full_like(t, dc[-1])
         for ck in dc[-2::-1]:
             dp *= t2
