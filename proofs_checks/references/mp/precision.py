@@ -18,6 +18,7 @@ rounded to ``dps`` digits (:func:`round_to`).  Parameters are *exact*: decimal s
 from __future__ import annotations
 
 from fractions import Fraction
+from functools import lru_cache
 from typing import Union
 
 import mpmath
@@ -42,8 +43,9 @@ def to_mpf(x: Exact) -> mpf:
     ...
     ValueError: a numeric parameter is required, got True
     """
-    if isinstance(x, Fraction):
-        return mpf(x.numerator) / x.denominator
+    if isinstance(x, (str, Fraction)):  # parsing is slow: cached per (value, precision, rounding)
+        prec, rounding = mpmath.mp._prec_rounding
+        return _parsed(type(x), x, prec, rounding)
     if isinstance(x, bool):
         raise ValueError(f"a numeric parameter is required, got {x!r}")
     if isinstance(x, (int, float, str, mpf)):
@@ -55,6 +57,17 @@ def to_mpf(x: Exact) -> mpf:
         return mpf(float(x))
     except Exception as exc:  # pragma: no cover - defensive
         raise ValueError(f"cannot read {x!r} as an exact number") from exc
+
+
+@lru_cache(maxsize=4096)
+def _parsed(kind: type, x: Union[str, Fraction], prec: int, rounding: str) -> mpf:
+    """A decimal string or Fraction as an mpf at ``prec`` bits (mpf is immutable: safe to share)."""
+    if kind is Fraction:
+        return mpf(x.numerator) / x.denominator
+    v = mpf(x)
+    if not mpmath.isfinite(v):
+        raise ValueError(f"parameter must be finite, got {x!r}")
+    return v
 
 
 def exact_key(x: Exact) -> Union[str, Fraction, float, int]:
