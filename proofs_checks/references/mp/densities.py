@@ -24,7 +24,7 @@ from the same floats describe the same channel bit for bit.  Families (the same 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import Optional
 
 import mpmath
@@ -60,13 +60,27 @@ class MpDensity:
     hi_: Exact
 
     # -- support & breakpoints (at the current precision) ---------------
+    @cached_property
+    def _by_prec(self) -> dict:
+        """(lo, hi, normalizing constant, params) as mpf, per precision (bits): the pdf is
+        evaluated ~10^5 times per integral, the conversions are done once (mpf is immutable)."""
+        return {}
+
+    def _at_prec(self) -> tuple:
+        pr = mpmath.mp.prec
+        v = self._by_prec.get(pr)
+        if v is None:
+            v = (to_mpf(self.lo_), to_mpf(self.hi_), self._const(), tuple(to_mpf(p) for p in self.params))
+            self._by_prec[pr] = v
+        return v
+
     @property
     def lo(self) -> mpf:
-        return to_mpf(self.lo_)
+        return self._at_prec()[0]
 
     @property
     def hi(self) -> mpf:
-        return to_mpf(self.hi_)
+        return self._at_prec()[1]
 
     @property
     def kinks(self) -> tuple[mpf, ...]:
@@ -99,22 +113,21 @@ class MpDensity:
 
     def pdf(self, b: mpf) -> mpf:
         """rho(b) (zero outside ``[lo, hi]``)."""
-        lo, hi = self.lo, self.hi
+        lo, hi, c, P = self._at_prec()
         if b < lo or b > hi:
             return mpf(0)
         f = self.family
-        c = self._const()
         if f == "uniform":
             return c
         if f == "beta":
-            a, bb = to_mpf(self.params[0]), to_mpf(self.params[1])
+            a, bb = P
             t = (b - lo) / (hi - lo)
             return c * _pow(t, a - 1) * _pow(1 - t, bb - 1)
         if f == "truncnorm":
-            mu, sg = to_mpf(self.params[0]), to_mpf(self.params[1])
+            mu, sg = P
             return c * mpmath.exp(-((b - mu) / sg) ** 2 / 2)
         if f == "triangular":
-            apex = to_mpf(self.params[0])
+            (apex,) = P
             if b < apex:
                 return c * (b - lo) / (apex - lo)
             if b > apex or apex == hi:
@@ -124,25 +137,24 @@ class MpDensity:
 
     def dpdf(self, b: mpf) -> mpf:
         """rho'(b); the right derivative at a kink (the left one at ``hi``)."""
-        lo, hi = self.lo, self.hi
+        lo, hi, c, P = self._at_prec()
         if b < lo or b > hi:
             return mpf(0)
         f = self.family
-        c = self._const()
         if f == "uniform":
             return mpf(0)
         if f == "beta":
-            a, bb = to_mpf(self.params[0]), to_mpf(self.params[1])
+            a, bb = P
             L = hi - lo
             t = (b - lo) / L
             left = 0 if a == 1 else (a - 1) * _pow(t, a - 2) * _pow(1 - t, bb - 1)
             right = 0 if bb == 1 else (bb - 1) * _pow(t, a - 1) * _pow(1 - t, bb - 2)
             return c * (left - right) / L
         if f == "truncnorm":
-            mu, sg = to_mpf(self.params[0]), to_mpf(self.params[1])
+            mu, sg = P
             return -(b - mu) / sg**2 * self.pdf(b)
         if f == "triangular":
-            apex = to_mpf(self.params[0])
+            (apex,) = P
             if b < apex or (b == apex and apex == hi):
                 return c / (apex - lo)
             return -c / (hi - apex)

@@ -43,9 +43,8 @@ def to_mpf(x: Exact) -> mpf:
     ...
     ValueError: a numeric parameter is required, got True
     """
-    if isinstance(x, (str, Fraction)):  # parsing is slow: cached per (value, precision, rounding)
-        prec, rounding = mpmath.mp._prec_rounding
-        return _parsed(type(x), x, prec, rounding)
+    if isinstance(x, (str, Fraction)):  # parsing is slow: cached per (value, precision)
+        return _parsed(type(x), x, mpmath.mp.prec)
     if isinstance(x, bool):
         raise ValueError(f"a numeric parameter is required, got {x!r}")
     if isinstance(x, (int, float, str, mpf)):
@@ -60,7 +59,7 @@ def to_mpf(x: Exact) -> mpf:
 
 
 @lru_cache(maxsize=4096)
-def _parsed(kind: type, x: Union[str, Fraction], prec: int, rounding: str) -> mpf:
+def _parsed(kind: type, x: Union[str, Fraction], prec: int) -> mpf:
     """A decimal string or Fraction as an mpf at ``prec`` bits (mpf is immutable: safe to share)."""
     if kind is Fraction:
         return mpf(x.numerator) / x.denominator
