@@ -1,4 +1,4 @@
-"""Shared test configuration: hypothesis profiles, a seeded Generator, markers.
+"""Shared test configuration: hypothesis profiles, a seeded Generator, markers, the session's shared results.
 
 Profiles (choose with HYPOTHESIS_PROFILE):
   ci   -- deterministic (derandomize, no database, no deadline); the default
@@ -10,6 +10,8 @@ import os
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
+
+from shared_results import SharedResults
 
 settings.register_profile(
     "ci",
@@ -27,3 +29,15 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 def rng() -> np.random.Generator:
     """A Generator with a fixed seed: every stochastic test is reproducible."""
     return np.random.default_rng(np.random.SeedSequence(20261212))
+
+
+@pytest.fixture(scope="session")
+def shared_results(tmp_path_factory: pytest.TempPathFactory) -> SharedResults:
+    """proofs_checks results computed once per session (tests/shared_results.py).
+
+    With pytest-xdist every worker's base temp directory is a child of the session's, so the folder
+    beside them is shared by the workers; without xdist it lies inside the session's own directory.
+    """
+    base = tmp_path_factory.getbasetemp()
+    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+    return SharedResults(root / "shared-results")

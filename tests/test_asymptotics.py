@@ -54,16 +54,16 @@ def _params():
 
 
 @pytest.mark.parametrize("name,check", _params())
-def test_check_passes(name, check):
-    r = check(name)
+def test_check_passes(name, check, shared_results):
+    r = shared_results.check(check, name)  # the same call as the quick audit's suite: once per session
     assert r.passed, f"{r.name}: reference {r.reference}, value {r.value}, error {r.error} > {r.tolerance} ({r.detail})"
 
 
 @pytest.mark.highprec
 @pytest.mark.parametrize("name", DENSITIES)
-def test_paper_named_remainder_term_has_wrong_sign_for_negative_gain(name):
+def test_paper_named_remainder_term_has_wrong_sign_for_negative_gain(name, shared_results):
     # Finding: eq. (R-form)/SM4 carry sgn(K); the b-integral of the linear term has none.
-    r = check_variance_named_term(name)
+    r = shared_results.check(check_variance_named_term, name)
     assert not r.passed
     with mpmath.workdps(30):
         measured, paper = mpmath.mpf(r.value), mpmath.mpf(r.reference)
@@ -84,15 +84,15 @@ def test_remainder_equals_minus_hessian_minus_grad_squared(name):
 
 @pytest.mark.highprec
 @pytest.mark.parametrize("name", ["D1", "D3"])
-def test_remainder_grows_like_inverse_distance_not_logarithmically(name):
+def test_remainder_grows_like_inverse_distance_not_logarithmically(name, shared_results):
     # Finding: Theorem 4.1 says |R| -> inf logarithmically; with rho(b_max) > 0 it is ~ -F(b_max)/(K^2 d).
-    r = check_variance_endpoint_growth(name)
+    r = shared_results.check(check_variance_endpoint_growth, name)
     assert not r.passed and float(r.value) > POWER_LAW_MIN_EXPONENT, r.detail
 
 
-def test_endpoint_growth_is_slow_when_rho_vanishes_at_the_end():
+def test_endpoint_growth_is_slow_when_rho_vanishes_at_the_end(shared_results):
     # D2 = Beta(2,2): rho(b_max) = 0 removes the 1/d term; the paper's claim survives there.
-    assert check_variance_endpoint_growth("D2").passed
+    assert shared_results.check(check_variance_endpoint_growth, "D2").passed
 
 
 def test_suite_covers_every_check():

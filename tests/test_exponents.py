@@ -42,8 +42,8 @@ FINDINGS: dict[str, str] = {
 
 
 @pytest.mark.parametrize("check", ALL_CHECKS, ids=[f.__name__ for f in ALL_CHECKS])
-def test_exponent(check) -> None:
-    assert_holds_or_finding(check(), "exponent", FINDINGS)
+def test_exponent(check, shared_results) -> None:
+    assert_holds_or_finding(shared_results.check(check), "exponent", FINDINGS)  # the audit's call: once per session
 
 
 def test_registry_is_consistent() -> None:

@@ -53,8 +53,8 @@ def _params():
 
 
 @pytest.mark.parametrize("check", list(_params()))
-def test_identity(check) -> None:
-    assert_holds_or_finding(check(), "identity", FINDINGS)
+def test_identity(check, shared_results) -> None:
+    assert_holds_or_finding(shared_results.check(check), "identity", FINDINGS)  # the audit's call: once per session
 
 
 def test_registry_is_consistent() -> None:

@@ -109,7 +109,13 @@ def _report() -> list[dict]:
 
 
 @pytest.mark.slow
-def test_every_numeric_claim_of_a_quick_audit_has_an_independent_method() -> None:
+def test_every_numeric_claim_of_a_quick_audit_has_an_independent_method(shared_results, monkeypatch) -> None:
+    from proofs_checks import suites
+
+    # the suites' checks share their results with the tests of each suite (test_asymptotics, test_identities, ...):
+    # each call once per session (names and signatures kept: functools.wraps; the audit's workers are forked)
+    for suite, fns in list(suites.SUITES.items()):
+        monkeypatch.setitem(suites.SUITES, suite, tuple(shared_results.wrapped(f) for f in fns))
     dependent = []
     for c in _report():
         r = c.get("recomputed") or {}

@@ -60,8 +60,8 @@ def _params():
 
 
 @pytest.mark.parametrize("check,density", _params())
-def test_step(check, density):
-    r = _run(check, density)
+def test_step(check, density, shared_results):
+    r = _run(shared_results.wrapped(check), density)  # the audit's call (and test_run_suite_shape's): once per session
     assert any(r.ref.startswith(label + " ") or r.ref.startswith(label + ":") for label in {
         "prop:unbiased-variance-psi-tilde", "lem:uniform-PL-constant", "thm:uniform-epsilon-pl-inequality",
         "lem:persistence-regularized-minimizer", "lem:pointwise-bound-delta", "prop:uniform-bias-bound",
@@ -107,9 +107,12 @@ def test_d2_literal_rho_min_is_zero():
     assert "event nu <= 0 is empty" in r.detail
 
 
-def test_run_suite_shape():
+def test_run_suite_shape(shared_results, monkeypatch):
+    from proofs_checks import suites
     from proofs_checks.suites import densities_for
 
+    # the suite's checks share their results with test_step (names and signatures kept: functools.wraps)
+    monkeypatch.setitem(suites.SUITES, "proof_steps", tuple(shared_results.wrapped(c) for c in ALL_CHECKS))
     res = [r for entry in run_suite("proof_steps") for r in entry]  # the quick audit: D1-D3, the slow checks D2 only
     want = {f"proof_steps.{c.__name__[len('check_'):]}[{d}]" for c in ALL_CHECKS for d in densities_for(c, "quick")}
     assert len(res) == len(want)
