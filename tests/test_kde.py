@@ -259,7 +259,7 @@ def test_binned_without_kink_correction_would_fail(rng: np.random.Generator, mon
     est = kde(x, algorithm2_bandwidth(x, 2), 2)
     q = _queries(est, rng, 500, 100)
     de = est.dpdf_exact(q)
-    monkeypatch.setattr(BinnedGrid, "_kink_correction", lambda self, qq, k, u, deriv: np.zeros(k.size))
+    monkeypatch.setattr(BinnedGrid, "_kink_correction", lambda self, qq, k, u, deriv, **kw: np.zeros(k.size))
     assert np.max(np.abs(est.dpdf(q) - de)) > BINNED_RTOL * np.max(np.abs(de))
 
 

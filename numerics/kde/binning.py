@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
@@ -49,14 +50,15 @@ __all__ = ["BinnedGrid", "build_grid", "binning_bounds", "table_cap", "choose_po
 #: smallest points-per-bandwidth M (the pilot grid and the floor of the final grid).
 _M_MIN = 16
 
-#: cap on the binned table (cells x Taylor coefficients, float64): 2^23 entries = 64 MiB.
+#: cap on the binned table (cells x Taylor coefficients, float64): 2^23 entries = 64 MiB (the look-up rows
+#: carry 4 more columns per cell, the breakpoint cells' count and first sample: (nrows + 4)/nrows times that).
 MAX_TABLE_ENTRIES = 2**23
 
 #: the binned build is retried with a larger M at most this many times when the a-posteriori check fails.
 _MAX_REFINEMENTS = 4
 
 #: query chunk of the binned evaluation (memory bound).
-_QUERY_CHUNK = 2**15
+_QUERY_CHUNK = 2**14
 
 
 def _max_window_count(xs: np.ndarray, width: float) -> int:
@@ -79,6 +81,8 @@ class BinnedGrid:
 
     ``table[k, m]`` = a_m[k] of the module docstring; ``cell_start`` the sorted-sample index where each
     cell starts (length n_cells + 1); ``xpos`` the sorted sample in index units (B - origin)/spacing.
+    ``wide`` = [table | aux]: ``table`` is its view; ``aux[k]`` = (count, first sample) of the cells
+    k - M and k + M (those hold b -+ h for b in cell k), so that one row look-up serves a query.
     """
 
     origin: float
@@ -91,6 +95,7 @@ class BinnedGrid:
     h: float
     kernel: Kernel
     start_padded: np.ndarray
+    wide: np.ndarray
 
     def node_maxima(self) -> tuple[float, float]:
         """(max_k a_0[k], max_k |a_1[k]| / Delta): rho_hat and |rho_hat'| at the grid nodes."""
@@ -122,46 +127,53 @@ class BinnedGrid:
             k = qq.astype(np.int64)
             np.clip(k, 0, self.n_cells - 1, out=k)
             u = qq - k
-            rows = np.take(self.table, k, axis=0)
+            cols = np.take(self.wide, k, axis=0).T.copy()  # one row look-up per query, then contiguous columns
             if want_pdf:
-                val = rows[:, D].copy()
+                val = cols[D].copy()
                 for m in range(D - 1, -1, -1):
                     val *= u
-                    val += rows[:, m]
+                    val += cols[m]
                 p_out[c0 : c0 + qb.size] = val if inside is None else np.where(inside, val, 0.0)
             if want_dpdf:
-                val = D * rows[:, D]
+                val = D * cols[D]
                 for m in range(D - 1, 0, -1):
                     val *= u
-                    val += m * rows[:, m]
+                    val += m * cols[m]
                 val /= self.spacing
                 # kappa is C^1 with bounded kappa'': the pdf needs no breakpoint correction
-                val += self._kink_correction(qq, k, u, True)
+                val += self._kink_correction(qq, k, u, True, aux=cols[D + 1 :])
                 d_out[c0 : c0 + qb.size] = val if inside is None else np.where(inside, val, 0.0)
         return p_out, d_out
 
-    def _kink_correction(self, qq: np.ndarray, k: np.ndarray, u: np.ndarray, deriv: bool) -> np.ndarray:
+    def _kink_correction(self, qq: np.ndarray, k: np.ndarray, u: np.ndarray, deriv: bool, aux: Optional[np.ndarray] = None) -> np.ndarray:
         """exact minus binned contribution of the samples in cells k -+ M (those contain b -+ h).
 
         A sample at x = j + w (index units) in cell j = k - M enters the binned rho_tilde' through its
         right node only, w kappa'((M + u - 1)/M) (kappa' vanishes beyond 1); one in cell j = k + M through
-        its left node only, (1 - w) kappa'((u - M)/M).  The samples of a cell are consecutive in the
-        sorted sample: slot r of every cell is visited at once (cells hold O(1) samples).
+        its left node only, (1 - w) kappa'((u - M)/M).  The first sample of both cells comes with the
+        query's table row (``aux``: an empty cell's "first sample" lies 2M beyond it, where kappa' = 0);
+        further samples (a few per cent of the cells) are visited by slot, from the cell starts.
         """
         M, xpos, kernel = self.M, self.xpos, self.kernel
+        if aux is None:
+            aux = np.take(self.wide, k, axis=0)[:, self.table.shape[1] :].T
         sp = self.start_padded  # sp[c + M] = cell_start[c]; empty cells beyond both ends
         total = np.zeros(k.size)
-        for off, node_t, left in ((0, (M - 1.0 + u) / M, False), (2 * M, (u - M) / M, True)):
-            ko = k + off
-            start = np.take(sp, ko)
-            ko += 1
-            cnt = np.take(sp, ko)
-            cnt -= start
+        for side, off, node_t, left in ((0, 0, (M - 1.0 + u) / M, False), (2, 2 * M, (u - M) / M, True)):
+            cnt, x0 = aux[side], aux[side + 1]
             node = kernel._eval_near(node_t, deriv)  # kappa' at the one node of the binned sample
-            sel = (cnt > 0).nonzero()[0]
-            r = 0
+            total += kernel._eval_near((qq - x0) / M, deriv)
+            w = x0 - np.floor(x0)
+            if left:
+                w = np.minimum(cnt, 1.0) - w  # 1 - w, and 0 for an empty cell (x0 an integer there)
+            w *= node
+            total -= w
+            sel = (cnt > 1.0).nonzero()[0]
+            start = np.take(sp, np.take(k, sel) + off)
+            cnt_sel = np.take(cnt, sel)
+            r = 1
             while sel.size:
-                x = np.take(xpos, np.take(start, sel) + r)
+                x = np.take(xpos, start + r)
                 corr = kernel._eval_near((np.take(qq, sel) - x) / M, deriv)
                 w = x - np.floor(x)
                 if left:
@@ -170,7 +182,8 @@ class BinnedGrid:
                 corr -= w
                 total[sel] += corr  # sel holds each query once
                 r += 1
-                sel = sel[np.take(cnt, sel) > r]
+                keep = cnt_sel > r
+                sel, start, cnt_sel = sel[keep], start[keep], cnt_sel[keep]
         n1, h = self.xpos.size, self.h
         total *= 1.0 / (n1 * h * h) if deriv else 1.0 / (n1 * h)
         return total
@@ -189,15 +202,25 @@ def build_grid(xs: np.ndarray, h: float, kernel: Kernel, M: int, nrows: int) -> 
     rows = _taylor_rows(kernel, M, nrows)
     nfft = int(2 ** math.ceil(math.log2(counts.size + rows.shape[1])))
     fc = np.fft.rfft(counts, nfft)
-    table = np.empty((n_cells, nrows))
+    wide = np.empty((n_cells, nrows + 4))
+    table = wide[:, :nrows]
     scale = 1.0 / (n * h)
     for m in range(nrows):
         full = np.fft.irfft(fc * np.fft.rfft(rows[m], nfft), nfft)
         table[:, m] = full[M : M + n_cells] * scale
     cell_start = np.concatenate([[0], np.cumsum(np.bincount(j, minlength=n_cells))])
     start_padded = np.concatenate([np.zeros(M, dtype=np.int64), cell_start, np.full(M, n, dtype=np.int64)])
-    table.setflags(write=False)
-    return BinnedGrid(origin, delta, M, n_cells, table, cell_start, xpos, h, kernel, start_padded)
+    cnt = np.diff(cell_start).astype(float)
+    first = np.where(cnt > 0, xpos[np.minimum(cell_start[:-1], n - 1)], 0.0)
+    rows_k = np.arange(n_cells)
+    for col, shift in ((nrows, -M), (nrows + 2, M)):  # (count, first sample) of cell k - M, then of cell k + M
+        c = rows_k + shift
+        ok = (c >= 0) & (c < n_cells)
+        cc = np.clip(c, 0, n_cells - 1)
+        wide[:, col] = np.where(ok, cnt[cc], 0.0)
+        wide[:, col + 1] = np.where(wide[:, col] > 0, first[cc], (c + shift + shift).astype(float))  # empty: 2M beyond
+    wide.setflags(write=False)
+    return BinnedGrid(origin, delta, M, n_cells, table, cell_start, xpos, h, kernel, start_padded, wide)
 
 
 def binning_bounds(xs: np.ndarray, h: float, kernel: Kernel, M: int) -> tuple[float, float]:
