@@ -59,9 +59,12 @@ class SharedResults:
                         return pickle.load(fh)
                 value = compute()  # an exception propagates and nothing is stored
                 tmp = stem.with_suffix(f".{os.getpid()}.tmp")
-                with open(tmp, "wb") as fh:
-                    pickle.dump(value, fh)
-                os.replace(tmp, path)
+                try:
+                    with open(tmp, "wb") as fh:
+                        pickle.dump(value, fh)
+                    os.replace(tmp, path)
+                except Exception:  # a value that does not pickle is not shared (the next call computes it again)
+                    tmp.unlink(missing_ok=True)
                 return value
             finally:
                 fcntl.flock(lock, fcntl.LOCK_UN)
