@@ -30,6 +30,7 @@ from proofs_checks.exponent_algebra import METHOD_EXP, k, s, x
 from proofs_checks.kde_cases import NO_EVENT, kde_case, seeded_kde, skipped
 from proofs_checks.independent import second_method
 from proofs_checks.mp_steps import budget as mp_budget
+from proofs_checks.mp_steps import plugin_pv as mp_pv
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, sweep_ratio
 from proofs_checks.symbolic import MPMATH_DPS, MPMATH_RTOL, exact_check, is_identically_zero, make_result, u, verified_antiderivative
@@ -168,6 +169,7 @@ def _pas_cases(name: str) -> list[tuple[int, tuple]]:
     return [(n1, _pas(name, n1, 0)) for n1 in N1_GRID]
 
 
+@second_method(lambda r, d: mp_pv.pas_ift(r, d, _pas))
 def check_pas_ift(density: str) -> CheckResult:
     """eq. (plug-and-solve-ift): K_hat - K* = -(F(K*,rho_hat) - F(K*,rho))/dF/dK(xi, rho_hat), xi in [K*, K_hat] (MVT)."""
     st = setup(density)
@@ -189,6 +191,7 @@ def check_pas_ift(density: str) -> CheckResult:
                         detail="; ".join(notes))
 
 
+@second_method(lambda r, d: mp_pv.pas_derivative_floor(r, d, _pas))
 def check_pas_derivative_floor(density: str) -> CheckResult:
     """|dF/dK(xi, rho_hat)| >= mu0/2 on [K*, K_hat] "for nu + nu' small enough"."""
     st = setup(density)

@@ -28,7 +28,6 @@ from verify.model import AuditContext
 KNOWN_NUMERICS_ONLY: dict[str, str] = {
     # the coverage pass (issue 13): checks of numerics' own behaviour or of a measured property, whose
     # second method is plain numpy/scipy in the claim module (not a labelled mpmath/sympy/Arb method yet)
-    "prop:plug-and-solve-rate.uniqueness.D2": "monotonicity of numerics' plug-in F on a grid",
     # proof steps integrating a KDE integrand (n1 kinks of rho_hat'' inside S_K(R)) or the plug-in PV equation: the pointwise
     # steps have exact-rational / mpmath second methods (proofs_checks.mp_steps); these integrals have none cheap enough yet
     "checks.proof_steps.bias_representation": "E[psi~_(rho_hat,R)] and the integral of Delta psi rho_tilde: KDE integrands (graded float64 rule only)",
@@ -39,8 +38,6 @@ KNOWN_NUMERICS_ONLY: dict[str, str] = {
     "checks.proof_steps.pvar_conclusion": "Var of the plug-in estimator (numerics.estimator_moments with a KDE)",
     "checks.proof_steps.budget_step3": "conditional moments of the plug-in estimator (numerics.estimator_moments with a KDE)",
     "checks.proof_steps.budget_floors": "numerics.algorithm2_parameters and the sup error of a seeded KDE (the rule's exact-rational check is alg:density-unknown-pg.*)",
-    "checks.proof_steps.pas_ift": "numerics.plugin_pv_gradient / plugin_pv_hessian of a KDE (PV integrals of rho_hat)",
-    "checks.proof_steps.pas_derivative_floor": "numerics.plugin_pv_hessian of a KDE (a PV integral of rho_hat)",
 }
 
 
@@ -64,7 +61,7 @@ FIXED = (
     "sec5.3.bandwidth.sd_rate", "sec7.L3.mu1_scaling", "sm6.basin.condition_monotone", "fig:variance.*",
     "tab:complexity.newton_zero_samples", "tab:complexity.row2", "sec2.3.no_lebesgue_lipschitz", "rem:A3-generic.open", "sec4.3.reflection_in_I",
     "thm:variance-scaling-naive-estimator.R_log_divergence", "alg:density-*-pg.impl.*", "appA.boundary_bound",
-    "prop:properties-J-epsilon.c.remainder_order", "sm2.prelim.enters_N_delta.*",
+    "prop:properties-J-epsilon.c.remainder_order", "sm2.prelim.enters_N_delta.*", "prop:plug-and-solve-rate.uniqueness.D2",
 )
 
 

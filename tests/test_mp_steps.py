@@ -95,3 +95,37 @@ def test_a_wrong_mpmath_reference_fails_a_claim(monkeypatch: pytest.MonkeyPatch)
     real = mpr.boundary_term
     monkeypatch.setattr(mpr, "boundary_term", lambda *a, **k: real(*a, **k) + 1e-6)
     assert claim.recompute(AuditContext(parallel=False)).passed is False
+
+
+def test_the_plugin_pv_closed_form_matches_mpmath() -> None:
+    from numerics.kde import kde as make_kde
+    from proofs_checks.mp_steps import plugin_pv
+
+    x, h, K = np.array([0.9, 1.0, 1.05, 1.3]), 0.25, -0.95
+    with mpmath.workdps(30):
+        kap = lambda t: mpmath.mpf(15) / 16 * (1 - t * t) ** 2  # noqa: E731
+        g = lambda b: b * sum(kap((b - xi) / h) for xi in x if abs(b - xi) < h) / (len(x) * h)  # noqa: E731
+        lo, hi = mpmath.mpf(x[0] - h), mpmath.mpf(x[-1] + h)
+        pts = sorted({float(xi + d) for xi in x for d in (-h, h)})
+
+        def F(k):  # PV by subtracting g(b_s) at the pole
+            bs = -1 / k
+            return mpmath.quad(lambda b: (g(b) - g(bs)) / (1 + b * k), sorted(pts + [bs])) + g(bs) * mpmath.log(abs((1 + hi * k) / (1 + lo * k))) / k
+
+        assert abs(plugin_pv.plugin_F(x, h, K) - float(F(mpmath.mpf(K)))) < 1e-13
+        assert abs(plugin_pv.plugin_dF(x, h, K) - float(mpmath.diff(F, mpmath.mpf(K)))) < 1e-10
+    z = np.array([-2.5, -2.0, -1.0, 0.3, 1.7, 2.0000001, 4.0])
+    d = 1e-6
+    assert np.allclose((plugin_pv.hilbert(z + d) - plugin_pv.hilbert(z - d)) / (2 * d), plugin_pv.hilbert_prime(z), atol=1e-8)
+    est = make_kde(x, h, 2)
+    assert abs(plugin_pv.plugin_F(x, h, K) - plugin_pv.plugin_F(est.sample, est.h, K)) == 0
+
+
+def test_a_wrong_closed_form_fails_the_plugin_steps(monkeypatch: pytest.MonkeyPatch) -> None:
+    from proofs_checks.mp_steps import plugin_pv
+    from proofs_checks.plug_and_solve import check_pas_derivative_floor, check_pas_ift
+
+    assert check_pas_ift("D2").passed and check_pas_derivative_floor("D2").passed
+    real = plugin_pv.plugin_dF
+    monkeypatch.setattr(plugin_pv, "plugin_dF", lambda x, h, K: real(x, h, K) * 1.05)  # a 5% wrong plug-in Hessian
+    assert not check_pas_ift("D2").passed and not check_pas_derivative_floor("D2").passed
