@@ -22,10 +22,11 @@ import sympy as sp
 
 from numerics.estimators import plugin_paired_psi
 from proofs_checks.basin import BOUND_RTOL, EPS_GRID, KDE_PANELS, MOMENTS_KDE_RTOL, Setup, psi_s, setup, zone
-from proofs_checks.kde_cases import (NO_EVENT, KdeCase, bias_gains, event_cases, nu_at, nu_on_pairs, plugin_moments, sk_points,
-                                     skipped)
+from proofs_checks.kde_cases import (NO_EVENT, KdeCase, bias_gains, event_cases, kde_case, nu_at, nu_on_pairs, plugin_moments,
+                                     sk_points, skipped)
 from proofs_checks.references.graded_gl import one_sided, sym_integral
 from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import kde_integral_steps as mp_int
 from proofs_checks.mp_steps import kde_steps as mp_kde
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, equality_result, sweep_ratio, worse_error, worse_ratio
@@ -74,6 +75,7 @@ def _unpaired_second_moment(st: Setup, K: float, eps: float) -> float:
     return one_sided(f, st.R, sp, eps / abs(K), 1.0) + one_sided(f, st.R, sm, eps / abs(K), -1.0)
 
 
+@second_method(lambda r, d: mp_int.pvar_second_moment_split(r, d, lambda n1, K, e: float(plugin_moments(setup(d), kde_case(d, n1), K, e).second_moment)))
 def check_pvar_second_moment_split(density: str) -> CheckResult:
     """Var <= E[psi~^2] = I_S + I_A (int_{S_K(R)} psi~^2 rho + int_{A_K(R)} psi^2 rho)."""
     st = setup(density)
@@ -114,6 +116,16 @@ def check_pvar_ms_hat(density: str) -> CheckResult:
                         detail=skipped(density) + f"; ||h||_C1(I) = max(||h||, ||h'||) = {st.h_c1_I:.4g}; O(nu') taken as 2(nu + b_max nu')")
 
 
+def _paired_zone_at(density: str, n1: int, K: float, eps: float) -> tuple[float, float]:
+    """(I_S, M_S^2 Pr(S)) of the float64 sweep at one point (the second method's)."""
+    st, c = setup(density), kde_case(density, n1)
+    bs = -1.0 / K
+    ms = ms_hat(st, K, *nu_on_pairs(c, st, K, 801))
+    tp = lambda s: plugin_paired_psi(bs + s, K, eps, c.est.pdf, st.R, st.rho) ** 2 * st.rho.pdf(bs + s)  # noqa: E731
+    return sym_integral(tp, 0.0, st.R, eps / abs(K), c.est.h / KDE_PANELS), ms ** 2 * float(st.rho.cdf(bs + st.R) - st.rho.cdf(bs - st.R))
+
+
+@second_method(lambda r, d: mp_int.pvar_paired_zone(r, d, lambda n1, K, e: _paired_zone_at(d, n1, K, e)))
 def check_pvar_paired_zone(density: str) -> CheckResult:
     """I_S <= M_S^2 Pr(B in S_K(R)) <= M_S^2 2R ||rho||_inf."""
     st = setup(density)
@@ -179,6 +191,12 @@ def sigma_constant_for(st: Setup, c: KdeCase) -> float:
     return sigma_constant(st, ms)
 
 
+def _conclusion_at(density: str, n1: int, K: float, eps: float) -> tuple[float, float]:
+    st, c = setup(density), kde_case(density, n1)
+    return float(plugin_moments(st, c, K, eps).variance), sigma_constant_for(st, c) / st.R
+
+
+@second_method(lambda r, d: mp_int.pvar_conclusion(r, d, lambda n1, K, e: _conclusion_at(d, n1, K, e)))
 def check_pvar_conclusion(density: str, C_sigma: Optional[float] = None) -> CheckResult:
     """Var[psi~_{rho_hat,R}] <= C_sigma/R, C_sigma = 2 b_max^2 ||rho||/K_min^2 + O(1) (O(1) = 2 R^2 ||rho|| M_S^2)."""
     st = setup(density)

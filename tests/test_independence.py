@@ -26,18 +26,8 @@ from verify.model import AuditContext
 
 #: numeric claims whose methods all come from numerics today, by glob, with the reason (the remaining work)
 KNOWN_NUMERICS_ONLY: dict[str, str] = {
-    # the coverage pass (issue 13): checks of numerics' own behaviour or of a measured property, whose
-    # second method is plain numpy/scipy in the claim module (not a labelled mpmath/sympy/Arb method yet)
-    # proof steps integrating a KDE integrand (n1 kinks of rho_hat'' inside S_K(R)) or the plug-in PV equation: the pointwise
-    # steps have exact-rational / mpmath second methods (proofs_checks.mp_steps); these integrals have none cheap enough yet
-    "checks.proof_steps.bias_representation": "E[psi~_(rho_hat,R)] and the integral of Delta psi rho_tilde: KDE integrands (graded float64 rule only)",
-    "checks.proof_steps.bias_delta_bound": "beta = int Delta psi_o rho_tilde over S_K(R): a KDE integrand (graded float64 rule only)",
-    "checks.proof_steps.bias_conclusion": "numerics.estimator_moments('plugin') mean minus numerics.grad (a KDE integrand)",
-    "checks.proof_steps.pvar_second_moment_split": "E[psi~^2] of the plug-in estimator against its split (KDE integrands)",
-    "checks.proof_steps.pvar_paired_zone": "I_S = int_S psi~_(rho_hat,R)^2 rho (a KDE integrand)",
-    "checks.proof_steps.pvar_conclusion": "Var of the plug-in estimator (numerics.estimator_moments with a KDE)",
-    "checks.proof_steps.budget_step3": "conditional moments of the plug-in estimator (numerics.estimator_moments with a KDE)",
-    "checks.proof_steps.budget_floors": "numerics.algorithm2_parameters and the sup error of a seeded KDE (the rule's exact-rational check is alg:density-unknown-pg.*)",
+    # empty: the last entries (the KDE-integral proof steps and the plug-in PV equation) have second methods in
+    # proofs_checks.mp_steps.kde_integral_steps and proofs_checks.mp_steps.plugin_pv
 }
 
 

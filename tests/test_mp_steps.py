@@ -129,3 +129,40 @@ def test_a_wrong_closed_form_fails_the_plugin_steps(monkeypatch: pytest.MonkeyPa
     real = plugin_pv.plugin_dF
     monkeypatch.setattr(plugin_pv, "plugin_dF", lambda x, h, K: real(x, h, K) * 1.05)  # a 5% wrong plug-in Hessian
     assert not check_pas_ift("D2").passed and not check_pas_derivative_floor("D2").passed
+
+
+def test_the_zone_integrals_match_mpmath_quad_on_the_exact_kde() -> None:
+    from proofs_checks.basin import setup
+    from proofs_checks.mp_steps import kde_integrals
+
+    st, K, e = setup("D1"), -0.8351177305313562, 0.1
+    z = kde_integrals.zone_integrals("D1", 1000, K, e, st.R)
+    ex, rr, bs = kde.exact_kde("D1", 1000), rho("D1"), -1.0 / K
+    kinks = sorted({abs(float(x) + d - bs) for x in ex.x for d in (-float(ex.h), float(ex.h)) if abs(float(x) + d - bs) < z.radius})
+    with mpmath.workdps(15):
+        def tilde_rt(s):  # psi~ rho_tilde at b_s + s, rho_hat summed exactly (float nodes)
+            bp, bm = bs + float(s), bs - float(s)
+            hp, hm = float(ex.pdf(bp)), float(ex.pdf(bm))
+            return (hp * core.psi(bp, K, e) + hm * core.psi(bm, K, e)) / (hp + hm) * (rr.pdf(bp) + rr.pdf(bm))
+
+        q = mpmath.quad(tilde_rt, [0, *kinks, z.radius])
+    assert abs(q - z.first) <= 1e-9 * abs(q)
+
+
+def test_a_wrong_mpmath_reference_fails_the_kde_integral_steps(monkeypatch: pytest.MonkeyPatch) -> None:
+    from proofs_checks.budgets.steps import check_budget_floors
+    from proofs_checks.mp_steps import kde_integral_steps
+    from proofs_checks.plugin_bias.steps import check_bias_representation
+    from proofs_checks.plugin_variance import check_pvar_conclusion, check_pvar_second_moment_split
+
+    assert check_bias_representation("D1").passed and check_pvar_second_moment_split("D1").passed and check_pvar_conclusion("D1").passed
+    floors = check_budget_floors("D1")
+    assert floors.undecided and "DISAGREES" not in floors.detail
+    real_grad, real_mom, real_norms = refs.grad, kde_integral_steps.moments, kde_integral_steps.norms
+    monkeypatch.setattr(refs, "grad", lambda name, K, e: real_grad(name, K, e) + 1e-7)  # mp_reference J' off by 1e-7
+    assert not check_bias_representation("D1").passed
+    monkeypatch.setattr(kde_integral_steps, "moments", lambda *a: tuple(v * (1 + 1e-4) for v in real_mom(*a)))
+    assert not check_pvar_second_moment_split("D1").passed and not check_pvar_conclusion("D1").passed
+    monkeypatch.setattr(kde_integral_steps, "norms", lambda name: {**real_norms(name), "rho_max": real_norms(name)["rho_max"] * 1.01})
+    bad = check_budget_floors("D1")
+    assert not bad.passed and not bad.undecided and "DISAGREES" in bad.detail

@@ -27,6 +27,7 @@ from proofs_checks.plugin_variance import sigma_constant_for
 from proofs_checks.pointwise_delta import delta_constant
 from proofs_checks.independent import second_method
 from proofs_checks.mp_steps import budget as mp_budget
+from proofs_checks.mp_steps import kde_integral_steps as mp_int
 from proofs_checks.mp_steps import kde_steps as mp_kde
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, sweep_ratio, worse_ratio
@@ -116,6 +117,18 @@ def _step_params(st: Setup, c: KdeCase, eta: float) -> tuple[float, float, int, 
     return p.R, p.eps, p.N, cs, cbeta
 
 
+def _step3_at(density: str, n1: int, eta: float, K: float) -> tuple[float, float, float, float, int, float, float]:
+    """(bias + variance terms, their bound, R, eps, N, beta, Var) of the float64 sweep at one point (the second method's)."""
+    st, c = setup(density), kde_case(density, n1)
+    R, eps, N, cs, cbeta = _step_params(st, c, eta)
+    m = estimator_moments("plugin", st.rho, K, eps, rho_hat=c.est.pdf, R=R, tau=st.tau)
+    beta = float(m.mean) - float(numerics.grad(st.rho, K, eps))
+    terms = beta * beta / (2 * st.L0) + float(m.variance) / (2 * st.L0 * N)
+    bound = (cbeta * nu_on_pairs(c, st, K)[1] * R) ** 2 / (2 * st.L0) + cs / (2 * st.L0 * R * N)
+    return terms, bound, R, eps, N, beta, float(m.variance)
+
+
+@second_method(lambda r, d: mp_int.budget_step3(r, d, lambda n1, eta, K: _step3_at(d, n1, eta, K)))
 def check_budget_step3(density: str) -> CheckResult:
     """Step 3, eq. (step3-recursion): E[-grad g_hat/L0 + g_hat^2/(2L0)] = -grad^2/(2L0) + beta^2/(2L0) + Var/(2 L0 N) (cross term
     cancelled) <= -grad^2/(2L0) + (C_beta nu' R)^2/(2L0) + C_sigma/(2 L0 R N), with Algorithm 2's R, eps, N."""
@@ -189,6 +202,19 @@ def check_budget_delta_init(density: str) -> CheckResult:
                         detail="the Taylor argument gives L0 |K0 - K_eps*|^2/2 with |K0 - K_eps*| up to 2 delta, i.e. 2 L0 delta^2")
 
 
+def _floor_inputs(density: str, eta: float) -> tuple:
+    """(R, the seeded KDE of size n1, the float64 argmax of |rho_hat' - rho'| on I (2001 points), mu0, the float64 bias floor)."""
+    st = setup(density)
+    R, eps, N, cs, cbeta = _step_params(st, kde_case(density, max(N1_GRID)), eta)
+    p = algorithm2_parameters(eta, s=S_ORDER, c_R=C_R, c_1=C_1, C_sigma=cs, mu0=st.mu0, L0=st.L0, cb_bar=1.0, tau=st.tau, delta=DELTA)
+    est = seeded_kde(density, p.n1, 99, c_h=C_H)
+    b = np.linspace(st.interval[0], st.interval[1], 2001)
+    j = int(np.argmax(np.abs(est.dpdf(b) - st.rho.dpdf(b))))
+    nup = sup_errors(est, st.rho, st.interval, n_grid=2001).nu_prime
+    return R, est, float(b[j]), st.mu0, (cbeta * nup * R) ** 2 / (2 * st.mu0)
+
+
+@second_method(lambda r, d: mp_int.budget_floors(r, d, lambda eta: _floor_inputs(d, eta)))
 def check_budget_floors(density: str) -> CheckResult:
     """Step 5: contraction gamma^{n*} Delta_bar <= eta/4, variance C_sigma/(2 mu0 R N) <= eta/4, bias (C_beta nu' R)^2/(2 mu0) <= eta/4,
     with Algorithm 2's parameters (section-6 c_R, c_1, c_h; the paper's C_sigma, C_beta) and nu' of a KDE with that n1."""

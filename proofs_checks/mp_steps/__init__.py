@@ -11,7 +11,10 @@ and hand it to :func:`proofs_checks.independent.attach`, so the check passes onl
 * :mod:`~.pl`       -- lem:uniform-PL-constant (Appendix A) and thm:uniform-epsilon-pl-inequality;
 * :mod:`~.budget`   -- thm:total-sample-complexity-pl-basin Steps 1-5 and the persistence steps;
 * :mod:`~.kde`      -- the KDE steps (lem:pointwise-bound-delta, prop:uniform-bias-bound, prop:uniform-variance-bound,
-  prop:plug-and-solve-rate), with the KDE summed exactly in mpmath.
+  prop:plug-and-solve-rate), with the KDE summed exactly in mpmath;
+* :mod:`~.kde_integrals` / :mod:`~.kde_integral_steps` -- integrals of KDE integrands over S_K(R) (E[psi~], E[psi~^2], beta) in
+  mpmath, split at the KDE's kinks, and the bias / variance / budget steps that integrate them;
+* :mod:`~.plugin_pv`  -- the plug-in PV equation F(K, rho_hat) and dF/dK in closed form, sample by sample.
 """
 
 __all__: list[str] = []

@@ -21,10 +21,11 @@ import numpy as np
 import numerics
 from numerics.estimators import plugin_paired_psi, weight_discrepancy
 from proofs_checks.basin import EPS_GRID, INTEGRAL_RTOL, KDE_PANELS, Setup, psi_s, setup, zone
-from proofs_checks.kde_cases import NO_EVENT, KdeCase, bias_gains, event_cases, nu_on_pairs, plugin_moments, skipped
+from proofs_checks.kde_cases import NO_EVENT, KdeCase, bias_gains, event_cases, kde_case, nu_on_pairs, plugin_moments, skipped
 from proofs_checks.pointwise_delta import delta_constant
 from proofs_checks.references.graded_gl import one_sided, quad_pieces, sym_integral
 from proofs_checks.independent import second_method
+from proofs_checks.mp_steps import kde_integral_steps as mp_int
 from proofs_checks.mp_steps import kde_steps as mp_kde
 from proofs_checks.result import CheckResult
 from proofs_checks.sweep import bound_result, equality_result, sweep_error, sweep_ratio, worse_error
@@ -65,6 +66,14 @@ def _plugin_expectation(st: Setup, c: KdeCase, K: float, eps: float, power: int 
     return sym_integral(f, 0.0, st.R, sc, mw) + one_sided(f, st.R, sp, sc, 1.0, mw) + one_sided(f, st.R, sm, sc, -1.0, mw)
 
 
+def _representation_at(density: str, n1: int, K: float, eps: float) -> tuple[float, float]:
+    """(E[psi~] - grad, int Delta psi rho_tilde) of the float64 sweep at one point (the second method's)."""
+    st, c = setup(density), kde_case(density, n1)
+    val = _plugin_expectation(st, c, K, eps) - float(numerics.grad(st.rho, K, eps))
+    return val, sym_integral(_bias_integrand(st, c, K, eps, "full"), 0.0, st.R, eps / abs(K), c.est.h / KDE_PANELS)
+
+
+@second_method(lambda r, d: mp_int.bias_representation(r, d, lambda n1, K, e: _representation_at(d, n1, K, e)))
 def check_bias_representation(density: str) -> CheckResult:
     """E[psi~_{rho_hat,R}] - dJ_eps/dK = int_{S_K(R)} Delta psi [rho + rho_bar] db (no radius correction: pairing with rho on any
     symmetric interval is unbiased)."""
@@ -108,6 +117,14 @@ def check_bias_parity(density: str) -> CheckResult:
                            detail=skipped(density) + "; error relative to the half-line integral")
 
 
+def _delta_bound_at(density: str, n1: int, K: float, eps: float) -> tuple[float, float]:
+    st, c = setup(density), kde_case(density, n1)
+    beta = sym_integral(_bias_integrand(st, c, K, eps, "odd"), 0.0, st.R, eps / abs(K), c.est.h / KDE_PANELS)
+    integ = sym_integral(lambda s: s * s / (K * K * s * s + eps * eps), 0.0, st.R, eps / abs(K))
+    return abs(beta), 2 * st.rho_max * delta_constant(st) * nu_on_pairs(c, st, K)[1] * integ
+
+
+@second_method(lambda r, d: mp_int.bias_delta_bound(r, d, lambda n1, K, e: _delta_bound_at(d, n1, K, e)))
 def check_bias_delta_bound(density: str) -> CheckResult:
     """|beta| <= 2 ||rho||_inf C_Delta nu' int_{-R}^R s^2/(K^2 s^2 + eps^2) ds (rho_tilde <= 2||rho||, |Delta| <= C_Delta nu'|s|)."""
     st = setup(density)
@@ -145,6 +162,14 @@ def check_bias_arctan_integral(density: str) -> CheckResult:
     return CheckResult(**{**r.as_dict(), "passed": bool(r.passed and ok_le)})
 
 
+def _conclusion_at(density: str, n1: int, K: float, eps: float) -> tuple[float, float]:
+    st, c = setup(density), kde_case(density, n1)
+    cb = 4 * st.rho_max * delta_constant(st) / st.k_min ** 2
+    beta = float(plugin_moments(st, c, K, eps).mean) - float(numerics.grad(st.rho, K, eps))
+    return abs(beta), cb * nu_on_pairs(c, st, K)[1] * st.R
+
+
+@second_method(lambda r, d: mp_int.bias_conclusion(r, d, lambda n1, K, e: _conclusion_at(d, n1, K, e)))
 def check_bias_conclusion(density: str, C_beta: Optional[float] = None) -> CheckResult:
     """|E[psi~_{rho_hat,R}] - dJ_eps/dK| <= C_beta nu' R, C_beta = 4 ||rho||_inf C_Delta/K_min^2, eps <= |K| R."""
     st = setup(density)
