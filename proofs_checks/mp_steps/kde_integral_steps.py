@@ -2,7 +2,8 @@
 
 The float64 checks integrate the binned KDE with the graded Gauss-Legendre rule or call numerics.estimator_moments.
 Here E[psi~_(rho_hat,R)], E[psi~^2], beta = int Delta psi rho_tilde and I_S are integrated in mpmath with rho_hat exact
-and split at its kinks (:mod:`~.kde_integrals`), dJ_eps/dK is mp_reference's (:mod:`~.refs`) and the norms in C_Delta,
+and split at its kinks (:mod:`~.kde_integrals`), dJ_eps/dK is mp_reference's (:mod:`~.refs`) (or, where only beta is needed, int_S (psi~ - psi) rho
+in the same pass) and the norms in C_Delta,
 C_beta, ||rho|| are mpmath's (:func:`~.kde_steps.norms`).  They are evaluated at the check's smallest setting n1 = 1000 and
 the float64 sweep's worst (K, eps), against the float64 side recomputed there by the check's own code (``float_at``);
 a bound must hold in mpmath too when n1 = 1000 is in the event.  nu, nu' are the float64 measured sup errors.
@@ -26,7 +27,7 @@ from mpmath import mpf
 from proofs_checks.basin import EPS_GRID, MOMENTS_KDE_RTOL, setup
 from proofs_checks.independent import attach, worst_where
 from proofs_checks.mp_steps import core, refs
-from proofs_checks.mp_steps.kde_integrals import N1, moments, zone_integrals
+from proofs_checks.mp_steps.kde_integrals import N1, moments, unpaired, zone_integrals
 from proofs_checks.mp_steps.kde_steps import norms
 from proofs_checks.result import CheckResult
 
@@ -37,7 +38,7 @@ __all__ = ["bias_representation", "bias_delta_bound", "bias_conclusion", "pvar_s
 #: and beta cancels (measured: 4.4e-7 relative on D3 at n1 = 1000, K = -0.964859)
 _BINNED = 1e-5
 _AT = f"at n1={N1} (the smallest setting) and the worst (K, eps)"
-_L = "mpmath (exact-KDE pieces, Gauss-Legendre) + mp_reference"
+_L = "mpmath (exact-KDE pieces, Gauss-Legendre)"
 
 
 def _point(r: CheckResult, name: str) -> tuple[float, float] | None:
@@ -91,7 +92,7 @@ def bias_representation(r: CheckResult, name: str, float_at: Callable[..., tuple
     val_f, ref_f = float_at(N1, K, e)
     res = abs(val - ref) / max(1, abs(ref))
     ok = res <= float(r.tolerance) and abs(float(ref) - ref_f) <= 1e-6 * max(1.0, abs(ref_f))
-    return attach(r, f"{_L}: E[psi~] - J_eps' vs int Delta psi rho_tilde {_AT}", float(res), bool(ok),
+    return attach(r, f"{_L} + mp_reference J_eps': E[psi~] - J_eps' vs int Delta psi rho_tilde {_AT}", float(res), bool(ok),
                   f"K={K:.6g}, eps={e:g}: mpmath residual {float(res):.3g} (tolerance {float(r.tolerance):g}); beta {float(ref):.12g} vs float64 {ref_f:.12g}")
 
 
@@ -116,9 +117,10 @@ def bias_conclusion(r: CheckResult, name: str, float_at: Callable[..., tuple[flo
         return attach(r, f"{_L}: no event case", 0.0, True, "nothing to re-evaluate")
     K, e = p
     st = setup(name)
-    E1, _ = moments(name, N1, K, e, st.R)
+    z = zone_integrals(name, N1, K, e, st.R)
+    E1 = z.first + unpaired(name, K, e, st.R)[0]
     cb = 4 * norms(name)["rho_max"] * _c_delta(name) / mpf(st.k_min) ** 2
-    return _bound(r, f"{_L}: |E[psi~] - J_eps'| / (C_beta nu' R) (mpmath C_beta) {_AT}", abs(E1 - refs.grad(name, K, e)),
+    return _bound(r, f"{_L}: |E[psi~] - J_eps'| = |int_S (psi~ - psi) rho| / (C_beta nu' R) (mpmath C_beta) {_AT}", abs(z.first - z.plain),
                   cb * _nup(name, K) * st.R, *float_at(N1, K, e), MOMENTS_KDE_RTOL, _event()(name), f"K={K:.6g}, eps={e:g}",
                   scale=max(1.0, abs(float(E1))))
 
@@ -172,7 +174,8 @@ def budget_step3(r: CheckResult, name: str, float_at: Callable[..., tuple]) -> C
     K = core.nearest(st.gains, w["K"])
     terms_f, bound_f, R, e, N, beta_f, var_f = float_at(N1, w["eta"], K)
     E1, E2 = moments(name, N1, K, e, R)
-    beta, var = E1 - refs.grad(name, K, e), E2 - E1 * E1
+    z = zone_integrals(name, N1, K, e, R)
+    beta, var = z.first - z.plain, E2 - E1 * E1  # E[psi~] - J_eps' = int_S (psi~ - psi) rho: the unpaired zone cancels
     terms = beta * beta / (2 * st.L0) + var / (2 * st.L0 * N)
     ratio, tol = float(terms / mpf(bound_f)), float(r.tolerance)
     # estimator_moments' E[psi~] is accurate to ~MOMENTS_KDE_RTOL |E[psi~]|, and beta^2 amplifies that when beta is small: compare

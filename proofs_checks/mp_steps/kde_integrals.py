@@ -5,7 +5,7 @@ sum (h^2 - (b - B_i)^2)^2 = a0 + a1 b + a2 b^2 + a3 b^3 + a4 b^4 with a0 = h^4 S
 a2 = 6 S2 - 2 h^2 S0, a3 = -4 S1, a4 = S0, where S_k = sum B_i^k over the samples active on the piece (exact integers at
 the scale of :class:`~.kde.ExactKde`).  :func:`zone_integrals` folds S_K(R) onto s in [0, R] (b = b_s +- s), splits at
 every kink of rho_hat(b_s + s) and rho_hat(b_s - s) and at the graded points (eps/|K|) 2^k toward the pole, and
-integrates by Gauss-Legendre in mpmath on each piece (3 nodes on a piece short against its distance to the pole,
+integrates by Gauss-Legendre in mpmath on each piece (2 or 3 nodes on a piece short against its distance to the pole,
 10 nodes otherwise): rho_hat is exact there, rho (:mod:`~.density`) and psi in closed form.  The unpaired zone A_K(R)
 has no KDE in it: tanh-sinh (:func:`unpaired`).
 
@@ -41,20 +41,24 @@ DPS = 15
 #: the KDE size of the second methods: the checks' smallest setting
 N1 = int(N1_GRID[0])
 
-#: Gauss-Legendre rules (numpy's nodes and weights, exact in binary to ~1e-16): 3 nodes on a piece short against its
-#: distance to the pole (the integrand is analytic on a disc ~40 widths across: error ~1e-12 relative), 10 otherwise
-_GL = {m: tuple(zip(*np.polynomial.legendre.leggauss(m))) for m in (3, 10)}
+#: Gauss-Legendre rules (numpy's nodes and weights, exact in binary to ~1e-16): the integrand is analytic on a disc about
+#: the piece as wide as its distance d to the pole (and ~h, ~1 for rho_hat, rho), so the m-node error is ~ f^(2m) w^(2m+1)
+#: relative ~ c_m (w/d)^(2m): 2 nodes when w <= d/100 (5.6e-3 (w/d)^4 <= 6e-11), 3 when w <= d/20 (3.6e-4 (w/d)^6 <= 6e-12),
+#: 10 otherwise (the graded pieces, w <= d: ~1e-12); the comparisons are at 1e-9 (the identity) and coarser
+_GL = {m: tuple(zip(*np.polynomial.legendre.leggauss(m))) for m in (2, 3, 10)}
 
 
 @dataclass(frozen=True)
 class ZoneIntegrals:
     """Over S_K(R') (R' = min(R, delta_K)), with rho_tilde(s) = rho(b_s + s) + rho(b_s - s):
     ``first`` = int psi~ rho db, ``second`` = int psi~^2 rho db, ``beta`` = int Delta psi rho_tilde ds (= int Delta psi_o rho_tilde,
-    Delta odd), ``radius`` = R', ``pieces`` = number of Gauss-Legendre pieces."""
+    Delta odd), ``plain`` = int psi rho db (so E[psi~] - dJ_eps/dK = first - plain: the unpaired zone cancels), ``radius`` = R',
+    ``pieces`` = number of Gauss-Legendre pieces."""
 
     first: mpf
     second: mpf
     beta: mpf
+    plain: mpf
     radius: float
     pieces: int
 
@@ -101,12 +105,13 @@ def zone_integrals(name: str, n1: int, K: float, eps: float, R: float) -> ZoneIn
     edges = sorted({0.0, Rp, *graded, *right.s_breaks, *left.s_breaks})
     with mpmath.workdps(DPS):
         k, e2, bsm = mpf(K), mpf(eps) ** 2, -1 / mpf(K)
-        first = second = beta = mpf(0)
+        first = second = beta = plain = mpf(0)
         for s0, s1 in zip(edges[:-1], edges[1:]):
             w = s1 - s0
             if w <= 0:
                 continue
-            rule = _GL[3 if w <= 0.05 * max(s0, a) else 10]
+            d = max(s0, a)
+            rule = _GL[2 if w <= 0.01 * d else 3 if w <= 0.05 * d else 10]
             pr, pl = right.poly_at(0.5 * (s0 + s1)), left.poly_at(0.5 * (s0 + s1))
             half, mid = mpf(w) / 2, (mpf(s0) + mpf(s1)) / 2
             for t, wt in rule:
@@ -121,9 +126,10 @@ def zone_integrals(name: str, n1: int, K: float, eps: float, R: float) -> ZoneIn
                 wq = half * wt
                 first += wq * tilde * rt
                 second += wq * tilde * tilde * rt
+                plain += wq * (psp * rp + psm * rm)
                 delta = (hp * rm - rp * hm) / ((hp + hm) * rt)
                 beta += wq * 2 * delta * (-s / den) * rt
-        return ZoneIntegrals(first, second, beta, Rp, len(edges) - 1)
+        return ZoneIntegrals(first, second, beta, plain, Rp, len(edges) - 1)
 
 
 @lru_cache(maxsize=None)
