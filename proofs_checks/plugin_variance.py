@@ -15,6 +15,7 @@ True
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 from typing import Optional
 
 import numpy as np
@@ -191,9 +192,15 @@ def sigma_constant_for(st: Setup, c: KdeCase) -> float:
     return sigma_constant(st, ms)
 
 
+@lru_cache(maxsize=None)
+def _sigma_of(density: str, n1: int) -> float:
+    """sigma_constant_for the seeded KDE case (density, n1) (shared by the check and its second method)."""
+    return sigma_constant_for(setup(density), kde_case(density, n1))
+
+
 def _conclusion_at(density: str, n1: int, K: float, eps: float) -> tuple[float, float]:
     st, c = setup(density), kde_case(density, n1)
-    return float(plugin_moments(st, c, K, eps).variance), sigma_constant_for(st, c) / st.R
+    return float(plugin_moments(st, c, K, eps).variance), _sigma_of(density, n1) / st.R
 
 
 @second_method(lambda r, d: mp_int.pvar_conclusion(r, d, lambda n1, K, e: _conclusion_at(d, n1, K, e)))
@@ -203,7 +210,7 @@ def check_pvar_conclusion(density: str, C_sigma: Optional[float] = None) -> Chec
     worst = None
     cs_used = []
     for c in event_cases(density):
-        cs = sigma_constant_for(st, c) if C_sigma is None else C_sigma
+        cs = _sigma_of(density, c.n1) if C_sigma is None else C_sigma
         cs_used.append(f"n1={c.n1}: {cs:.4g}")
 
         def at(K, eps):

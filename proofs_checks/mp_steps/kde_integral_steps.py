@@ -65,6 +65,14 @@ def _nup(name: str, K: float) -> float:
     return nu_on_pairs(kde_case(name, N1), setup(name), K)[1]
 
 
+def _float(r: CheckResult, float_at: Callable[..., tuple[float, float]], *point: Any) -> tuple[float, float]:
+    """The float64 (LHS, RHS) at the second method's point: the sweep's own worst row when that is at n1 = N1 (the where
+    string's K and eps are the nearest grid values), else ``float_at(*point)`` recomputes it with the check's code."""
+    if int(worst_where(r).get("n1", -1)) == N1:
+        return float(r.value), float(r.reference)
+    return float_at(*point)
+
+
 def _bound(r: CheckResult, label: str, lhs: Any, rhs: Any, lhs_f: float, rhs_f: float, rtol: float, event: bool, where: str,
            scale: float = 0.0) -> CheckResult:
     """Agree when LHS matches the float64 side at the same point within ``rtol`` max(|LHS|, ``scale``) (``scale``: the size the
@@ -89,7 +97,7 @@ def bias_representation(r: CheckResult, name: str, float_at: Callable[..., tuple
     st = setup(name)
     E1, _ = moments(name, N1, K, e, st.R)
     val, ref = E1 - refs.grad(name, K, e), zone_integrals(name, N1, K, e, st.R).beta
-    val_f, ref_f = float_at(N1, K, e)
+    val_f, ref_f = _float(r, float_at, N1, K, e)
     res = abs(val - ref) / max(1, abs(ref))
     ok = res <= float(r.tolerance) and abs(float(ref) - ref_f) <= 1e-6 * max(1.0, abs(ref_f))
     return attach(r, f"{_L} + mp_reference J_eps': E[psi~] - J_eps' vs int Delta psi rho_tilde {_AT}", float(res), bool(ok),
@@ -108,7 +116,7 @@ def bias_delta_bound(r: CheckResult, name: str, float_at: Callable[..., tuple[fl
         integ = 2 * R / k ** 2 - 2 * mpf(e) / k ** 3 * mpmath.atan(k * R / e)
         rhs = 2 * norms(name)["rho_max"] * _c_delta(name) * _nup(name, K) * integ
     return _bound(r, f"{_L}: |beta| / (2 ||rho|| C_Delta nu' int s^2/(K^2 s^2+eps^2)) (mpmath norms, closed-form integral) {_AT}",
-                  beta, rhs, *float_at(N1, K, e), _BINNED, _event()(name), f"K={K:.6g}, eps={e:g}")
+                  beta, rhs, *_float(r, float_at, N1, K, e), _BINNED, _event()(name), f"K={K:.6g}, eps={e:g}")
 
 
 def bias_conclusion(r: CheckResult, name: str, float_at: Callable[..., tuple[float, float]]) -> CheckResult:
@@ -121,7 +129,7 @@ def bias_conclusion(r: CheckResult, name: str, float_at: Callable[..., tuple[flo
     E1 = z.first + unpaired(name, K, e, st.R)[0]
     cb = 4 * norms(name)["rho_max"] * _c_delta(name) / mpf(st.k_min) ** 2
     return _bound(r, f"{_L}: |E[psi~] - J_eps'| = |int_S (psi~ - psi) rho| / (C_beta nu' R) (mpmath C_beta) {_AT}", abs(z.first - z.plain),
-                  cb * _nup(name, K) * st.R, *float_at(N1, K, e), MOMENTS_KDE_RTOL, _event()(name), f"K={K:.6g}, eps={e:g}",
+                  cb * _nup(name, K) * st.R, *_float(r, float_at, N1, K, e), MOMENTS_KDE_RTOL, _event()(name), f"K={K:.6g}, eps={e:g}",
                   scale=max(1.0, abs(float(E1))))
 
 
@@ -160,7 +168,7 @@ def pvar_conclusion(r: CheckResult, name: str, float_at: Callable[..., tuple[flo
         return attach(r, f"{_L}: no event case", 0.0, True, "nothing to re-evaluate")
     K, e = p
     E1, E2 = moments(name, N1, K, e, setup(name).R)
-    lhs_f, rhs_f = float_at(N1, K, e)
+    lhs_f, rhs_f = _float(r, float_at, N1, K, e)
     return _bound(r, f"{_L}: Var[psi~] = E[psi~^2] - E[psi~]^2 / (C_sigma/R) {_AT}", E2 - E1 * E1, rhs_f, lhs_f, rhs_f, MOMENTS_KDE_RTOL,
                   _event()(name), f"K={K:.6g}, eps={e:g}")
 

@@ -67,12 +67,23 @@ def hilbert(z: np.ndarray) -> np.ndarray:
     k = 15.0 / 16.0 * (1 - zn * zn) ** 2
     lr = np.where(k == 0, 0.0, _log_ratio(zn))
     out[near] = -15.0 / 8.0 * zn ** 3 + 25.0 / 8.0 * zn + k * lr
-    zf = z[~near]
-    inv2, term, acc = 1.0 / (zf * zf), 1.0 / zf, np.zeros_like(zf)
-    for m in _M:
-        acc += m * term
-        term = term * inv2
-    out[~near] = acc
+    out[~near] = _series(z[~near], False)
+    return out
+
+
+def _series(zf: np.ndarray, deriv: bool) -> np.ndarray:
+    """sum_j m_2j z^(-2j-1) (or its derivative) for |z| > 2, with as many terms as each band of |z| needs (4^-28, 16^-15, 256^-8)."""
+    out = np.empty_like(zf)
+    a = np.abs(zf)
+    for lo, hi, n in ((2.0, 4.0, 28), (4.0, 16.0, 15), (16.0, np.inf, 8)):
+        sel = (a > lo) & (a <= hi) if lo > 2 else (a <= hi)
+        zs = zf[sel]
+        inv2 = 1.0 / (zs * zs)
+        term, acc = (inv2 if deriv else 1.0 / zs), np.zeros_like(zs)
+        for j, m in enumerate(_M[:n]):
+            acc += (-(2 * j + 1) * m if deriv else m) * term
+            term = term * inv2
+        out[sel] = acc
     return out
 
 
@@ -85,12 +96,7 @@ def hilbert_prime(z: np.ndarray) -> np.ndarray:
     kp = -15.0 / 4.0 * zn * (1 - zn * zn)
     lr = np.where(kp == 0, 0.0, _log_ratio(zn))
     out[near] = -45.0 / 8.0 * zn ** 2 + 25.0 / 8.0 + 15.0 / 8.0 * (1 - zn * zn) + kp * lr
-    zf = z[~near]
-    inv2, term, acc = 1.0 / (zf * zf), 1.0 / (zf * zf), np.zeros_like(zf)
-    for j, m in enumerate(_M):
-        acc -= (2 * j + 1) * m * term
-        term = term * inv2
-    out[~near] = acc
+    out[~near] = _series(z[~near], True)
     return out
 
 
@@ -98,18 +104,22 @@ def _z(x: np.ndarray, h: float, K: float) -> np.ndarray:
     return (x + 1.0 / K) / h
 
 
-def plugin_F(x: Any, h: float, K: float) -> float:
-    """F(K, rho_hat) for the biweight KDE of the sample ``x`` with bandwidth ``h`` (closed form)."""
-    x = np.asarray(x, dtype=float)
-    return 1.0 / K - math.fsum(hilbert(_z(x, h, K))) / (K * K * h * x.size)
+def plugin_F(x: Any, h: float, K: Any) -> Any:
+    """F(K, rho_hat) for the biweight KDE of the sample ``x`` with bandwidth ``h`` (closed form; ``K`` a float or an array)."""
+    x, k = np.asarray(x, dtype=float), np.asarray(K, dtype=float)
+    z = _z(x[None, :], h, k.reshape(-1, 1))
+    out = 1.0 / k.ravel() - hilbert(z.ravel()).reshape(z.shape).sum(axis=1) / (k.ravel() ** 2 * h * x.size)
+    return float(out[0]) if k.ndim == 0 else out.reshape(k.shape)
 
 
-def plugin_dF(x: Any, h: float, K: float) -> float:
-    """dF/dK(K, rho_hat) (closed form; the plug-in Hadamard finite-part Hessian)."""
-    x = np.asarray(x, dtype=float)
-    z = _z(x, h, K)
-    n = x.size
-    return -1.0 / K ** 2 + 2 * math.fsum(hilbert(z)) / (K ** 3 * h * n) + math.fsum(hilbert_prime(z)) / (K ** 4 * h * h * n)
+def plugin_dF(x: Any, h: float, K: Any) -> Any:
+    """dF/dK(K, rho_hat) (closed form; the plug-in Hadamard finite-part Hessian; ``K`` a float or an array)."""
+    x, k = np.asarray(x, dtype=float), np.asarray(K, dtype=float)
+    z = _z(x[None, :], h, k.reshape(-1, 1))
+    kr, n = k.ravel(), x.size
+    sh, shp = hilbert(z.ravel()).reshape(z.shape).sum(axis=1), hilbert_prime(z.ravel()).reshape(z.shape).sum(axis=1)
+    out = -1.0 / kr ** 2 + 2 * sh / (kr ** 3 * h * n) + shp / (kr ** 4 * h * h * n)
+    return float(out[0]) if k.ndim == 0 else out.reshape(k.shape)
 
 
 def plugin_root(x: Any, h: float, K0: float, iters: int = 8) -> float:
@@ -142,7 +152,7 @@ def pas_ift(r: CheckResult, name: str, pas: Callable[..., tuple]) -> CheckResult
     kh = plugin_root(x, h, kh_f)
     F0 = plugin_F(x, h, st.k_star)
     seg = np.linspace(min(st.k_star, kh), max(st.k_star, kh), 9)
-    H = [plugin_dF(x, h, float(k)) for k in seg]
+    H = list(plugin_dF(x, h, seg))
     q, q_f = -F0 / (kh - st.k_star), -F0_f / (kh_f - st.k_star)
     inside = min(H) - 1e-6 * abs(q) <= q <= max(H) + 1e-6 * abs(q)
     close = abs(q - q_f) <= _RTOL * abs(q) and all(abs(a - b) <= _RTOL_H * abs(a) for a, b in ((min(H), hmin_f), (max(H), hmax_f)))
@@ -164,7 +174,7 @@ def pas_derivative_floor(r: CheckResult, name: str, pas: Callable[..., tuple]) -
     x, h = c.est.sample, float(c.est.h)
     kh = plugin_root(x, h, kh_f)
     seg = np.linspace(min(st.k_star, kh), max(st.k_star, kh), 9)
-    hmin = min(abs(plugin_dF(x, h, float(k))) for k in seg)
+    hmin = float(np.min(np.abs(plugin_dF(x, h, seg))))
     ratio = st.mu0 / 2 / hmin
     fl = float(r.error)
     ok = abs(ratio - fl) <= _RTOL_H * max(1.0, fl) and (ratio <= float(r.tolerance) or not r.passed)

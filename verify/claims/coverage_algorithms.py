@@ -251,18 +251,18 @@ def _pns_unique(ctx: AuditContext) -> Recomputed:
     mono = bool(np.all(np.diff(F) > 0))
     ok = mono and roots == 1 and bool(np.all(dF > 0))
     # second method: F and dF/dK summed sample by sample in closed form (the kernel's Hilbert transform), no binning, no quadrature
-    Fc = np.array([pv.plugin_F(x, est.h, float(K)) for K in Ks])
-    dFc = np.array([pv.plugin_dF(x, est.h, float(K)) for K in Ks])
+    sub = slice(0, None, 4)  # every 4th gain of the 57, both ends included (the closed form sums 20000 samples per gain)
+    Fc, dFc = pv.plugin_F(x, est.h, Ks[sub]), pv.plugin_dF(x, est.h, Ks[sub])
     roots_c, mono_c = int(np.sum(np.diff(np.sign(Fc)) != 0)), bool(np.all(np.diff(Fc) > 0))
-    agree = bool(np.max(np.abs(Fc - F)) <= 1e-3 * np.max(np.abs(Fc)) and np.max(np.abs(dFc - dF)) <= 1e-2 * np.max(np.abs(dFc)))
+    agree = bool(np.max(np.abs(Fc - F[sub])) <= 1e-3 * np.max(np.abs(Fc)) and np.max(np.abs(dFc - dF[sub])) <= 1e-2 * np.max(np.abs(dFc)))
     ok_c = mono_c and roots_c == 1 and bool(np.all(dFc > 0))
     return Recomputed(value=bool(ok and ok_c and agree),
                       methods={"min dF/dK on N_delta (plug-in Hadamard Hessian)": float(dF.min()), "sign changes of F on N_delta": float(roots),
-                               "F strictly increasing on the grid": float(mono), f"{pv.LABEL}: min dF/dK on N_delta": float(dFc.min()),
-                               f"{pv.LABEL}: sign changes of F on N_delta": float(roots_c),
-                               f"{pv.LABEL}: max |F - numerics' F| on the grid": float(np.max(np.abs(Fc - F)))}, passed=bool(ok and ok_c and agree),
+                               "F strictly increasing on the grid": float(mono), f"{pv.LABEL}: min dF/dK on every 4th gain of N_delta": float(dFc.min()),
+                               f"{pv.LABEL}: sign changes of F on every 4th gain": float(roots_c),
+                               f"{pv.LABEL}: max |F - numerics' F| there": float(np.max(np.abs(Fc - F[sub])))}, passed=bool(ok and ok_c and agree),
                       detail="D2, one KDE from n1 = 20000 samples: K -> F(K, rho_hat) is strictly increasing on N_delta with one root (localization and uniqueness)"
-                             f"; the closed form agrees: {'yes' if agree else 'NO'} (strictly increasing {mono_c}, {roots_c} sign change(s)).")
+                             f"; the closed form (every 4th gain) agrees: {'yes' if agree else 'NO'} (strictly increasing {mono_c}, {roots_c} sign change(s)).")
 
 
 def _bias(name: str):
