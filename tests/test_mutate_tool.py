@@ -125,3 +125,10 @@ def test_score_table_takes_the_newest_results(tmp_path: Path) -> None:
     table = mutate.score_table([new, old])
     assert "| no/such/module.py | 2 / 2 | 100 % | 0 | 0 | 1 | 1.0 |" in table
     assert "| **total** | 2 / 2 | 100.0 % |" in table
+
+
+def test_equivalent_entries_match_one_ordinal_or_all() -> None:
+    eq = {"m.py:3:Add -> Sub": "why", "m.py:5:Gt -> GtE#*": "why", "m.py:7:Lt -> LtE#2": "why"}
+    assert mutate.is_equivalent("m.py:3:Add -> Sub", eq) and not mutate.is_equivalent("m.py:3:Add -> Sub#2", eq)
+    assert mutate.is_equivalent("m.py:5:Gt -> GtE", eq) and mutate.is_equivalent("m.py:5:Gt -> GtE#3", eq)
+    assert mutate.is_equivalent("m.py:7:Lt -> LtE#2", eq) and not mutate.is_equivalent("m.py:7:Lt -> LtE", eq)

@@ -20,7 +20,7 @@ and calls ``pytest.main``.  ``-j N`` runs N children at once.
 Results go to ``.mutation/results/<module>.json`` (status of every mutant, with the source's hash);
 ``--survivors`` re-runs the survivors of that file when the module is unchanged.  Equivalent mutants
 (no behavioural change) are listed in ``tools/mutation.toml`` and ``tools/equivalent/*.toml`` (``[equivalent]``: ``"path:line:mutation"
-= "why"``) and are not counted; ``return None`` is not mutated (dropping its value changes nothing).  Tests slower than ``--max-test-seconds`` (default 5 s: the
+= "why"``; the n-th mutant of one kind on a line is ``...#n``, and ``...#*`` names them all) and are not counted; ``return None`` is not mutated (dropping its value changes nothing).  Tests slower than ``--max-test-seconds`` (default 5 s: the
 whole-audit tests) are left out of a mutant's selection unless nothing else runs its line.
 """
 
@@ -197,6 +197,11 @@ def _results_path(rel: str) -> Path:
     return RESULTS / (rel.replace("/", "__") + ".json")
 
 
+def is_equivalent(key: str, equivalent: dict[str, str]) -> bool:
+    """Whether ``key`` is listed: exactly, or as ``path:line:mutation#*`` (every ordinal on that line)."""
+    return key in equivalent or f"{key.split('#')[0]}#*" in equivalent
+
+
 def _done(rel: str) -> bool:
     path = _results_path(rel)
     if not path.exists():
@@ -241,10 +246,10 @@ def run_module(rel: str, cov, jobs: int, max_s: float, only_survivors: bool, lis
             return 0, 0, 0, 0
     for m in ms:
         key = m.key(rel)
-        if key.split("#")[0] in equivalent:
+        if is_equivalent(key, equivalent):
             status[key] = "equivalent"
             continue
-        if previous and previous.get(key, "survived") not in ("survived", "not covered"):
+        if previous.get(key, "").startswith("killed"):  # a survivor, or an equivalent no longer listed, runs again
             status[key] = previous[key]
             continue
         tests = _selection(m, rel, cov, mapped, max_s)

@@ -94,7 +94,13 @@ def build(out: Path = DEFAULT_MAP, pytest_args: list[str] | None = None, update:
     lines: dict[str, dict[str, set[int]]] = {}
     if update and out.exists():
         old_names, old_durations, old_lines = load(out)
-        keep = {i for i, n in enumerate(old_names) if n not in tests}
+        whole_files = {arg for arg in (pytest_args or []) if arg.endswith(".py")}  # re-run wholesale: renamed tests go
+
+        def gone(name: str) -> bool:
+            path = name.split("::")[0]
+            return name in tests or path in whole_files or not (ROOT / path).exists()
+
+        keep = {i for i, n in enumerate(old_names) if not gone(n)}
         tests = {**{old_names[i]: old_durations[i] for i in sorted(keep)}, **tests}
         for rel, per in old_lines.items():
             for ln, ids in per.items():
