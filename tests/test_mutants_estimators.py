@@ -234,3 +234,121 @@ def test_simulate_closed_loop_defaults_and_prediction():
     assert per_run.predicted_growth_rate is None
     with pytest.raises(ValueError, match="n_steps must be an integer >= 1"):
         simulate_closed_loop(rho, 2.0, -1.0, 0, seed=0)
+
+
+# ----------------------------------------------------------------------------- numerics.closed_loop
+# B = (1, 1/2, 3), K = -1/2, a = 2: the factors a(1 + BK) = (1, 3/2, -1) and X = (1, 1, 3/2, -3/2), all exact
+_B3 = np.array([1.0, 0.5, 3.0])
+_X3 = np.array([1.0, 1.0, 1.5, -1.5])
+
+
+def test_closed_loop_exact_small_trajectory():
+    from numerics.closed_loop import closed_loop_from_gains, observe_gains
+
+    r = closed_loop_from_gains(_B3, 2.0, -0.5)
+    tr = r.transitions
+    assert r.n_steps == tr.n_steps == 3
+    assert tr.to_float().tolist() == _X3.tolist()
+    assert tr.ratio().tolist() == [1.0, 1.5, -1.0]
+    assert tr.sign.tolist() == [1, 1, 1, -1] and r.sign.tolist() == [1, 1, 1, -1]
+    l15 = math.log(1.5)
+    np.testing.assert_allclose(r.log_abs_x, [0.0, 0.0, l15, l15], rtol=1e-15, atol=1e-16)
+    np.testing.assert_allclose(tr.log_abs_x, [0.0, 0.0, l15, l15], rtol=1e-15, atol=1e-16)
+    assert float(r.growth_rate) == pytest.approx(l15 / 3.0, rel=1e-15)
+    np.testing.assert_allclose(r.running_growth_rate(), [0.0, l15 / 2.0, l15 / 3.0], rtol=1e-15, atol=1e-16)
+    inc = np.array([0.0, l15, 0.0])                                              # log|a(1 + B_t K)|
+    assert float(r.growth_rate_se) == pytest.approx(float(np.std(inc, ddof=1)) / math.sqrt(3.0), rel=1e-14)
+    assert r.a == 2.0 and r.K.tolist() == -0.5 and r.predicted_growth_rate is None
+    assert np.array_equal(r.gains_drawn, _B3)
+    assert observe_gains(tr, 2.0, -0.5).tolist() == _B3.tolist()
+    assert observe_gains((_X3[:-1], _X3[1:]), 2.0, -0.5).tolist() == _B3.tolist()
+    # from X_0 = -3 (and X_0 = 2**40): the same ratios, states scaled
+    neg = closed_loop_from_gains(_B3, 2.0, -0.5, x0=-3.0)
+    assert neg.transitions.to_float().tolist() == (-3.0 * _X3).tolist()
+    big = closed_loop_from_gains(_B3, 2.0, -0.5, x0=2.0**40)
+    assert big.transitions.to_float().tolist() == (2.0**40 * _X3).tolist()
+    assert float(big.growth_rate) == pytest.approx(l15 / 3.0, rel=1e-15)
+
+
+def test_closed_loop_standard_error_needs_two_steps():
+    from numerics.closed_loop import closed_loop_from_gains
+
+    one = closed_loop_from_gains(np.array([1.0]), 2.0, -0.5)
+    assert one.n_steps == 1 and math.isnan(float(one.growth_rate_se)) and float(one.growth_rate) == 0.0
+    two = closed_loop_from_gains(np.array([1.0, 0.5]), 2.0, -0.5)
+    want = float(np.std([0.0, math.log(1.5)], ddof=1)) / math.sqrt(2.0)
+    assert float(two.growth_rate_se) == pytest.approx(want, rel=1e-14)
+
+
+def test_transitions_to_float_saturates_and_exponents_difference():
+    from numerics.closed_loop import Transitions
+
+    tr = Transitions(np.array([0.5, -0.5, 0.75]), np.array([3000, -3000, 1], dtype=np.int64))
+    with np.errstate(over="ignore", under="ignore"):
+        assert tr.to_float().tolist() == [math.inf, -0.0, 1.5]
+    assert tr.n_steps == 2
+    t2 = Transitions(np.array([0.5, 0.75, 0.5]), np.array([2, 5, 1], dtype=np.int64))
+    assert t2.ratio().tolist() == [12.0, 1.0 / 24.0]                            # (0.75/0.5) 2^3, (0.5/0.75) 2^-4
+
+
+def test_growth_factor_and_initial_state_ranges():
+    from numerics.closed_loop import check_growth_factor, check_initial_state
+
+    assert check_growth_factor(1.0) == 1.0 and check_growth_factor(-1.0) == -1.0 and check_growth_factor(3) == 3.0
+    for bad in (0.999, -0.5, 0.0, math.inf, math.nan):
+        with pytest.raises(ValueError, match=r"a must be a finite real number with \|a\| >= 1 \(valid range: \(-inf, -1\] U \[1, inf\)\)"):
+            check_growth_factor(bad)
+    with pytest.raises(ValueError, match=r"a must be a real number with \|a\| >= 1, got 'x'"):
+        check_growth_factor("x")
+    assert check_initial_state([2.0, -1.0]).tolist() == [2.0, -1.0]
+    with pytest.raises(ValueError, match="x0 must be nonzero"):
+        check_initial_state([1.0, 0.0])
+
+
+def test_propagate_names_the_first_step_that_hits_zero_and_takes_unnormalized_mantissas():
+    from numerics.closed_loop import propagate
+
+    with pytest.raises(ValueError, match=r"the state hit 0 at step t = 1 \(1 \+ B_t K == 0"):
+        propagate(0.5, 1, np.array([[1.0, 1.0, 0.0], [1.0, 0.0, 1.0]]))
+    with pytest.raises(ValueError, match="must be finite"):
+        propagate(0.5, 1, np.array([1.0, math.inf]))
+    tr = propagate(3.0, 0, np.array([1.0, 1.5, -1.0]))                          # X_0 = 3 * 2**0
+    assert tr.to_float().tolist() == (3.0 * _X3).tolist()
+    tr2 = propagate(np.array([0.5, 0.5]), np.array([1, 2]), np.array([[2.0], [3.0]]))
+    assert tr2.to_float().tolist() == [[1.0, 2.0], [2.0, 6.0]]
+
+
+def test_blocked_product_matches_the_sequential_product_past_one_block():
+    """1300 factors (3 blocks of 512, the last padded): the states are the sequential float products.
+
+    Their mantissas (0.515, 0.52) multiply to ~1e-371: one unblocked np.cumprod would underflow."""
+    from numerics.closed_loop import propagate
+
+    f = np.where(np.arange(1300) % 3 == 0, -1.03, 0.52)                         # sign flips, X_T ~ 1e-241
+    x = np.cumprod(np.concatenate([[1.0], f]))
+    tr = propagate(0.5, 1, f)
+    np.testing.assert_allclose(tr.to_float(), x, rtol=1e-12, atol=0.0)
+    assert tr.mantissa.shape == (1301,) and tr.exponent.dtype == np.int64
+    assert np.all((np.abs(tr.mantissa) >= 0.5) & (np.abs(tr.mantissa) < 1.0))
+    two = propagate(np.array([0.5, 0.5]), np.array([1, 2]), np.stack([f, f]))   # a leading axis, X_0 = 1 and 2
+    np.testing.assert_allclose(two.to_float(), np.stack([x, 2.0 * x]), rtol=1e-12, atol=0.0)
+
+
+def test_closed_loop_inputs_and_prediction():
+    import numerics
+    from numerics.closed_loop import closed_loop_from_gains, predicted_growth_rate
+
+    d1 = numerics.paper_density("D1")
+    # J(-1) on U[1/2, 3/2] = int log|1 - b| db = log(1/2) - 1, so log 2 + J(-1) = -1
+    assert predicted_growth_rate(d1, 2.0, -1.0) == pytest.approx(-1.0, abs=1e-12)
+    assert predicted_growth_rate(d1, -2.0, -1.0) == pytest.approx(-1.0, abs=1e-12)
+    with pytest.raises(ValueError, match="gains must have at least one step"):
+        closed_loop_from_gains(np.zeros((2, 0)), 2.0, -1.0)
+    with pytest.raises(ValueError, match="gains must have at least one step"):
+        closed_loop_from_gains(1.0, 2.0, -1.0)
+    r = closed_loop_from_gains(np.stack([_B3, _B3]), 2.0, np.array([[-0.5], [-0.5]]))
+    assert r.transitions.to_float().tolist() == [_X3.tolist()] * 2
+    with pytest.raises(ValueError, match="transitions must be a Transitions or a pair"):
+        from numerics.closed_loop import observe_gains
+
+        observe_gains(3.0, 2.0, -1.0)

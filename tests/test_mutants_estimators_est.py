@@ -201,3 +201,98 @@ def test_pairing_weight_and_discrepancy_closed_forms():
     np.testing.assert_allclose(weight_discrepancy(b, -1.0, d1, rho), [-0.25, 0.0, 0.25], rtol=1e-15, atol=1e-16)
     np.testing.assert_allclose(weight_discrepancy(b, -1.0, rho, d1), [0.25, 0.0, -0.25], rtol=1e-15, atol=1e-16)
     assert weight_discrepancy(np.array([2.0]), -0.5, rho, d1).tolist() == [0.0]  # a vanishing factor: 0
+
+
+# ----------------------------------------------------------------------------- bounds
+def _bump_min():
+    """rho = c (2 + cos(w (b - 1))) on [1/2, 3/2] with pi/w = 0.3123: at K = -1 the pairing average
+    (rho(1+s) + rho(1-s))/2 = c (2 + cos(w s)) has its minimum c at s = 0.3123, between grid points."""
+    w = np.pi / 0.3123
+    c = 1.0 / (2.0 + 2.0 * np.sin(0.5 * w) / w)
+    return numerics.from_callable(lambda b: c * (2.0 + np.cos(w * (b - 1.0))), 0.5, 1.5), c, w
+
+
+def test_paired_bounds_off_grid_extremes_are_refined():
+    import scipy.optimize
+
+    from numerics.estimators import paired_bounds
+
+    rho, c, w = _bump_min()
+    pb = paired_bounds(rho, -1.0)
+    assert pb.rho_min == pytest.approx(c, rel=1e-13)
+    assert pb.M_S == pytest.approx(pb.h_prime_sup / c, rel=1e-15)
+    # sup |h'| of D3 (h = b rho) is interior, at b ~ 0.7928: against scipy's bounded minimizer
+    d3 = numerics.paper_density("D3")
+    hp = lambda b: -abs(float(d3.pdf(b) + b * d3.dpdf(b)))  # noqa: E731
+    ref = -scipy.optimize.minimize_scalar(hp, bounds=(0.79, 0.796), method="bounded", options={"xatol": 1e-13}).fun
+    assert paired_bounds(d3, -1.0).h_prime_sup == pytest.approx(ref, rel=1e-13)
+
+
+def test_paired_bounds_uniform_off_centre_closed_forms():
+    from numerics.estimators import paired_bounds
+
+    d1 = numerics.paper_density("D1")
+    pb = paired_bounds(d1, -1.25)                              # b_s = 0.8, delta_K = 0.3, A_K = (1.1, 1.5]
+    assert (pb.case, pb.K, pb.h_prime_over) == (1, -1.25, "support")
+    assert pb.b_sing == pytest.approx(0.8, rel=1e-15) and pb.delta_K == pytest.approx(0.3, rel=1e-14)
+    assert (pb.h_prime_sup, pb.rho_min) == (1.0, 1.0)
+    assert pb.M_S == pytest.approx(0.8, rel=1e-15)                                # 1 / (|K| 1)
+    assert pb.prob_S == pytest.approx(0.6, rel=1e-14)
+    assert pb.sup_A == pytest.approx(1.1 / (1.25 * 0.3), rel=1e-14)              # (b_s + delta)/(|K| delta)
+    assert pb.sigma2_bound == pytest.approx(0.64 * 0.6 + (1.1 / 0.375) ** 2, rel=1e-14)
+    low = paired_bounds(d1, -1.0 / 1.2)                        # b_s = 1.2: A_K = [0.5, 0.9) on the left
+    assert low.sup_A == pytest.approx(0.9 / ((1.0 / 1.2) * 0.3), rel=1e-13)      # |b_s - delta| / (|K| delta)
+
+
+def test_paired_bounds_ramp_h_prime_over_support_and_over_S_K():
+    from numerics.estimators import paired_bounds
+
+    ramp = _ramp()                                             # h = b rho = 2b^2 - b, h' = 4b - 1
+    full = paired_bounds(ramp, -1.25)
+    zone = paired_bounds(ramp, -1.25, h_prime_over="S_K")    # S_K = [0.5, 1.1]
+    assert full.h_prime_sup == pytest.approx(5.0, rel=1e-14) and zone.h_prime_sup == pytest.approx(3.4, rel=1e-13)
+    assert full.rho_min == pytest.approx(0.6, rel=1e-13) and zone.h_prime_over == "S_K"   # (rho(b_s+s)+rho(b_s-s))/2 = 2(b_s - 1/2)
+    assert full.M_S == pytest.approx(5.0 / 0.75, rel=1e-13)
+    assert full.prob_S == pytest.approx(0.36, rel=1e-13)                          # cdf (b - 1/2)^2 at 1.1
+    zero = paired_bounds(ramp, -1.0 / 0.6)                     # rho_min = 2(0.6 - 0.5) = 0.2 at every s
+    assert zero.rho_min == pytest.approx(0.2, rel=1e-12)
+    with pytest.raises(ValueError, match="h_prime_over must be 'support' or 'S_K'"):
+        paired_bounds(ramp, -1.0, h_prime_over="all")
+    with pytest.raises(ValueError, match="paired_bounds takes one gain K"):
+        paired_bounds(ramp, [-1.0, -0.9])
+
+
+def test_paired_bounds_rho_min_zero_gives_infinite_M_S():
+    from numerics.estimators import paired_bounds
+
+    pb = paired_bounds(numerics.paper_density("D2"), -1.0)    # Beta(2,2): rho(1 +- 1/2) = 0
+    assert pb.rho_min == 0.0 and pb.M_S == np.inf and pb.sigma2_bound == np.inf
+    one = paired_bounds(numerics.paper_density("D2"), [-1.0])                     # a one-element array is one gain
+    assert one.K == -1.0
+
+
+def test_paired_bounds_case_2_is_the_sup_over_the_support():
+    from numerics.estimators import paired_bounds
+
+    d1 = numerics.paper_density("D1")
+    for K, sup in ((-0.5, 6.0), (1.0, 0.6), (-0.6, 15.0)):   # |b/(1+bK)| at the ends 0.5, 1.5
+        pb = paired_bounds(d1, K)
+        assert (pb.case, pb.delta_K, pb.prob_S) == (2, 0.0, 0.0)
+        assert np.isnan(pb.M_S) and np.isnan(pb.rho_min) and np.isnan(pb.h_prime_sup)
+        assert pb.sup_A == pytest.approx(sup, rel=1e-13) and pb.sigma2_bound == pytest.approx(sup**2, rel=1e-13)
+        assert pb.b_sing == -1.0 / K
+    assert paired_bounds(d1, -2.0).sup_A == np.inf                              # the pole on b_min: unbounded
+
+
+def test_paired_bounds_a_K_narrower_than_1e_14_of_the_support_is_empty():
+    from numerics.estimators import paired_bounds
+
+    d1 = numerics.paper_density("D1")
+    for shift, empty in ((6e-15, False), (3e-15, True), (0.0, True)):
+        pb = paired_bounds(d1, -1.0 / (1.0 + shift))
+        gap = abs((1.5 - pb.b_sing) - (pb.b_sing - 0.5))
+        assert (gap <= 1e-14) is empty
+        assert (pb.sup_A == 0.0) is empty
+        if not empty:
+            assert 1.1e-14 < gap < 1.4e-14
+            assert pb.sup_A == pytest.approx(0.5 / (abs(pb.K) * pb.delta_K), rel=1e-13)
