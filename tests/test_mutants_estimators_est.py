@@ -81,7 +81,7 @@ def test_density_fn_values_shapes_and_refusals():
     const = density_fn(lambda x: 2.0, "f")                                         # a constant broadcasts
     assert const(np.array([0.1, 0.2, 0.3])).tolist() == [2.0, 2.0, 2.0]
     with pytest.raises(ValueError, match=r"f must be nonnegative .* it is negative at b = 0\.3"):
-        density_fn(lambda x: 0.25 - x, "f")(np.array([0.1, 0.3, 0.4]))
+        density_fn(lambda x: 0.25 - x, "f")(np.array([0.1, 0.25, 0.3, 0.4]))
     with pytest.raises(ValueError, match=r"f returned a non-finite value"):
         density_fn(lambda x: np.full_like(x, np.inf), "f")(np.array([1.0]))
     with pytest.raises(ValueError, match="one value per point"):
