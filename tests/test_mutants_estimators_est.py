@@ -296,3 +296,56 @@ def test_paired_bounds_a_K_narrower_than_1e_14_of_the_support_is_empty():
         if not empty:
             assert 1.1e-14 < gap < 1.4e-14
             assert pb.sup_A == pytest.approx(0.5 / (abs(pb.K) * pb.delta_K), rel=1e-13)
+
+
+# ----------------------------------------------------------------------------- moments
+def test_naive_moments_on_the_uniform_closed_form():
+    """D1, K = -1, t = 1 - B, a = 1/2, T = atan(a/e):  E psi = int_{-a}^{a} (1-t) t/(t^2+e^2) dt = -1 + 2 e T;
+    E psi^2 = 2 int_0^a (1+t^2) t^2/(t^2+e^2)^2 dt = 2 (A + C) with A = T/(2e) - a/(2(a^2+e^2)) and
+    C = a - 2 e T + (e^2/2) a/(a^2+e^2) + (e/2) T (t^4 = (t^2+e^2)^2 - 2e^2 (t^2+e^2) + e^4)."""
+    from numerics.estimators import estimator_moments
+
+    d1, a = numerics.paper_density("D1"), 0.5
+    for eps in (0.5, 1e-3):
+        m = estimator_moments("naive", d1, -1.0, eps)
+        T = np.arctan(a / eps)
+        assert m.mean == pytest.approx(-1.0 + 2.0 * eps * T, rel=1e-13, abs=1e-15)
+        A = T / (2.0 * eps) - a / (2.0 * (a * a + eps * eps))
+        C = a - 2.0 * eps * T + 0.5 * eps * eps * a / (a * a + eps * eps) + 0.5 * eps * T
+        assert m.second_moment == pytest.approx(2.0 * (A + C), rel=1e-13)
+        assert m.variance == pytest.approx(2.0 * (A + C) - m.mean**2, rel=1e-13)
+        assert (m.kind, m.K, m.eps) == ("naive", -1.0, eps) and type(m.mean) is float
+
+
+def test_moments_shapes_error_estimate_and_node_count():
+    from numerics.estimators import estimator_moments
+
+    d4 = numerics.paper_density("D4")
+    K = np.array([[-1.0, -1.0 / 1.2]])
+    m = estimator_moments("paired", d4, K, 1e-3)
+    assert np.shape(m.mean) == (1, 2) and np.shape(m.variance) == (1, 2) and np.shape(m.K) == (1, 2)
+    one = estimator_moments("paired", d4, -1.0, 1e-3)
+    assert one.mean == pytest.approx(float(m.mean[0, 0]), rel=1e-13, abs=1e-15)
+    assert one.n_nodes == estimator_moments("paired", d4, -1.0, 1e-3, n_gl=20).n_nodes   # 20 Gauss nodes per panel
+    assert one.n_nodes % 20 == 0
+    fine, coarse = (estimator_moments("paired", d4, -1.0, 1e-3, n_gl=n) for n in (20, 14))
+    want = max(abs(fine.mean - coarse.mean), abs(fine.second_moment - coarse.second_moment) / max(1.0, abs(fine.second_moment)))
+    assert fine.error_estimate == pytest.approx(want, rel=1e-9, abs=1e-300)
+    low, low_c = (estimator_moments("paired", d4, -1.0, 1e-3, n_gl=n) for n in (9, 8))   # the coarse rule has >= 8 nodes
+    assert low.error_estimate == pytest.approx(max(abs(low.mean - low_c.mean), abs(low.second_moment - low_c.second_moment)
+                                                   / max(1.0, abs(low.second_moment))), rel=1e-9, abs=1e-300)
+    assert estimator_moments("paired", d4, -1.0, 1e-3, n_gl=8).n_nodes % 8 == 0
+    with pytest.raises(ValueError, match="n_gl must be an integer >= 8"):
+        estimator_moments("paired", d4, -1.0, 1e-3, n_gl=7)
+
+
+def test_sup_variance_grid_is_the_closed_interval():
+    from numerics.estimators import estimator_moments, sup_paired_variance
+
+    d1 = numerics.paper_density("D1")
+    single = sup_paired_variance(d1, -1.0, 0.1, 1e-3, 1)
+    assert single.k_argmax == pytest.approx(-1.1, rel=1e-15) and single.n_grid == 1      # linspace(a, b, 1) = [a]
+    assert single.value == estimator_moments("paired", d1, np.array([-1.1]), 1e-3).variance[0]
+    three = sup_paired_variance(d1, -1.0, 0.1, 1e-3, 3)
+    var = estimator_moments("paired", d1, np.array([-1.1, -1.0, -0.9]), 1e-3).variance
+    assert three.value == float(np.max(var)) and three.k_argmax == pytest.approx([-1.1, -1.0, -0.9][int(np.argmax(var))], rel=1e-15)
