@@ -278,3 +278,26 @@ def test_from_samples_assumptions_and_refusals():
             from_samples(**args)
     with pytest.raises(ValueError, match="order = 4: the order-4 KDE is negative"):
         from_samples(np.array([0.6, 0.62, 1.38, 1.4]), support=(0.5, 1.5), order=4, bandwidth=0.05)
+
+
+def test_from_callable_falls_back_to_the_cdf_table_when_pinv_fails(monkeypatch):
+    """Documented fallback: if PINV cannot be set up, the first draw switches to inverting the cdf table for good."""
+    import importlib
+
+    fc = importlib.import_module("numerics.channel.from_callable")        # the module (the package exports the function)
+
+    calls = []
+
+    def broken(*args, **kwargs):
+        def draw(rng, n):
+            calls.append(n)
+            raise RuntimeError("PINV setup failed")
+        return draw
+
+    monkeypatch.setattr(fc, "pinv_sampler", broken)
+    ramp = fc.from_callable(lambda b: 2.0 * (b - 0.5), 0.5, 1.5)       # F(b) = (b - 1/2)^2, F^-1(u) = 1/2 + sqrt(u)
+    x = ramp.sample(np.random.default_rng(4), 500)
+    y = ramp.sample(np.random.default_rng(5), 500)
+    assert calls == [500]                                                   # tried once, then the table for good
+    np.testing.assert_allclose(x, 0.5 + np.sqrt(np.random.default_rng(4).random(500)), atol=1e-4)
+    np.testing.assert_allclose(y, 0.5 + np.sqrt(np.random.default_rng(5).random(500)), atol=1e-4)
