@@ -301,3 +301,59 @@ def test_from_callable_falls_back_to_the_cdf_table_when_pinv_fails(monkeypatch):
     assert calls == [500]                                                   # tried once, then the table for good
     np.testing.assert_allclose(x, 0.5 + np.sqrt(np.random.default_rng(4).random(500)), atol=1e-4)
     np.testing.assert_allclose(y, 0.5 + np.sqrt(np.random.default_rng(5).random(500)), atol=1e-4)
+
+
+# ----------------------------------------------------------------------------- samplers
+def test_inverse_cdf_samplers_are_the_documented_formulas():
+    from numerics.channel.sampling import triangular_sampler, uniform_sampler
+
+    u = np.random.default_rng(7).random(5)
+    assert np.array_equal(uniform_sampler(0.5, 2.5)(np.random.default_rng(7), 5), 0.5 + 2.0 * u)
+    assert np.array_equal(triangular_sampler(0.5, 0.7, 1.5)(np.random.default_rng(7), 5),
+                          np.random.default_rng(7).triangular(0.5, 0.7, 1.5, 5))
+
+
+def test_truncnorm_sampler_side_and_pinv_switch():
+    """Inversion on the side of the mean where Phi is small: x(u) = F^-1(u) for a mean at or right of the
+    midpoint, F^-1(1 - u) (mirrored) for a mean left of it; PINV (with a ppf) below a mass of 1e-3."""
+    import scipy.stats
+
+    from numerics.channel.sampling import truncnorm_sampler
+
+    u = np.random.default_rng(2).random(64)
+    for mu, mirrored in ((1.0, False), (1.3, False), (0.7, True)):
+        dist = scipy.stats.truncnorm((0.5 - mu) / 0.3, (1.5 - mu) / 0.3, loc=mu, scale=0.3)
+        x = truncnorm_sampler(mu, 0.3, 0.5, 1.5)(np.random.default_rng(2), 64)
+        np.testing.assert_allclose(x, dist.ppf(1.0 - u if mirrored else u), rtol=1e-12)
+    small = truncnorm_sampler(0.0, 0.1, 0.5, 0.6)             # mass ~ 3e-7: PINV of exp(-(x - mu)^2 / (2 sigma^2))
+    assert hasattr(small, "ppf") and small.center == pytest.approx(0.5 + 1e-7, rel=1e-12)
+    ref = scipy.stats.truncnorm(5.0, 6.0, loc=0.0, scale=0.1)
+    q = np.linspace(0.0, 1.0, 129)
+    assert np.max(np.abs(ref.cdf(small.ppf(q)) - q)) <= 1e-11
+    big = truncnorm_sampler(1.0, 0.05, 1.2, 1.4)              # mass 3.2e-5 (< 1e-3): PINV too
+    assert hasattr(big, "ppf")
+    assert not hasattr(truncnorm_sampler(1.0, 0.3, 0.5, 1.5), "ppf")
+
+
+def test_pinv_sampler_arguments_and_center():
+    from numerics.channel.sampling import U_RESOLUTION, pinv_sampler
+
+    f = lambda x: x * (1.0 - x)  # noqa: E731
+    s = pinv_sampler(f, 0.0, 1.0)
+    assert s.u_resolution == U_RESOLUTION == 1e-12 and s.center == 0.5              # the issue's u-error bound; the midpoint
+    assert pinv_sampler(f, 0.0, 1.0, center=0.0).center == pytest.approx(1e-6, rel=1e-12)   # kept inside the domain
+    assert pinv_sampler(f, 0.0, 1.0, center=1.0).center == pytest.approx(1.0 - 1e-6, rel=1e-12)
+    assert pinv_sampler(f, 0.0, 1.0, center=0.3).center == 0.3
+    for ok in (1e-15, 1e-5):
+        assert pinv_sampler(f, 0.0, 1.0, u_resolution=ok).u_resolution == ok
+    for bad in (9e-16, 1.1e-5):
+        with pytest.raises(ValueError, match=r"u_resolution must lie in \[1e-15, 1e-5\]"):
+            pinv_sampler(f, 0.0, 1.0, u_resolution=bad)
+    for lo, hi in ((1.0, 1.0), (1.0, 0.0), (0.0, np.inf)):
+        with pytest.raises(ValueError, match="need finite lo < hi"):
+            pinv_sampler(f, lo, hi)
+    vec = pinv_sampler(lambda x: np.asarray(x) * (1.0 - np.asarray(x)), 0.0, 1.0)   # the vectorized pdf, one point at a time
+    x = vec(np.random.default_rng(0), 4000)
+    assert x.shape == (4000,) and abs(x.mean() - 0.5) < 0.02 and x.min() >= 0.0 and x.max() <= 1.0
+    q = np.linspace(0.0, 1.0, 65)
+    assert np.max(np.abs(3 * vec.ppf(q) ** 2 - 2 * vec.ppf(q) ** 3 - q)) <= 1e-12
