@@ -357,3 +357,25 @@ def test_pinv_sampler_arguments_and_center():
     assert x.shape == (4000,) and abs(x.mean() - 0.5) < 0.02 and x.min() >= 0.0 and x.max() <= 1.0
     q = np.linspace(0.0, 1.0, 65)
     assert np.max(np.abs(3 * vec.ppf(q) ** 2 - 2 * vec.ppf(q) ** 3 - q)) <= 1e-12
+
+
+def test_from_samples_defaults_scale_and_reprs():
+    import re
+
+    from numerics.channel.from_samples import from_samples
+    from numerics.kde import algorithm2_bandwidth
+
+    data = np.array([0.8, 0.9, 1.0, 1.05, 1.1, 1.2, 1.3])
+    rule = from_samples(data, support=(0.5, 1.5))
+    assert rule.h == algorithm2_bandwidth(data, 2, 1.0) and rule.order == 2 and rule.smoothness == 1.0
+    assert rule.bandwidth_rule.startswith("h = c_h = 1, c_h * stdev(B)")
+    wide = from_samples(data, support=(0.5, 1.5), bandwidth=2.0)
+    assert wide.scale == 1.0 / 16.0                                               # (b_max - b_min)/16 < h/8
+    assert repr(wide) == "KDEDensity('KDE[n=7, s=2, h=2]' on [0.5, 1.5], n=7, h=2)"
+    assert repr(numerics.paper_density("D1")) == "Density('D1' on [0.5, 1.5])"
+    with pytest.raises(ValueError, match=r"the order-4 KDE is negative at b = ") as e:
+        from_samples(np.array([0.6, 0.62, 1.38, 1.4]), support=(0.5, 1.5), order=4, bandwidth=0.05)
+    b = float(re.search(r"negative at b = ([0-9.e+-]+)", str(e.value)).group(1))
+    from numerics.kde import kde
+
+    assert float(kde(np.array([0.6, 0.62, 1.38, 1.4]), 0.05, 4, support=(0.5, 1.5)).pdf(np.array([b]))[0]) < 0.0
