@@ -32,3 +32,17 @@ def test_triangular_cdf_scale_and_degree():
     tri = numerics.triangular(0.5, 0.7, 1.5)
     assert float(tri.cdf(0.7)) == pytest.approx(0.2, rel=1e-14)                # (apex - lo)/L
     assert float(tri.cdf(1.1)) == pytest.approx(1.0 - 0.4**2 / 0.8, rel=1e-14)  # 1 - (hi - b)^2/(L (hi - apex))
+
+
+def test_truncated_normal_refuses_only_a_mass_at_the_underflow_scale():
+    """Mass 1.2e-300 (the upper tail beyond 37 sigma) is still a density; only z <= 1e-300 counts as no mass."""
+    import scipy.special
+
+    z = float(scipy.special.ndtr(62.958 - 100.0) - scipy.special.ndtr(61.958 - 100.0))
+    assert 1.1e-300 < z < 1.3e-300
+    far = numerics.truncated_normal(100.0, 1.0, 61.958, 62.958)
+    x = np.linspace(61.958, 62.958, 4001)
+    pdf = far.pdf(x)
+    assert np.all(np.isfinite(pdf)) and float(np.sum((pdf[1:] + pdf[:-1]) * 0.5 * np.diff(x))) == pytest.approx(1.0, rel=1e-5)
+    with pytest.raises(ValueError, match="truncated normal has no mass"):
+        numerics.truncated_normal(100.0, 1.0, 60.0, 61.0)
