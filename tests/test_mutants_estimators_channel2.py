@@ -46,3 +46,14 @@ def test_truncated_normal_refuses_only_a_mass_at_the_underflow_scale():
     assert np.all(np.isfinite(pdf)) and float(np.sum((pdf[1:] + pdf[:-1]) * 0.5 * np.diff(x))) == pytest.approx(1.0, rel=1e-5)
     with pytest.raises(ValueError, match="truncated normal has no mass"):
         numerics.truncated_normal(100.0, 1.0, 60.0, 61.0)
+
+
+def test_truncnorm_sampler_inverts_exactly_down_to_a_mass_of_1e_3():
+    """Exact inversion for Z >= 1e-3 (no ppf table), PINV below (sampling module docstring)."""
+    import scipy.special
+
+    from numerics.channel.sampling import truncnorm_sampler
+
+    assert 1.1e-3 < float(scipy.special.ndtr(-3.03) - scipy.special.ndtr(-10.0)) < 1.3e-3
+    assert not hasattr(truncnorm_sampler(0.0, 1.0, 3.03, 10.0), "ppf")
+    assert hasattr(truncnorm_sampler(0.0, 1.0, 3.2, 10.0), "ppf")                # Z = 6.9e-4
