@@ -201,6 +201,8 @@ def test_pairing_weight_and_discrepancy_closed_forms():
     np.testing.assert_allclose(weight_discrepancy(b, -1.0, d1, rho), [-0.25, 0.0, 0.25], rtol=1e-15, atol=1e-16)
     np.testing.assert_allclose(weight_discrepancy(b, -1.0, rho, d1), [0.25, 0.0, -0.25], rtol=1e-15, atol=1e-16)
     assert weight_discrepancy(np.array([2.0]), -0.5, rho, d1).tolist() == [0.0]  # a vanishing factor: 0
+    small = lambda x: 0.1 * rho.pdf(x)  # noqa: E731 - the weights are scale-free: den = 0.2 * 2 < 1 changes nothing
+    np.testing.assert_allclose(weight_discrepancy(b, -1.0, d1, small), [-0.25, 0.0, 0.25], rtol=1e-14, atol=1e-16)
 
 
 # ----------------------------------------------------------------------------- bounds
