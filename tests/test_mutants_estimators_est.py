@@ -351,3 +351,15 @@ def test_sup_variance_grid_is_the_closed_interval():
     three = sup_paired_variance(d1, -1.0, 0.1, 1e-3, 3)
     var = estimator_moments("paired", d1, np.array([-1.1, -1.0, -0.9]), 1e-3).variance
     assert three.value == float(np.max(var)) and three.k_argmax == pytest.approx([-1.1, -1.0, -0.9][int(np.argmax(var))], rel=1e-15)
+
+
+def test_refined_extreme_refines_next_to_an_end_of_the_grid():
+    """The grid's best point is an end, the extreme lies inside its first (last) cell: golden section finds it."""
+    from numerics.estimators.bounds import _refined_extreme
+
+    for c in (1e-5, 1.0 - 1e-5, 0.3 + 1e-5):
+        top = _refined_extreme(lambda x: -((x - c) ** 2), 0.0, 1.0, [], maximize=True)
+        low = _refined_extreme(lambda x: (x - c) ** 2 + 2.0, 0.0, 1.0, [], maximize=False)
+        assert -1e-18 < top <= 0.0 and 2.0 <= low < 2.0 + 1e-15
+    assert _refined_extreme(lambda x: x, 0.0, 1.0, [0.25], maximize=True) == 1.0
+    assert _refined_extreme(lambda x: x, 0.0, 1.0, [0.25], maximize=False) == 0.0
