@@ -268,6 +268,7 @@ def test_closed_loop_exact_small_trajectory():
     big = closed_loop_from_gains(_B3, 2.0, -0.5, x0=2.0**40)
     assert big.transitions.to_float().tolist() == (2.0**40 * _X3).tolist()
     assert float(big.growth_rate) == pytest.approx(l15 / 3.0, rel=1e-15)
+    np.testing.assert_allclose(big.running_growth_rate(), [0.0, l15 / 2.0, l15 / 3.0], rtol=1e-15, atol=1e-14)   # relative to X_0
 
 
 def test_closed_loop_standard_error_needs_two_steps():
