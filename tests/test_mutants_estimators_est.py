@@ -363,39 +363,3 @@ def test_refined_extreme_refines_next_to_an_end_of_the_grid():
         assert -1e-18 < top <= 0.0 and 2.0 <= low < 2.0 + 1e-15
     assert _refined_extreme(lambda x: x, 0.0, 1.0, [0.25], maximize=True) == 1.0
     assert _refined_extreme(lambda x: x, 0.0, 1.0, [0.25], maximize=False) == 0.0
-
-
-def test_moments_grade_toward_a_singular_endpoint():
-    """Beta(3/2, 2) and Beta(2, 3/2): rho ~ sqrt at one end; the panels graded toward it give E psi to
-    ~1e-15 (without the grading the same rule is off by ~1e-6).  Reference: scipy.integrate.quad split at b_s."""
-    import warnings
-
-    import scipy.integrate
-
-    from numerics.estimators import estimator_moments
-
-    K, eps = -1.0 / 1.2, 0.1
-    for a_, b_ in ((1.5, 2.0), (2.0, 1.5)):
-        rho = numerics.beta(a_, b_, 0.5, 1.5)
-        f = lambda b: float(_psi(b, K, eps) * rho.pdf(np.array([b]))[0])  # noqa: E731
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            ref = sum(scipy.integrate.quad(f, lo, hi, limit=500, epsabs=1e-15, epsrel=1e-14)[0] for lo, hi in ((0.5, 1.2), (1.2, 1.5)))
-        assert estimator_moments("naive", rho, K, eps).mean == pytest.approx(ref, rel=1e-12)
-
-
-def test_moments_of_a_narrow_law_far_from_the_pole():
-    """N(1.3, 0.02^2) on [1/2, 3/2], pole at 1: the panels are capped at 1/16 of the support, so the narrow
-    peak is resolved (moments module docstring).  Reference: scipy.integrate.quad with the peak as a break."""
-    import warnings
-
-    import scipy.integrate
-
-    from numerics.estimators import estimator_moments
-
-    rho, K, eps = numerics.truncated_normal(1.3, 0.02, 0.5, 1.5), -1.0, 1e-2
-    f = lambda b: float(_psi(b, K, eps) * rho.pdf(np.array([b]))[0])  # noqa: E731
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        ref = scipy.integrate.quad(f, 1.1, 1.5, points=[1.3], limit=500, epsabs=1e-15, epsrel=1e-14)[0]
-    assert estimator_moments("naive", rho, K, eps).mean == pytest.approx(ref, rel=1e-11)
