@@ -344,6 +344,8 @@ def test_pinv_sampler_arguments_and_center():
     assert pinv_sampler(f, 0.0, 1.0, center=0.0).center == pytest.approx(1e-6, rel=1e-12)   # kept inside the domain
     assert pinv_sampler(f, 0.0, 1.0, center=1.0).center == pytest.approx(1.0 - 1e-6, rel=1e-12)
     assert pinv_sampler(f, 0.0, 1.0, center=0.3).center == 0.3
+    assert pinv_sampler(f, 0.5, 2.5, center=0.5).center == pytest.approx(0.5 + 2e-6, rel=1e-15)     # 1e-6 of the width
+    assert pinv_sampler(f, 0.5, 2.5, center=9.0).center == pytest.approx(2.5 - 2e-6, rel=1e-15)
     for ok in (1e-15, 1e-5):
         assert pinv_sampler(f, 0.0, 1.0, u_resolution=ok).u_resolution == ok
     for bad in (9e-16, 1.1e-5):
