@@ -69,3 +69,20 @@ def test_naive_moments_at_a_steep_gain_closed_form():
     m = estimator_moments("naive", numerics.uniform(lo, hi), K, e)
     assert m.mean == pytest.approx((F(u2) - F(u1)) / ((hi - lo) * K * K), rel=1e-12)
     assert m.second_moment == pytest.approx((H(u2) - H(u1)) / ((hi - lo) * K**3), rel=1e-12)
+
+
+def test_paired_moments_break_at_the_reflected_kink():
+    """D4 (kink at 1), pole at 0.9: psi~ involves rho(2 b_s - B), kinked at B = 0.8; the panels break there.
+    Reference: scipy.integrate.quad of psi~ rho with the kink, its reflection and the pole as breaks."""
+    import warnings
+
+    import scipy.integrate
+
+    from numerics.estimators import estimator_moments, paired_psi
+
+    rho, K, eps = numerics.paper_density("D4"), -1.0 / 0.9, 1e-2
+    f = lambda b: float(paired_psi(np.array([b]), K, eps, rho)[0] * rho.pdf(np.array([b]))[0])  # noqa: E731
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref = scipy.integrate.quad(f, 0.5, 1.5, points=[0.8, -1.0 / K, 1.0, 1.3], limit=500, epsabs=1e-15, epsrel=1e-14)[0]
+    assert estimator_moments("paired", rho, K, eps).mean == pytest.approx(ref, rel=1e-11)
