@@ -170,7 +170,7 @@ def run_sgd(
             )
     if its is not None:
         if not accumulate:
-            tail_sum = its[tail_from + 1 : n_iter + 1].sum(axis=0)
+            tail_sum = its[tail_from + 1 : n + 1].sum(axis=0)
         its = np.ascontiguousarray(its[: n + 1].T)
     return SGDRun(its, K, tail_sum, int(oracle.samples_used) - used0, n)
 
