@@ -15,6 +15,7 @@ import pytest
 
 import numerics
 from numerics import basin
+from numerics.algorithms import plugin
 from numerics.algorithms import algorithm1, algorithm1_parameters, algorithm2, algorithm2_parameters, checks, density_known
 from numerics.algorithms.driver import GradientOracle, Projected, SampleGradient, check_tail, run_sgd, tail_average_path, tail_start
 from numerics.streams import ClosedLoopStream, DirectStream
@@ -442,3 +443,193 @@ def test_sample_gradient_batch_mean_and_unbatched_gain():
     o1 = SampleGradient(s, lambda B, K: B * K, 1, 2, False, 1, None)
     o1.refill(np.array([3.0]), 2)
     assert np.array_equal(o1.gradient(np.array([3.0]), 1), [6.0]) and o1.samples_used == 8
+
+
+# ------------------------------------------------------------------ preliminary.py
+class _ConstStream:
+    """A batched stream whose samples are all ``b`` (so the naive psi at eps = 1 is a known function of K)."""
+
+    def __init__(self, b, m):
+        self.b, self.n_seeds, self.samples_used = b, m, 0
+
+    def set_gain(self, K):
+        self.K = np.array(K)
+
+    def draw(self, n):
+        self.samples_used += n
+        return np.full((self.n_seeds, n), self.b)
+
+
+def test_preliminary_phase_freezes_each_run_at_entry():
+    """psi(b; K, 1) at B = 1 is d/dK 1/2 log((1 + K)^2 + 1) = (1 + K)/((1 + K)^2 + 1): SGD moves toward K = -1;
+    a run starting inside the (closed) target has iterations 0; one that never enters has max_iter."""
+    from numerics.algorithms import preliminary_phase
+
+    stream = _ConstStream(1.0, 4)
+    k0 = np.array([-0.5, -0.9, -0.8, 2.0])  # -0.9 and -0.8 are the target's end points
+    r = preliminary_phase(stream, k0, target=(-0.9, -0.8), step=0.5, batch=3, max_iter=4)
+    # direct loop of the same update for the runs outside
+    K = k0.copy()
+    entered_at = {1: 0, 2: 0}
+    for t in range(1, 5):
+        g = (1 + K) / ((1 + K) ** 2 + 1)
+        for i in (0, 3):
+            if i not in entered_at:
+                K[i] = K[i] - 0.5 * g[i]
+                if -0.9 <= K[i] <= -0.8:
+                    entered_at[i] = t
+    assert np.array_equal(r.entered, [i in entered_at for i in range(4)])
+    assert np.array_equal(r.iterations, [entered_at.get(i, 4) for i in range(4)])
+    assert np.allclose(r.k_entry, K, rtol=0, atol=1e-15)
+    assert np.array_equal(r.samples_used, r.iterations * 3)
+    assert r.samples_drawn == 3 * r.iterates.shape[1] - 3 == stream.samples_used
+    assert r.target == (-0.9, -0.8) and r.step == 0.5 and r.batch == 3 and r.max_iter == 4
+    assert np.array_equal(r.k0, k0)
+    assert not r.entered[3] and r.iterations[3] == 4  # from 2.0 a step moves K by <= 0.25: never in 4 steps
+
+
+def test_preliminary_phase_stops_when_every_run_is_inside():
+    from numerics.algorithms import preliminary_phase
+
+    stream = _ConstStream(1.0, 2)
+    r = preliminary_phase(stream, [-0.85, -0.9], target=(-0.9, -0.8), step=0.5, batch=2, max_iter=10)
+    assert r.entered.all() and np.array_equal(r.iterations, [0, 0]) and r.samples_drawn == 0 == stream.samples_used
+    assert r.iterates.shape == (2, 1)
+
+
+def test_preliminary_phase_non_finite_iterate():
+    from numerics.algorithms import preliminary_phase
+
+    with pytest.raises(ValueError, match=r"left the finite reals at t = 1 \(reduce step"):
+        # B = 1e300, K = -2e-300: 1 + BK = -1, psi = B (1 + BK)/((1 + BK)^2 + 1) = -5e299; a step of 1e10 overflows
+        with np.errstate(over="ignore", invalid="ignore"):
+            preliminary_phase(_ConstStream(1e300, 1), -2e-300, target=(-0.9, -0.8), step=1e10, batch=1, max_iter=3)
+
+
+def test_prelim_constants_grid_and_ranges():
+    from scipy import integrate, optimize
+
+    from numerics.algorithms import prelim_constants
+
+    pc = prelim_constants(U, (-1.0, -0.6), n_grid=3)
+    H = [float(numerics.hessian(U, k, 1.0)) for k in (-1.0, -0.8, -0.6)]
+    assert pc.n_grid == 3 and pc.interval == (-1.0, -0.6)
+    assert pc.mu1 == pytest.approx(min(H), rel=1e-13) and pc.L1 == pytest.approx(max(H), rel=1e-13)
+
+    # k1_star = argmin J_1: the root of E[B (1 + BK)/((1 + BK)^2 + 1)] (rho = 1/2 on [1/2, 5/2]), by quad
+    def dj1(k):
+        return integrate.quad(lambda b: 0.5 * b * (1 + b * k) / ((1 + b * k) ** 2 + 1), 0.5, 2.5, epsabs=1e-14, epsrel=1e-13)[0]
+
+    k1 = optimize.brentq(dj1, -1.0, -0.3, xtol=1e-14)
+    assert abs(prelim_constants(U, (-1.0, -0.3)).k1_star - k1) < 1e-7
+    for bad in ((-1.0, 0.0), (-1.0, 0.5)):
+        with pytest.raises(ValueError, match="must not contain K = 0"):
+            prelim_constants(U, bad)
+    with pytest.raises(ValueError, match="n_grid"):
+        prelim_constants(U, (-1.0, -0.6), n_grid=2)
+    with pytest.raises(ValueError, match=r"K0_interval must lie in K_stab .* J\(-5.0\) >= 0"):
+        prelim_constants(U, (-5.0, -0.6))
+    with pytest.raises(ValueError, match="rho must be a numerics.Density"):
+        prelim_constants("U", (-1.0, -0.6))
+
+
+# ------------------------------------------------------------------ plugin.py
+def test_mle_plugin_schedule_floor_of_one_iteration():
+    """n* = max(1, ceil(c_iter log(1/eta))): at eta near 1 the log term is < 1 and n* = 1."""
+    assert plugin.mle_plugin_schedule(0.999, c_1=0.999, c_N=0.4995, c_iter=1.0, R=0.5) == (1, 1, 1)
+    assert plugin.mle_plugin_schedule(0.5, c_1=3.0, c_N=0.25, c_iter=2.0, R=0.25) == (6, 2, 2)  # ceil(2 log 2) = 2
+
+
+def _mle(**kw):
+    args = dict(support=D2.support, delta=0.14, k_center=-0.9276935052366928, k0=-0.9, c_R=0.2, c_1=1.0, c_N=0.01,
+                c_iter=1.0, L0=31.3, cb_bar=5.0, tau=0.4)
+    args.update(kw)
+    return plugin.mle_plugin(0.05, DirectStream(D2, 8, n_seeds=2), **args)
+
+
+def test_mle_plugin_small_run_fields():
+    """n1 = ceil(c_1/eta) = 20 samples -> Beta MLE per run; then n* = ceil(log 20) = 3 iterations of
+    N = ceil(c_N/(R eta)) = 1 sample; R = c_R = tau/2 is allowed; eps = eta/(4 C_b_bar), step 1/L0."""
+    import scipy.stats
+
+    r = _mle()
+    assert (r.n1, r.N, r.n_star) == (20, 1, 3) and r.R == 0.2 and r.eps == 0.05 / 20.0 and r.step == 1.0 / 31.3
+    assert r.samples_used == 20 + 3 and r.iterates.shape == (2, 4) and np.array_equal(r.k_hat, r.iterates[:, -1])
+    X = DirectStream(D2, 8, n_seeds=2).draw(20)
+    for i in range(2):
+        a, b, _, _ = scipy.stats.beta.fit(X[i], floc=0.5, fscale=1.0)
+        assert (r.a_hat[i], r.b_hat[i]) == (a, b)
+    assert r.eta == 0.05 and r.k_center == -0.9276935052366928 and r.interval == (r.k_center - 0.14, r.k_center + 0.14)
+    with pytest.raises(ValueError, match=r"R = c_R must lie in \(0, tau/2\] = \(0, 0.2\], got 0.20000000000000004"):
+        _mle(c_R=math.nextafter(0.2, 1.0))
+    with pytest.raises(ValueError, match="n1"):
+        _mle(c_1=0.05)  # n1 = 1: no fit from one sample
+
+
+def test_plugin_pv_gradient_and_hessian_of_a_uniform_kde_like_density():
+    """On the known support with rho_hat = 1/2 on [1/2, 5/2] (the uniform), F(K) = PV int b/2 /(1 + bK) db
+    = (1/(2K)) [b - log|1 + bK|/K]_{1/2}^{5/2} and dF/dK its derivative (closed forms)."""
+
+    class Flat:
+        h = 0.05
+
+        @staticmethod
+        def pdf(b):
+            return np.where((np.asarray(b) >= 0.5) & (np.asarray(b) <= 2.5), 0.5, 0.0)
+
+        @staticmethod
+        def dpdf(b):
+            return np.zeros_like(np.asarray(b, dtype=float))
+
+    def F(k):
+        prim = lambda b: b / k - math.log(abs(1 + b * k)) / k**2  # noqa: E731
+        return 0.5 * (prim(2.5) - prim(0.5))
+
+    for k in (-1.0, -0.6):
+        assert float(plugin.plugin_pv_gradient(Flat, k, (0.5, 2.5))[0]) == pytest.approx(F(k), abs=1e-9)
+        d = 1e-5
+        fd = (F(k + d) - F(k - d)) / (2 * d)
+        assert float(plugin.plugin_pv_hessian(Flat, k, (0.5, 2.5))[0]) == pytest.approx(fd, rel=1e-6)
+
+
+def test_plug_and_solve_root_selection(monkeypatch):
+    """Roots: exact zeros on the scan grid and Brent on every sign change; k_hat = the root closest to k_warm;
+    no root -> found False and k_hat = the scan point of smallest |F|."""
+    x = D2.sample(np.random.default_rng(1), 200)
+    roots = {"r": (-0.95, -0.85)}
+    monkeypatch.setattr(plugin, "plugin_pv_gradient",
+                        lambda est, K, dom: np.prod([np.atleast_1d(np.asarray(K, float)) - r for r in roots["r"]], axis=0))
+    monkeypatch.setattr(plugin, "plugin_pv_hessian", lambda est, K, dom: np.atleast_1d(np.asarray(K, float)) * 0 + 7.0)
+    si = (-1.0, -0.8)
+    r = plugin.plug_and_solve(x, 2, D2.support, -0.86, search_interval=si, n_scan=4)  # grid -1, -0.933, -0.867, -0.8
+    assert r.found[0] and r.n_roots[0] == 2 and r.k_hat[0] == pytest.approx(-0.85, abs=1e-13)
+    assert r.hessian[0] == 7.0 and r.residual[0] < 1e-13
+    r = plugin.plug_and_solve(x, 2, D2.support, -0.99, search_interval=si, n_scan=4)
+    assert r.k_hat[0] == pytest.approx(-0.95, abs=1e-13)
+    roots["r"] = (-0.9,)  # an exact zero on the grid -1, -0.9, -0.8 (and no sign change next to it is double-counted)
+    r = plugin.plug_and_solve(x, 2, D2.support, -0.8, search_interval=si, n_scan=3)
+    assert r.found[0] and r.n_roots[0] == 1 and r.k_hat[0] == -0.9 and r.residual[0] == 0.0
+    roots["r"] = (-0.5, -0.4)  # F > 0 on the interval, smallest at its right end
+    r = plugin.plug_and_solve(x, 2, D2.support, -0.9, search_interval=si, n_scan=5)
+    assert not r.found[0] and r.n_roots[0] == 0 and r.k_hat[0] == -0.8
+    assert r.residual[0] == pytest.approx(0.3 * 0.4, rel=1e-14)
+
+
+def test_plug_and_solve_inputs_and_fields():
+    x = D2.sample(np.random.default_rng(3), (2, 300))
+    si = (-1.0, -0.75)
+    r = plugin.plug_and_solve(x, 3, D2.support, -0.92, search_interval=si, domain="support", n_scan=2)
+    assert r.n1 == 300 and r.s == 3 and r.domain == "support" and r.search_interval == si
+    assert all(e.s == 4 for e in r.kdes) and r.k_hat.shape == (2,) and r.h.shape == (2,)
+    one = plugin.plug_and_solve(x[0], 3, D2.support, -0.92, search_interval=si, domain="support", n_scan=2)
+    assert one.k_hat.shape == (1,) and one.k_hat[0] == r.k_hat[0]
+    with pytest.raises(ValueError, match=r"sample must have shape \(n1,\) or \(n_runs, n1\), got \(1, 2, 300\)"):
+        plugin.plug_and_solve(x[None], 2, D2.support, -0.92, search_interval=si)
+    with pytest.raises(ValueError, match=r"sample must lie in the support \[0.5, 1.5\], got 1.75"):
+        plugin.plug_and_solve(np.array([1.0, 1.75, 0.25]), 2, D2.support, -0.92, search_interval=si)
+    with pytest.raises(ValueError, match="n_scan"):
+        plugin.plug_and_solve(x, 2, D2.support, -0.92, search_interval=si, n_scan=1)
+    with pytest.raises(ValueError, match=r"domain must be 'kde' or 'support', got 'both'"):
+        plugin.plug_and_solve(x, 2, D2.support, -0.92, search_interval=si, domain="both")
+    edge = plugin.plug_and_solve(np.array([0.5, 1.5, 1.0]), 2, D2.support, -0.92, search_interval=si, n_scan=2)
+    assert edge.n1 == 3  # samples on the support's end points are inside
