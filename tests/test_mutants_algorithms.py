@@ -633,3 +633,25 @@ def test_plug_and_solve_inputs_and_fields():
         plugin.plug_and_solve(x, 2, D2.support, -0.92, search_interval=si, domain="both")
     edge = plugin.plug_and_solve(np.array([0.5, 1.5, 1.0]), 2, D2.support, -0.92, search_interval=si, n_scan=2)
     assert edge.n1 == 3  # samples on the support's end points are inside
+
+
+def test_gradient_oracle_defaults_one_iteration_per_refill():
+    """GradientOracle's defaults: block = 1 (a refill per iteration), no samples, refill prepares nothing."""
+
+    class Exact(GradientOracle):
+        def __init__(self):
+            self.nbs = []
+
+        def refill(self, K, nb):
+            super().refill(K, nb)
+            self.nbs.append(nb)
+
+        def gradient(self, K, j):
+            return K + 1.0
+
+    o = Exact()
+    run = run_sgd(o, np.array([-0.5]), np.full(3, 0.5), Projected(-2.0, -0.1), record=True, tail_from=0)
+    assert o.nbs == [1, 1, 1] and run.samples_used == 0 == o.samples_used
+    assert np.array_equal(run.iterates[0], [-0.5, -0.75, -0.875, -0.9375])
+    with pytest.raises(NotImplementedError):
+        GradientOracle().gradient(np.array([1.0]), 0)
