@@ -655,3 +655,17 @@ def test_gradient_oracle_defaults_one_iteration_per_refill():
     assert np.array_equal(run.iterates[0], [-0.5, -0.75, -0.875, -0.9375])
     with pytest.raises(NotImplementedError):
         GradientOracle().gradient(np.array([1.0]), 0)
+
+
+def test_local_constants_scan_grids():
+    """The scans behind the constants: sigma_star^2 is the max of eq. (sigma2_bound) over the GRID = 161
+    gains of N_delta (not refined -- on D2 the bound diverges where the pole reaches the support's
+    midpoint b = 1, K = -1 in N_delta, so the reported sup depends on that grid); mu0, L0 scan eps over
+    0 and EPS_GRID = 24 geometric values in [1e-6 eps0, eps0]."""
+    assert (basin.GRID, basin.EPS_GRID) == (161, 24)
+    c = numerics.local_constants(D2, 0.14)
+    Kg = np.linspace(c.k_star - 0.14, c.k_star + 0.14, 161)
+    assert c.sigma_star_sq == float(np.max(basin.sigma_star_sq_bound(D2, Kg)))
+    ce = basin.local_constants(U, 0.05, eps0=1e-2)
+    grid = np.concatenate([[0.0], np.geomspace(1e-8, 1e-2, 24)])
+    assert ce.L0_at[1] in grid and ce.mu0_at[1] in grid and 0.0 < ce.L0_at[1] < 1e-2
