@@ -408,6 +408,7 @@ def test_check_tail_and_tail_start():
     assert np.array_equal(tail_start(np.array([1, 7, 10]), 0.5), [0, 3, 5])
     assert np.array_equal(tail_start(np.array([4, 10]), 0.25), [3, 7])  # floor(n (1 - q))
     assert np.array_equal(tail_start(np.array([7]), 1.0), [0])
+    assert np.array_equal(tail_start(np.array([4, 10]), 0.75), [1, 2])
 
 
 def test_tail_average_path_closed_form_and_range():
@@ -440,9 +441,12 @@ def test_sample_gradient_batch_mean_and_unbatched_gain():
     o.refill(np.array([2.0]), 2)
     assert s.K == 2.0 and o.samples_used == 6
     assert np.array_equal(o.gradient(np.array([2.0]), 0), [4.0]) and np.array_equal(o.gradient(np.array([1.0]), 1), [5.0])
+    o2 = SampleGradient(s, lambda B, K: B * K, 2, 1, False, 1, None)
+    o2.refill(np.array([1.0]), 1)
+    assert np.array_equal(o2.gradient(np.array([1.0]), 0), [1.5])  # mean of B = (1, 2)
     o1 = SampleGradient(s, lambda B, K: B * K, 1, 2, False, 1, None)
     o1.refill(np.array([3.0]), 2)
-    assert np.array_equal(o1.gradient(np.array([3.0]), 1), [6.0]) and o1.samples_used == 8
+    assert np.array_equal(o1.gradient(np.array([3.0]), 1), [6.0]) and o1.samples_used == 10
 
 
 # ------------------------------------------------------------------ preliminary.py
