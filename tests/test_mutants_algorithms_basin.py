@@ -196,3 +196,12 @@ def test_plug_and_solve_inputs_and_fields():
         plugin.plug_and_solve(x, 2, D2.support, -0.92, search_interval=si, domain="both")
     edge = plugin.plug_and_solve(np.array([0.5, 1.5, 1.0]), 2, D2.support, -0.92, search_interval=si, n_scan=2)
     assert edge.n1 == 3  # samples on the support's end points are inside
+
+
+def test_safe_hessian_nudges_a_pole_off_a_kink():
+    """D4's kink at b = 1: the finite-part Hessian does not exist at K = -1, so the scan uses K one ulp toward 0."""
+    d4 = numerics.paper_density("D4")
+    with pytest.raises(ValueError, match="kink"):
+        numerics.hessian(d4, -1.0)
+    assert basin._safe_hessian(d4, -1.0, 0.0) == float(numerics.hessian(d4, np.nextafter(-1.0, 0.0)))
+    assert basin._safe_hessian(d4, -0.9, 0.0) == float(numerics.hessian(d4, -0.9))
