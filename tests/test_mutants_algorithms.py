@@ -243,6 +243,13 @@ def test_algorithm2_max_samples_is_inclusive_and_counts_the_kde_phase():
     with pytest.raises(ValueError, match=rf"needs n1 \+ n\* N = {p.n1} \+ {p.n_star} x {p.N} = "):
         algorithm2(0.05, DirectStream(D2, 6, n_seeds=2), ac, k0=-0.9, max_samples=p.total_samples - 1)
     algorithm2(0.05, DirectStream(D2, 6, n_seeds=2), _ac(Delta_bar=1e-3), k0=-0.9, max_samples=p.n1)
+    with pytest.raises(ValueError, match=r"needs n1 \+ n\* N = .* above max_samples = 1.000e\+00"):
+        algorithm2(0.05, DirectStream(D2, 6, n_seeds=2), ac, k0=-0.9, max_samples=1)  # 1 is a valid guard
+    used = DirectStream(D2, 6, n_seeds=2)
+    used.draw(7)  # samples drawn before the call are not counted
+    assert algorithm2(0.05, used, ac, k0=-0.9).samples_used == p.total_samples
+    used.draw(3)
+    assert algorithm2(0.05, used, _ac(Delta_bar=1e-3), k0=-0.9).samples_used == p.n1
 
 
 def test_nonnegative_clips_at_zero():
