@@ -205,3 +205,10 @@ def test_safe_hessian_nudges_a_pole_off_a_kink():
         numerics.hessian(d4, -1.0)
     assert basin._safe_hessian(d4, -1.0, 0.0) == float(numerics.hessian(d4, np.nextafter(-1.0, 0.0)))
     assert basin._safe_hessian(d4, -0.9, 0.0) == float(numerics.hessian(d4, -0.9))
+
+
+def test_h_prime_sup_takes_the_one_sided_limits_at_a_kink():
+    """triangular(1/2, 3/5, 3/2): h' = (b rho)' = rho + b rho' has the one-sided limit 2 + 0.6 * 20 = 14 at the
+    apex from the left (rho' = 20 there; the pdf/dpdf at the apex itself use the right slope -20/9)."""
+    t = numerics.triangular(0.5, 0.6, 1.5)
+    assert basin._h_prime_sup(t) == pytest.approx(14.0, rel=1e-9)
