@@ -257,3 +257,26 @@ def test_nonnegative_clips_at_zero():
 
     f = nonnegative(lambda b: np.asarray(b) - 1.0)
     assert np.array_equal(f(np.array([0.0, 1.0, 3.0])), [0.0, 0.0, 2.0])
+
+
+def test_algorithm2_iteration_phase_is_projected_pg_with_the_kde_plugin_kernel():
+    """After the KDE phase: K^{(n+1)} = Pi[K^{(n)} - (1/L0) mean psi~_{rho_hat, R}], psi~ with the pairing on the
+    known support [b_min, b_max] and rho_hat = max(KDE, 0) (re-run here from the result's KDEs)."""
+    from numerics.algorithms import projected_pg
+    from numerics.algorithms.density_unknown import nonnegative
+    from numerics.estimators.pairing import PairedKernel, PerRunEstimator
+
+    ac = _ac()
+    p = ac.parameters(0.05)
+    r = algorithm2(0.05, DirectStream(D2, 6, n_seeds=2), ac, k0=-0.9)
+    s2 = DirectStream(D2, 6, n_seeds=2)
+    s2.draw(p.n1)
+    kernels = [PairedKernel(p.eps, nonnegative(e.pdf), 0.5, 1.5, p.R) for e in r.kdes]
+    run = projected_pg(s2, PerRunEstimator(kernels), np.full(2, -0.9), p.step, 0.14, ac.k_center, p.n_star, p.N,
+                       support=(0.5, 1.5))
+    assert np.array_equal(run.iterates, r.iterates)
+    wrong = [PairedKernel(p.eps, nonnegative(e.pdf), 1.5, 1.5, p.R) for e in r.kdes]
+    s3 = DirectStream(D2, 6, n_seeds=2)
+    s3.draw(p.n1)
+    assert not np.array_equal(projected_pg(s3, PerRunEstimator(wrong), np.full(2, -0.9), p.step, 0.14, ac.k_center,
+                                           p.n_star, p.N, support=(0.5, 1.5)).iterates, r.iterates)
