@@ -60,7 +60,21 @@ def test_run_sgd_blocks_iterates_and_tail_sums():
     assert np.array_equal(k0, [-0.2, -1.9])  # k0 is not modified in place
 
 
-def test_run_sgd_stops_when_the_update_is_done():
+class _PoisonedNumpy:
+    """numpy with ``empty`` returning NaN-filled arrays: a read of an unwritten row of a buffer shows up."""
+
+    def __getattr__(self, name):
+        return getattr(np, name)
+
+    @staticmethod
+    def empty(shape, *args, **kwargs):
+        return np.full(shape, np.nan)
+
+
+def test_run_sgd_stops_when_the_update_is_done(monkeypatch):
+    from numerics.algorithms import driver
+
+    monkeypatch.setattr(driver, "np", _PoisonedNumpy())
     class Stop(Projected):
         def __init__(self):
             super().__init__(-10.0, 10.0)
