@@ -264,3 +264,23 @@ def test_prelim_constants_grid_and_ranges():
         prelim_constants(U, (-5.0, -0.6))
     with pytest.raises(ValueError, match="rho must be a numerics.Density"):
         prelim_constants("U", (-1.0, -0.6))
+
+
+def test_prelim_constants_default_grid_and_open_K_stab(monkeypatch):
+    """n_grid defaults to 257 gains; K_stab = {J < 0} is open: a grid gain with J = 0 exactly is refused."""
+    from numerics.algorithms import preliminary, prelim_constants
+
+    pc = prelim_constants(U, (-1.0, -0.6))
+    assert pc.n_grid == 257
+    H = np.asarray(numerics.hessian(U, np.linspace(-1.0, -0.6, 257), 1.0))
+    assert pc.mu1 == float(H.min()) and pc.L1 == float(H.max())
+    real = preliminary.cost
+
+    def cost(rho, K, *eps):
+        j = np.asarray(real(rho, K, *eps))
+        return np.where(np.asarray(K) == -0.8, 0.0, j) if not eps else j
+
+    monkeypatch.setattr(preliminary, "cost", cost)
+    with pytest.raises(ValueError, match=r"K0_interval must lie in K_stab .* J\(-0.8\) >= 0"):
+        prelim_constants(U, (-1.0, -0.6), n_grid=3)
+    assert prelim_constants(U, (-1.0, -0.6), n_grid=4).n_grid == 4  # -0.8 is not on that grid
