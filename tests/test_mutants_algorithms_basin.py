@@ -212,3 +212,13 @@ def test_h_prime_sup_takes_the_one_sided_limits_at_a_kink():
     apex from the left (rho' = 20 there; the pdf/dpdf at the apex itself use the right slope -20/9)."""
     t = numerics.triangular(0.5, 0.6, 1.5)
     assert basin._h_prime_sup(t) == pytest.approx(14.0, rel=1e-9)
+
+
+def test_local_constants_L0_infinite_when_a_pole_crosses_a_kink():
+    """triangular(1/2, 4/5, 3/2): the pole b_sing(K) = -1/K sits on the apex at K = -5/4, inside N_delta =
+    [K* - 0.2, K* + 0.2] (K* ~ -1.07): L0 = inf there (the finite-part Hessian diverges)."""
+    t = numerics.triangular(0.5, 0.8, 1.5)
+    c = basin.local_constants(t, 0.2)
+    assert c.k_star - 0.2 < -1.25 < c.k_star + 0.2
+    assert c.L0 == math.inf and c.L0_at == (-1.25, 0.0)
+    assert math.isfinite(basin.local_constants(t, 0.1).L0)  # N_delta without K = -5/4
