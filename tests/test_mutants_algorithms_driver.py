@@ -284,3 +284,12 @@ def test_prelim_constants_default_grid_and_open_K_stab(monkeypatch):
     with pytest.raises(ValueError, match=r"K0_interval must lie in K_stab .* J\(-0.8\) >= 0"):
         prelim_constants(U, (-1.0, -0.6), n_grid=3)
     assert prelim_constants(U, (-1.0, -0.6), n_grid=4).n_grid == 4  # -0.8 is not on that grid
+
+
+def test_preliminary_phase_single_iteration():
+    """max_iter = 1 is valid: one SGD step, then the run is reported (entered or not)."""
+    from numerics.algorithms import preliminary_phase
+
+    r = preliminary_phase(_ConstStream(1.0, 1), -0.5, target=(-0.9, -0.8), step=0.5, batch=2, max_iter=1)
+    assert r.max_iter == 1 and r.iterates.shape == (1, 2) and r.samples_drawn == 2
+    assert r.k_entry[0] == pytest.approx(-0.5 - 0.5 * 0.5 / 1.25, abs=1e-15) and not r.entered[0] and r.iterations[0] == 1
