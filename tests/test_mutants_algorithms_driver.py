@@ -293,3 +293,14 @@ def test_preliminary_phase_single_iteration():
     r = preliminary_phase(_ConstStream(1.0, 1), -0.5, target=(-0.9, -0.8), step=0.5, batch=2, max_iter=1)
     assert r.max_iter == 1 and r.iterates.shape == (1, 2) and r.samples_drawn == 2
     assert r.k_entry[0] == pytest.approx(-0.5 - 0.5 * 0.5 / 1.25, abs=1e-15) and not r.entered[0] and r.iterations[0] == 1
+
+
+def test_preliminary_phase_entry_on_the_target_end_points():
+    """An iterate equal to an end point of the (closed) target has entered: the first iterate x1 from
+    k0 = 1 (B = 1) is used as t_lo of one target and as t_hi of another."""
+    from numerics.algorithms import preliminary_phase
+
+    x1 = preliminary_phase(_ConstStream(1.0, 1), 1.0, target=(-0.9, -0.8), step=0.5, batch=1, max_iter=1).k_entry[0]
+    for target in ((x1, x1 + 0.1), (x1 - 0.1, x1)):
+        r = preliminary_phase(_ConstStream(1.0, 1), 1.0, target=target, step=0.5, batch=1, max_iter=3)
+        assert r.entered[0] and r.iterations[0] == 1 and r.k_entry[0] == x1
