@@ -222,3 +222,29 @@ def test_local_constants_L0_infinite_when_a_pole_crosses_a_kink():
     assert c.k_star - 0.2 < -1.25 < c.k_star + 0.2
     assert c.L0 == math.inf and c.L0_at == (-1.25, 0.0)
     assert math.isfinite(basin.local_constants(t, 0.1).L0)  # N_delta without K = -5/4
+
+
+def test_mle_plugin_iteration_phase_is_projected_pg_with_the_beta_kernel():
+    """After the fit: projected PG with step 1/L0 and psi~ paired with rho_hat = Beta(a_hat, b_hat) on [b_min, b_max]."""
+    import scipy.stats
+
+    from numerics.algorithms import projected_pg
+    from numerics.estimators.pairing import PairedKernel, PerRunEstimator
+
+    r = plugin.mle_plugin(0.05, DirectStream(D2, 8, n_seeds=2), support=D2.support, delta=0.14,
+                          k_center=-0.9276935052366928, k0=-0.9, c_R=0.2, c_1=1.0, c_N=0.2, c_iter=1.0, L0=31.3,
+                          cb_bar=5.0, tau=0.4)
+    s2 = DirectStream(D2, 8, n_seeds=2)
+    s2.draw(r.n1)
+    kernels = [PairedKernel(r.eps, scipy.stats.beta(a, b, loc=0.5, scale=1.0).pdf, 0.5, 1.5, r.R)
+               for a, b in zip(r.a_hat, r.b_hat)]
+    run = projected_pg(s2, PerRunEstimator(kernels), np.full(2, -0.9), 1.0 / 31.3, 0.14, -0.9276935052366928, r.n_star, r.N,
+                       support=(0.5, 1.5))
+    assert r.N == 20 and np.array_equal(run.iterates, r.iterates)
+
+
+def test_plug_and_solve_accepts_two_samples():
+    r = plugin.plug_and_solve(np.array([0.9, 1.1]), 2, D2.support, -0.92, search_interval=(-1.0, -0.75), n_scan=2)
+    assert r.n1 == 2
+    with pytest.raises(ValueError, match="n1"):
+        plugin.plug_and_solve(np.array([0.9]), 2, D2.support, -0.92, search_interval=(-1.0, -0.75), n_scan=2)
