@@ -31,60 +31,50 @@ EXACT_AGREEMENT = 1e-6
 _MP_DIGITS = 12  # mpmath digits for D3: 12 are ~1e-13 against the Arb/float64 values, and cheap
 
 
-def naive_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.ndarray, str]:
-    """(Var[psi](K*, eps) for each eps by an independent reference, the method label); cached per (density, eps)."""
+def _variances(ctx: Any, which: str, density: str, eps: Sequence[float]) -> tuple[np.ndarray, str]:
+    """The shared body of :func:`naive_variances` (``which="naive"``) and :func:`paired_variances` ("paired")."""
     from verify.experiments import mp_gaps as src  # the cached reference accessors
 
     eps = tuple(float(e) for e in eps)
 
     def build() -> tuple[np.ndarray, str]:
         if density == "D3":
-            from proofs_checks.naive_variance.subtraction import naive_variance_subtracted
+            if which == "naive":
+                from proofs_checks.naive_variance.subtraction import naive_variance_subtracted as mp_fn
 
+                label = "mpmath complex pole subtraction (proofs_checks.naive_variance.subtraction) at the mpmath K*"
+            else:
+                from proofs_checks.mp_paired_variance import paired_variance_mp as mp_fn
+
+                label = "mpmath (proofs_checks.mp_paired_variance) at the mpmath K*"
             md, ks = src.reference_density(ctx, density), src.reference_kstar(ctx, density).k_star
-            vals = [float(naive_variance_subtracted(md, ks, e, dps=_MP_DIGITS)) for e in eps]
-            return np.array(vals), "mpmath complex pole subtraction (proofs_checks.naive_variance.subtraction) at the mpmath K*"
+            return np.array([float(mp_fn(md, ks, e, dps=_MP_DIGITS)) for e in eps]), label
         import flint
         from flint import arb
 
-        from proofs_checks.certified import naive_variance, polynomial_density
+        from proofs_checks.certified import naive_variance, paired_variance, polynomial_density
         from proofs_checks.references.arb import PREC
 
+        arb_fn = naive_variance if which == "naive" else paired_variance
         dens, ks = polynomial_density(density), src.reference_arb(ctx, density).k_star
         with flint.ctx.workprec(PREC):
-            vals = [float(naive_variance(dens, ks, arb(e)).mid()) for e in eps]
-        return np.array(vals), "Arb closed form (proofs_checks.certified.variance) at the certified K*"
+            vals = [float(arb_fn(dens, ks, arb(e)).mid()) for e in eps]
+        label = "Arb closed form (proofs_checks.certified.variance)" if which == "naive" else "Arb (proofs_checks.certified.variance)"
+        return np.array(vals), f"{label} at the certified K*"
 
-    return ctx.cached(("independent naive variance", density, eps), build)
+    return ctx.cached((f"independent {which} variance", density, eps), build)
+
+
+def naive_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.ndarray, str]:
+    """(Var[psi](K*, eps) for each eps by an independent reference, the method label); cached per (density, eps)."""
+    return _variances(ctx, "naive", density, eps)
 
 
 def paired_variances(ctx: Any, density: str, eps: Sequence[float]) -> tuple[np.ndarray, str]:
     """(Var[psi~](K*, eps) for each eps, the label): the Arb closed form off S_K + acb.integral on it
     (:func:`proofs_checks.certified.variance.paired_variance`) at the certified K* for D1, D2, D4; mpmath
     (:func:`proofs_checks.mp_paired_variance.paired_variance_mp`, ~0.14 s per eps) at mpmath's K* for D3."""
-    from verify.experiments import mp_gaps as src  # the cached reference accessors
-
-    eps = tuple(float(e) for e in eps)
-
-    def build() -> tuple[np.ndarray, str]:
-        if density == "D3":
-            from proofs_checks.mp_paired_variance import paired_variance_mp
-
-            md, ks = src.reference_density(ctx, density), src.reference_kstar(ctx, density).k_star
-            vals = [float(paired_variance_mp(md, ks, e, dps=_MP_DIGITS)) for e in eps]
-            return np.array(vals), "mpmath (proofs_checks.mp_paired_variance) at the mpmath K*"
-        import flint
-        from flint import arb
-
-        from proofs_checks.certified import paired_variance, polynomial_density
-        from proofs_checks.references.arb import PREC
-
-        dens, ks = polynomial_density(density), src.reference_arb(ctx, density).k_star
-        with flint.ctx.workprec(PREC):
-            vals = [float(paired_variance(dens, ks, arb(e)).mid()) for e in eps]
-        return np.array(vals), "Arb (proofs_checks.certified.variance) at the certified K*"
-
-    return ctx.cached(("independent paired variance", density, eps), build)
+    return _variances(ctx, "paired", density, eps)
 
 
 def leading_constant(ctx: Any, density: str) -> float:
