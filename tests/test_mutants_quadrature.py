@@ -1,0 +1,218 @@
+"""Fast closed-form and boundary tests of the quadrature area (issue 17: mutants that survived).
+
+Modules: numerics/pole_quadrature/*, numerics/objective.py, numerics/optimum.py.  Every expected
+value is a closed form (an elementary integral, an exact float identity) or a documented boundary
+case, never the output of the code under test.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import mpmath
+import numpy as np
+import pytest
+
+import numerics
+import numerics.optimum as optimum
+from numerics.optimum import _damped_step, _nearest_float_root, newton_pv
+from numerics.pole_quadrature import pole_integral
+from numerics.pole_quadrature.distance import one_plus_cK, pole_distances
+from numerics.pole_quadrature.rules import composite_rule, gauss_legendre
+from numerics.pole_quadrature.slots import plain_rows
+
+D1 = numerics.paper_density("D1")  # uniform on [0.5, 1.5]: stationary gains (-2, -2/3)
+
+
+# ----------------------------------------------------------------------------- distance
+def _exact_one_plus_cK(c: float, K: float) -> float:
+    return float(1 + Fraction(c) * Fraction(K))  # exact rational, rounded once
+
+
+def test_one_plus_cK_is_error_free_near_the_pole() -> None:
+    """1 + cK within 2 ulp of the exact rational value for poles on (or one float off) c, over
+    support points from 1e-3 to 1e3 (the Dekker product needs an exact Veltkamp split 2^27 + 1)."""
+    rng = np.random.default_rng(20260417)
+    cases = [(2.931670594782181, -0.34110244233435055), (2.8662519800800252, -0.34888767873509857), (0.7, -1.0 / 0.7)]
+    for i in range(3000):
+        c = float(rng.uniform(0.3, 3.0)) if i % 2 else float(10.0 ** rng.uniform(-3.0, 3.0))
+        K = -1.0 / c
+        cases.append((c, float(np.nextafter(K, 0.0)) if i % 3 == 0 else K))
+    for c, K in cases:
+        exact = _exact_one_plus_cK(c, K)
+        got = float(one_plus_cK(c, np.array([K]))[0])
+        assert abs(got - exact) <= 2.0 * np.spacing(abs(exact)), (c, K, got, exact)
+
+
+def test_pole_distances_signs_and_values() -> None:
+    """(b_sing - lo, hi - b_sing): both positive inside, one exactly 0 on an endpoint, one negative outside."""
+    d_lo, d_hi = pole_distances(0.5, 2.0, np.array([-1.0, -2.0, -0.5, -0.25, -4.0]))  # poles 1, 0.5, 2, 4, 0.25
+    assert np.array_equal(d_lo, [0.5, 0.0, 1.5, 3.5, -0.25])
+    assert np.array_equal(d_hi, [1.0, 1.5, 0.0, -2.0, 1.75])
+    assert d_lo[1] == 0.0 and d_hi[2] == 0.0
+
+
+# ----------------------------------------------------------------------------- rules
+def test_composite_rule_graded_toward_both_ends_of_a_single_panel() -> None:
+    """One panel graded toward 0 and 1 (each half toward its end): nodes in (0, 1], exact for
+    polynomials, int_0^1 x^(-1/2) dx = 2 resolved at the left end, and mirror-symmetric."""
+    x, w = composite_rule(1, 8, grade_left=True, grade_right=True)
+    assert np.all((x > 0.0) & (x <= 1.0))  # nodes 2^-100 below 1 round to 1.0
+    assert abs(float(w.sum()) - 1.0) < 1e-14
+    assert abs(float(np.sum(w * x**3)) - 0.25) < 1e-14  # a polynomial: exact
+    assert abs(float(np.sum(w * (1.0 - x) ** 7)) - 0.125) < 1e-14
+    assert abs(float(np.sum(w / np.sqrt(x))) - 2.0) < 1e-12
+    left = x < 0.5
+    assert abs(float(w[left].sum()) - 0.5) < 1e-14  # half the mass on each half
+    # symmetric about 1/2: the right half mirrors the left half
+    assert np.allclose(np.sort(x), np.sort(1.0 - x), rtol=0, atol=1e-15)
+
+
+def test_gauss_legendre_two_points_closed_form() -> None:
+    x, w = gauss_legendre(2)
+    assert np.allclose(x, [0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0)], rtol=0, atol=1e-16)
+    assert np.allclose(w, [0.5, 0.5], rtol=0, atol=1e-16)
+
+
+# ----------------------------------------------------------------------------- slots
+def test_plain_rows_without_a_live_row_is_zero() -> None:
+    """No row with b > a: the integral is 0 for every row (the integrand is never called)."""
+
+    def phi_for(rows):
+        raise AssertionError("phi must not be evaluated")
+
+    out = plain_rows(phi_for, np.array([1.0, 2.0]), np.array([1.0, 0.5]), math.inf, 4)
+    assert isinstance(out, np.ndarray) and out.shape == (2,)
+    assert np.all(out == 0.0)
+
+
+# ----------------------------------------------------------------------------- pole_integral, finite scale
+#: cos(30 b) on [0.5, 1.5]: about five periods, so panels of length <= scale = 0.1 are needed for
+#: full accuracy (two 14-node panels leave errors of 1e-8 .. 1e-5 with the pole near the support)
+_W = 30.0
+
+
+def _cos_reference(kernel: str, K: float, eps: float, lo: float = 0.5, hi: float = 1.5) -> float:
+    """int_lo^hi cos(W b) k(1 + bK) db by mpmath (the PV with the pole's value subtracted)."""
+    with mpmath.workdps(25):
+        Km, a, c = mpmath.mpf(K), mpmath.mpf(lo), mpmath.mpf(hi)
+        bs = -1 / Km
+        g = lambda b: mpmath.cos(_W * b)  # noqa: E731
+        if kernel == "pv" and a < bs < c:
+            smooth = mpmath.quad(lambda b: (g(b) - g(bs)) / (b - bs), [a, bs, c])
+            return float((smooth + g(bs) * mpmath.log((c - bs) / (bs - a))) / Km)
+        kern = {
+            "pv": lambda v: 1 / v,
+            "log": lambda v: mpmath.log(abs(v)),
+            "reg": lambda v: v / (v * v + eps**2),
+            "reglog": lambda v: mpmath.log(v * v + eps**2) / 2,
+        }[kernel]
+        pts = {a, c}
+        if a <= bs <= c:
+            w = eps / abs(Km)
+            pts |= {bs} | ({bs - w, bs + w, bs - 10 * w, bs + 10 * w} if eps > 0 else set())
+        return float(mpmath.quad(lambda b: g(b) * kern(1 + b * Km), sorted(pts)))
+
+
+@pytest.mark.parametrize("kernel, K, eps", [
+    ("pv", -0.1, 0.0),          # pole far outside: Gauss-Legendre in b
+    ("pv", -1.0 / 1.7, 0.0),    # pole near outside (right): logarithmic panels
+    ("pv", -1.0 / 0.45, 0.0),   # pole near outside (left)
+    ("pv", -1.0 / 0.8, 0.0),    # pole inside: the Cauchy fast path
+    ("reg", -1.0 / 0.9, 1e-3),  # pole inside: paired shell + remainder
+    ("log", -1.0 / 0.7, 0.0),
+    ("log", -2.0, 0.0),         # pole on the endpoint b_min
+    ("reglog", -1.0 / 1.2, 1e-3),
+])
+def test_finite_scale_resolves_an_oscillating_density(kernel: str, K: float, eps: float) -> None:
+    val, err = pole_integral(lambda b: np.cos(_W * b), np.array([K]), 0.5, 1.5, (), kernel, eps, (False, False), 0.1,
+                             error=True)
+    exact = _cos_reference(kernel, K, eps)
+    assert abs(val[0] - exact) <= 1e-13, (val[0], exact)
+    # the estimate: small, and above the true error up to the rounding of O(1) partial integrals
+    # (the documented blind spot of its relative term)
+    assert abs(val[0] - exact) <= err[0] + 2e-15 and err[0] <= 1e-12
+
+
+# ----------------------------------------------------------------------------- objective
+def test_b_sing_is_minus_one_over_k() -> None:
+    assert numerics.b_sing(2.0) == -0.5
+    assert numerics.b_sing(-4.0) == 0.25
+    assert np.array_equal(numerics.b_sing(np.array([1.0, -0.5])), np.array([-1.0, 2.0]))
+
+
+# ----------------------------------------------------------------------------- optimum
+def test_damped_step_halves_until_the_pole_is_inside() -> None:
+    """k - step, the step halved until inside (lo_k, hi_k): 10 -> 5 -> 2.5 -> 1.25 -> 0.625."""
+    assert _damped_step(0.0, 10.0, -1.0, 1.0) == -0.625
+    assert _damped_step(0.0, -10.0, -1.0, 1.0) == 0.625
+    assert _damped_step(0.0, 0.5, -1.0, 1.0) == -0.5  # already inside: no halving
+
+
+def test_newton_keep_inside_halves_a_step_that_leaves_the_support() -> None:
+    """g(K) = K + 1, H = 1/8: the raw step from K = -1.5 is -4 (pole outside); halved 3 times it is
+    -0.5 and lands on the root K = -1 of g; the guard-free iteration jumps to K = 2.5."""
+    g = lambda k: k + 1.0  # noqa: E731
+    H = lambda k: 0.125  # noqa: E731
+    res = newton_pv(D1, -1.5, grad_fn=g, hess_fn=H, max_iter=1)
+    assert res.iterates == (-1.5, -1.0)
+    raw = newton_pv(D1, -1.5, grad_fn=g, hess_fn=H, max_iter=1, keep_inside=False)
+    assert raw.iterates == (-1.5, 2.5)
+
+
+@pytest.mark.parametrize("g0, converged", [(2.0**-10 * 1000.0, True), (1.2, False)])
+def test_newton_step_below_rounding_converged_within_1000_tol(g0: float, converged: bool) -> None:
+    """From K = -3 (outside the stationary interval) a step pointing away can never land inside:
+    the halved step vanishes below rounding, and 'converged' means |g| <= 1000 tol (boundary exact)."""
+    tol = 2.0**-10
+    res = newton_pv(D1, -3.0, tol=tol, grad_fn=lambda k: g0, hess_fn=lambda k: 1.0)
+    assert res.message == "step below rounding"
+    assert res.converged is converged
+    assert res.iterates == (-3.0,)
+    assert res.residuals == (g0,)
+
+
+def test_newton_residuals_pair_with_iterates() -> None:
+    """One residual per iterate, whether the run stops by max_iter or by a break."""
+    g = lambda k: k + 1.0  # noqa: E731
+    H = lambda k: 2.0  # noqa: E731  (half steps: never exactly on the root)
+    res = newton_pv(D1, -1.5, grad_fn=g, hess_fn=H, max_iter=3)
+    assert res.iterates == (-1.5, -1.25, -1.125, -1.0625)
+    assert res.residuals == (0.5, 0.25, 0.125, 0.0625)
+    assert res.message == "max_iter reached" and not res.converged
+
+
+def test_nearest_float_root_falls_back_to_k(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The least-squares root of the gradient on the 17 float neighbours of k; k itself when the
+    slope is not positive or the root lies beyond the neighbours (8 floats each side: the docstring's
+    "17 values")."""
+    k = -1.25
+    ulp = float(np.spacing(1.25))
+    monkeypatch.setattr(optimum, "grad", lambda rho, Ks: np.full(np.shape(Ks), 1.0))  # slope 0
+    assert _nearest_float_root(D1, k) == k
+    monkeypatch.setattr(optimum, "grad", lambda rho, Ks: (Ks - k) - 1.0)  # root one unit away
+    assert _nearest_float_root(D1, k) == k
+    monkeypatch.setattr(optimum, "grad", lambda rho, Ks: (Ks - k) - 3.0 * ulp)  # root 3 ulp above k
+    assert _nearest_float_root(D1, k) == k + 3.0 * ulp
+    monkeypatch.setattr(optimum, "grad", lambda rho, Ks: (Ks - k) - 8.0 * ulp)  # on the last neighbour
+    assert _nearest_float_root(D1, k) == k + 8.0 * ulp
+    monkeypatch.setattr(optimum, "grad", lambda rho, Ks: (Ks - k) - 8.5 * ulp)  # beyond the neighbours
+    assert _nearest_float_root(D1, k) == k
+
+
+@pytest.mark.parametrize("g0, converged", [(1e-15, True), (1.2e-15, False)])
+def test_newton_default_tolerance_is_1e_15_absolute(g0: float, converged: bool) -> None:
+    """The default tol = 1e-15 (signature): a residual of exactly 1e-15 has converged, 1.2e-15 not
+    (there the infinite Hessian stops the run)."""
+    res = newton_pv(D1, -1.0, grad_fn=lambda k: g0, hess_fn=lambda k: math.inf)
+    assert res.converged is converged
+    assert res.message == ("residual below tol" if converged else "Hessian zero or not finite")
+
+
+def test_newton_default_max_iter_is_50() -> None:
+    """g = K + 1, H = 4: the error shrinks by 3/4 per step, far from 1e-15 after the default 50 steps."""
+    res = newton_pv(D1, -1.5, grad_fn=lambda k: k + 1.0, hess_fn=lambda k: 4.0)
+    assert res.message == "max_iter reached"
+    assert len(res.iterates) == 51 and len(res.residuals) == 51
+    assert abs(res.iterates[-1] + 1.0 + 0.5 * 0.75**50) < 1e-15
