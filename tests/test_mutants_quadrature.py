@@ -53,6 +53,21 @@ def test_pole_distances_signs_and_values() -> None:
     assert d_lo[1] == 0.0 and d_hi[2] == 0.0
 
 
+# ----------------------------------------------------------------------------- kernels
+def test_kernel_table_closed_forms() -> None:
+    """k(v) of the table in numerics.pole_quadrature.kernels at v = -2 and eps (or p) = 1/2 or 3."""
+    from numerics.pole_quadrature.kernels import KERNELS
+
+    v = np.array([-2.0])
+    assert KERNELS["pv"](v, 0.0)[0] == -0.5
+    assert KERNELS["reg"](v, 0.5)[0] == -2.0 / 4.25
+    assert KERNELS["log"](v, 0.0)[0] == math.log(2.0)
+    assert KERNELS["reglog"](v, 0.5)[0] == 0.5 * math.log(4.25)
+    assert KERNELS["raw"](v, 0.5)[0] == (0.25 - 4.0) / 4.25**2
+    assert KERNELS["abspow"](v, 3.0)[0] == 8.0 and KERNELS["abspow"](v, 0.5)[0] == math.sqrt(2.0)
+    assert KERNELS["sgnpow"](v, 3.0)[0] == -8.0 and KERNELS["sgnpow"](-v, 0.5)[0] == math.sqrt(2.0)
+
+
 # ----------------------------------------------------------------------------- rules
 def test_composite_rule_graded_toward_both_ends_of_a_single_panel() -> None:
     """One panel graded toward 0 and 1 (each half toward its end): nodes in (0, 1], exact for
@@ -67,6 +82,26 @@ def test_composite_rule_graded_toward_both_ends_of_a_single_panel() -> None:
     assert abs(float(w[left].sum()) - 0.5) < 1e-14  # half the mass on each half
     # symmetric about 1/2: the right half mirrors the left half
     assert np.allclose(np.sort(x), np.sort(1.0 - x), rtol=0, atol=1e-15)
+
+
+def test_rule_sizes_are_the_documented_ones() -> None:
+    """integral.py's docstring: the refined rule has 24 instead of 14 nodes per panel, 20 instead of
+    12 on far slots, panels half as long in log t (unit panels by default), no polynomial shortcut."""
+    from numerics.pole_quadrature.rules import DEFAULT_RULE, REFINED_RULE, Rule
+
+    assert DEFAULT_RULE == Rule(panel_nodes=14, far_slot_nodes=12, log_panel=1.0, exact_polynomials=True)
+    assert REFINED_RULE == Rule(panel_nodes=24, far_slot_nodes=20, log_panel=0.5, exact_polynomials=False)
+    x, w = composite_rule(3)  # default: 14 nodes per panel
+    assert x.shape == (42,) and abs(float(w.sum()) - 1.0) < 1e-15
+
+
+def test_grading_reaches_two_to_the_minus_100() -> None:
+    """Grading toward 0: 100 levels of ratio 1/2 plus the last piece [0, 2^-100], m nodes each."""
+    x, w = composite_rule(1, 8, grade_left=True)
+    x0 = gauss_legendre(8)[0]
+    assert x.shape == (101 * 8,)
+    assert abs(float(x.min()) / (2.0**-100 * float(x0[0])) - 1.0) < 1e-14
+    assert abs(float(x.max()) - (0.5 + 0.5 * float(x0[-1]))) < 1e-15  # the top piece is [1/2, 1]
 
 
 def test_gauss_legendre_two_points_closed_form() -> None:
@@ -133,6 +168,22 @@ def test_finite_scale_resolves_an_oscillating_density(kernel: str, K: float, eps
     # the estimate: small, and above the true error up to the rounding of O(1) partial integrals
     # (the documented blind spot of its relative term)
     assert abs(val[0] - exact) <= err[0] + 2e-15 and err[0] <= 1e-12
+
+
+# ----------------------------------------------------------------------------- near_cut
+def test_near_cut_per_kernel() -> None:
+    """End of the plain panel at the pole: the whole slot for the Cauchy kernel at eps = 0, b * 1e-20
+    (T_FLOOR) for a log singularity, eps/(2|K|) for the regularized kernels, never below b * 1e-20."""
+    from numerics.pole_quadrature.slots import near_cut
+
+    K, b = np.array([-2.0, 4.0]), np.array([0.5, 1.0])
+    assert np.array_equal(near_cut("pv", 0.0, K, b), b)
+    assert np.array_equal(near_cut("log", 0.0, K, b), b * 1e-20)
+    assert np.array_equal(near_cut("reg", 0.0, K, b), b * 1e-20)
+    assert np.array_equal(near_cut("abspow", 0.5, K, b), b * 1e-20)
+    assert np.array_equal(near_cut("reg", 1e-3, K, b), np.array([2.5e-4, 1.25e-4]))
+    assert np.array_equal(near_cut("reglog", 8.0, K, b), b)  # eps/(2|K|) beyond the slot: the slot
+    assert np.array_equal(near_cut("raw", 1e-30, K, b), b * 1e-20)  # floored at T_FLOOR
 
 
 # ----------------------------------------------------------------------------- objective
