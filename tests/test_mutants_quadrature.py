@@ -193,12 +193,38 @@ def test_b_sing_is_minus_one_over_k() -> None:
     assert np.array_equal(numerics.b_sing(np.array([1.0, -0.5])), np.array([-1.0, 2.0]))
 
 
+def test_pole_position_codes() -> None:
+    """-1 left of the support, 0 inside, +1 right, 2 on an endpoint, 3 on a kink (exact poles)."""
+    u = numerics.uniform(0.5, 2.0)
+    K = np.array([-4.0, -1.0, -2.0, -0.5, -0.25])  # poles 0.25, 1, 0.5, 2, 4
+    assert numerics.pole_position(u, K).tolist() == [-1, 0, 2, 2, 1]
+    d4 = numerics.paper_density("D4")  # kink at b = 1
+    assert numerics.pole_position(d4, np.array([-1.0, -1.0 / 1.2, -0.5])).tolist() == [3, 0, 1]
+
+
+@pytest.mark.parametrize("a, b", [(1, 2), (2, 1), (3, 2), (2, 2)])
+def test_integer_beta_fast_path_against_the_mpmath_reference(a: int, b: int) -> None:
+    """The factored closures of b rho and 2 b rho + b^2 rho' for integer-shape Beta (including the
+    a = 1 and b = 1 edges, where rho' has a single term): J, J', J'' against proofs_checks' mpmath
+    reference, poles inside, near and far outside."""
+    from proofs_checks.references import mp as mpr
+
+    d, r = numerics.beta(a, b, 0.5, 1.5), mpr.beta(a, b, 0.5, 1.5)
+    for K in (-1.0, -1.0 / 1.3, -0.3):
+        for ours, ref in ((numerics.grad(d, K), mpr.grad(r, K, dps=20)), (numerics.hessian(d, K), mpr.hessian(r, K, dps=20)),
+                          (numerics.cost(d, K), mpr.cost(r, K, dps=20))):
+            assert abs(float(ours) - float(ref)) <= 1e-12 * max(abs(float(ref)), 1.0), (a, b, K, ours, ref)
+
+
 # ----------------------------------------------------------------------------- optimum
 def test_damped_step_halves_until_the_pole_is_inside() -> None:
     """k - step, the step halved until inside (lo_k, hi_k): 10 -> 5 -> 2.5 -> 1.25 -> 0.625."""
     assert _damped_step(0.0, 10.0, -1.0, 1.0) == -0.625
     assert _damped_step(0.0, -10.0, -1.0, 1.0) == 0.625
     assert _damped_step(0.0, 0.5, -1.0, 1.0) == -0.5  # already inside: no halving
+    # at most 60 halvings: 1.5 * 2^60 halved 60 times is 1.5, still outside, and returned as is
+    assert _damped_step(0.0, 1.5 * 2.0**60, -1.0, 1.0) == -1.5
+    assert _damped_step(0.0, 1.5 * 2.0**59, -1.0, 1.0) == -0.75  # 60 halvings land inside
 
 
 def test_newton_keep_inside_halves_a_step_that_leaves_the_support() -> None:
