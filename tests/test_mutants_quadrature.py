@@ -293,3 +293,12 @@ def test_newton_default_max_iter_is_50() -> None:
     assert res.message == "max_iter reached"
     assert len(res.iterates) == 51 and len(res.residuals) == 51
     assert abs(res.iterates[-1] + 1.0 + 0.5 * 0.75**50) < 1e-15
+
+
+def test_newton_input_ranges() -> None:
+    """max_iter >= 1 (1 is valid: one step), tol > 0; a bad value is a ValueError naming it."""
+    assert len(newton_pv(D1, -1.5, grad_fn=lambda k: k + 1.0, hess_fn=lambda k: 2.0, max_iter=1).iterates) == 2
+    with pytest.raises(ValueError, match="max_iter"):
+        newton_pv(D1, -1.5, max_iter=0)
+    with pytest.raises(ValueError, match="tol"):
+        newton_pv(D1, -1.5, tol=0.0)

@@ -51,3 +51,23 @@ def test_sup_errors_small_grid() -> None:
     assert res.n_grid == 2
     assert abs(res.nu - (2.0 * _biweight(0.0) - 1.0)) < 1e-14 and res.b_nu == 1.0
     assert abs(res.nu_prime - 4.0 * abs(_biweight_prime(-0.5))) < 1e-14 and res.b_nu_prime == 0.75
+
+
+def test_one_point_estimate_closed_form_exact_and_binned() -> None:
+    """rho_hat(b) = 2 kappa(2(b - 1)), rho_hat'(b) = 4 kappa'(2(b - 1)); 0 beyond [1/2, 3/2]; scalars
+    in, floats out; an empty query gives an empty array of its shape."""
+    est = kde(np.array([1.0]), 0.5)
+    assert est.n1 == 1 and est.estimate_support == (0.5, 1.5)
+    b = np.array([0.4, 0.5, 0.75, 1.0, 1.2, 1.5, 1.6])
+    want = np.array([2.0 * _biweight(2.0 * (x - 1.0)) for x in b])
+    want_d = np.array([4.0 * _biweight_prime(2.0 * (x - 1.0)) for x in b])
+    assert np.allclose(est.pdf_exact(b), want, rtol=0, atol=1e-14)
+    assert np.allclose(est.dpdf_exact(b), want_d, rtol=0, atol=1e-14)
+    assert np.all(np.abs(est.pdf(b) - want) <= est.pdf_error_bound + 1e-15)
+    assert np.all(np.abs(est.dpdf(b) - want_d) <= est.dpdf_error_bound + 1e-15)
+    assert isinstance(est.pdf_exact(1.0), float) and est.pdf_exact(1.0) == 1.875
+    assert isinstance(est.pdf(1.0), float)
+    for q in (np.array([]), np.zeros((0, 3))):
+        out = est.pdf_exact(q)
+        assert isinstance(out, np.ndarray) and out.shape == q.shape
+        assert est.dpdf_exact(q).shape == q.shape
