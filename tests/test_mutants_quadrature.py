@@ -170,6 +170,35 @@ def test_finite_scale_resolves_an_oscillating_density(kernel: str, K: float, eps
     assert abs(val[0] - exact) <= err[0] + 2e-15 and err[0] <= 1e-12
 
 
+def _pv_reference(g, K: float, lo: float, hi: float, breaks: tuple[float, ...]) -> float:
+    """PV int g(b)/(1 + bK) db = (1/K)[int (g(b) - g(b_s))/(b - b_s) db + g(b_s) log((hi - b_s)/(b_s - lo))]."""
+    with mpmath.workdps(20):
+        Km, a, c = mpmath.mpf(K), mpmath.mpf(lo), mpmath.mpf(hi)
+        bs = -1 / Km
+        pts = sorted({a, c, bs, *[mpmath.mpf(x) for x in breaks if abs(mpmath.mpf(x) - bs) > 1e-12]})
+        smooth = mpmath.quad(lambda b: (g(b) - g(bs)) / (b - bs), pts)
+        return float((smooth + g(bs) * mpmath.log((c - bs) / (bs - a))) / Km)
+
+
+#: two kinks: poles left of both, between, on each kink, right of both, near each endpoint
+_KINK_POLES = (0.6, 0.9, 1.0, 1.1, 1.25, 1.4, 1.6, 1.95)
+
+
+@pytest.mark.parametrize("poly_degree, singular", [(None, (False, False)), (1, (False, False)), (None, (True, False)),
+                                                   (None, (False, True))])
+def test_principal_value_of_a_density_with_two_kinks(poly_degree, singular) -> None:
+    """f = |b - 1| + |b - 1.4| + b on [0.5, 2]: the Cauchy fast path (kinks inside the shell, beyond
+    it, exactly at the pole), the closed form for polynomial pieces, and the general shell (an
+    endpoint flagged singular), each against mpmath's PV split at the kinks."""
+    f = lambda b: np.abs(b - 1.0) + np.abs(b - 1.4) + b  # noqa: E731
+    g = lambda b: abs(b - 1) + abs(b - mpmath.mpf(1.4)) + b  # noqa: E731
+    K = np.array([-1.0 / p for p in _KINK_POLES])
+    exact = np.array([_pv_reference(g, k, 0.5, 2.0, (1.0, 1.4)) for k in K])
+    val, err = pole_integral(f, K, 0.5, 2.0, (1.0, 1.4), "pv", 0.0, singular, math.inf, poly_degree, error=True)
+    assert np.all(np.abs(val - exact) <= 2e-14 * np.maximum(np.abs(exact), 1.0)), np.abs(val - exact)
+    assert np.all(err <= 1e-12 * np.maximum(np.abs(exact), 1.0))
+
+
 # ----------------------------------------------------------------------------- near_cut
 def test_near_cut_per_kernel() -> None:
     """End of the plain panel at the pole: the whole slot for the Cauchy kernel at eps = 0, b * 1e-20
