@@ -331,3 +331,13 @@ def test_newton_input_ranges() -> None:
         newton_pv(D1, -1.5, max_iter=0)
     with pytest.raises(ValueError, match="tol"):
         newton_pv(D1, -1.5, tol=0.0)
+
+
+def test_newton_stops_at_a_step_of_four_ulp() -> None:
+    """A Newton step of at most 4 ulp of K is at the rounding floor: converged, no new iterate
+    (exactly 4 ulp stops; 5 ulp is taken)."""
+    ulp = float(np.spacing(1.25))
+    res = newton_pv(D1, -1.25, tol=1e-20, grad_fn=lambda k: 4.0 * ulp, hess_fn=lambda k: 1.0)
+    assert (res.converged, res.message, res.iterates) == (True, "step at rounding level", (-1.25,))
+    res = newton_pv(D1, -1.25, tol=1e-20, max_iter=1, grad_fn=lambda k: 5.0 * ulp, hess_fn=lambda k: 1.0)
+    assert res.iterates == (-1.25, -1.25 - 5.0 * ulp) and res.message == "max_iter reached"
