@@ -71,3 +71,14 @@ def test_one_point_estimate_closed_form_exact_and_binned() -> None:
         out = est.pdf_exact(q)
         assert isinstance(out, np.ndarray) and out.shape == q.shape
         assert est.dpdf_exact(q).shape == q.shape
+
+
+def test_default_rtol_and_its_check() -> None:
+    """The binned evaluation's default accuracy target is rtol = 1e-6 (module docstring), and
+    meets_rtol says whether both stored bounds are within it."""
+    est = kde(np.array([0.9, 1.0, 1.3]), 0.25)
+    assert est.rtol == 1e-6 and est.meets_rtol
+    assert est.pdf_error_bound <= 1e-6 * (est.max_pdf_nodes - est.pdf_error_bound)
+    assert est.dpdf_error_bound <= 1e-6 * (est.max_abs_dpdf_nodes - est.dpdf_error_bound)
+    coarse = kde(np.array([0.9, 1.0, 1.3]), 0.25, points_per_bandwidth=2)
+    assert coarse.points_per_bandwidth == 2 and not coarse.meets_rtol
