@@ -305,6 +305,10 @@ def test_nearest_float_root_falls_back_to_k(monkeypatch: pytest.MonkeyPatch) -> 
     assert _nearest_float_root(D1, k) == k + 8.0 * ulp
     monkeypatch.setattr(optimum, "grad", lambda rho, Ks: (Ks - k) - 8.5 * ulp)  # beyond the neighbours
     assert _nearest_float_root(D1, k) == k
+    # noise of 34 ulp on the last neighbour only: with x = -8..8 (ulp) the line has intercept
+    # -3 + 34/17 = -1 and slope 1 + 8 * 34/408 = 5/3 (sum x^2 = 408), root 0.6 ulp -> the float k + 1 ulp
+    monkeypatch.setattr(optimum, "grad", lambda rho, Ks: (Ks - k) - 3.0 * ulp + 34.0 * ulp * (Ks == k + 8.0 * ulp))
+    assert _nearest_float_root(D1, k) == k + ulp
 
 
 @pytest.mark.parametrize("g0, converged", [(1e-15, True), (1.2e-15, False)])
