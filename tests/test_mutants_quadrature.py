@@ -20,7 +20,7 @@ from numerics.optimum import _damped_step, _nearest_float_root, newton_pv
 from numerics.pole_quadrature import pole_integral
 from numerics.pole_quadrature.distance import one_plus_cK, pole_distances
 from numerics.pole_quadrature.rules import composite_rule, gauss_legendre
-from numerics.pole_quadrature.slots import plain_rows
+from numerics.pole_quadrature.slots import log_rows, plain_rows
 
 D1 = numerics.paper_density("D1")  # uniform on [0.5, 1.5]: stationary gains (-2, -2/3)
 
@@ -213,6 +213,27 @@ def test_near_cut_per_kernel() -> None:
     assert np.array_equal(near_cut("reg", 1e-3, K, b), np.array([2.5e-4, 1.25e-4]))
     assert np.array_equal(near_cut("reglog", 8.0, K, b), b)  # eps/(2|K|) beyond the slot: the slot
     assert np.array_equal(near_cut("raw", 1e-30, K, b), b * 1e-20)  # floored at T_FLOOR
+
+
+def test_log_rows_without_a_live_row_is_zero() -> None:
+    """log_rows integrates only rows with b > a > 0: none here, so 0 everywhere (phi never called)."""
+    from numerics.pole_quadrature.rules import DEFAULT_RULE
+
+    def phi_for(rows):
+        raise AssertionError("phi must not be evaluated")
+
+    out = log_rows(phi_for, np.array([0.0, 1.0, 2.0]), np.array([1.0, 1.0, 0.5]), 1.0, DEFAULT_RULE)
+    assert isinstance(out, np.ndarray) and out.shape == (3,) and np.all(out == 0.0)
+
+
+def test_log_rows_skip_rows_at_the_pole() -> None:
+    """A row starting at a = 0 (log t undefined) contributes 0; the others int_a^b dt/t = log(b/a)."""
+    from numerics.pole_quadrature.rules import DEFAULT_RULE
+
+    out = log_rows(lambda rows: (lambda t: 1.0 / t), np.array([0.0, 1e-6, 0.5]), np.array([1.0, 1.0, 4.0]), 1.0,
+                   DEFAULT_RULE)
+    assert out[0] == 0.0
+    assert abs(out[1] - 6.0 * math.log(10.0)) < 1e-13 and abs(out[2] - math.log(8.0)) < 1e-14
 
 
 # ----------------------------------------------------------------------------- objective
