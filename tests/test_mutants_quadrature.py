@@ -215,6 +215,15 @@ def test_near_cut_per_kernel() -> None:
     assert np.array_equal(near_cut("raw", 1e-30, K, b), b * 1e-20)  # floored at T_FLOOR
 
 
+def test_plain_rows_panel_count_per_row() -> None:
+    """Each row gets ceil(length/lam) panels: int_0^b cos(30 t) dt = sin(30 b)/30 for rows of
+    lengths 0.1 and 3 (1 and 30 panels of 8 nodes), and for rows of equal length."""
+    phi_for = lambda rows: (lambda t: np.cos(30.0 * t))  # noqa: E731
+    for b in (np.array([0.1, 3.0]), np.array([3.0, 3.0]), np.array([3.0, 0.0])):
+        out = plain_rows(phi_for, np.zeros(2), b, 0.1, 8)
+        assert np.allclose(out, np.sin(30.0 * b) / 30.0, rtol=0, atol=1e-9), (b, out)
+
+
 def test_log_rows_without_a_live_row_is_zero() -> None:
     """log_rows integrates only rows with b > a > 0: none here, so 0 everywhere (phi never called)."""
     from numerics.pole_quadrature.rules import DEFAULT_RULE
