@@ -224,6 +224,24 @@ def test_plain_rows_panel_count_per_row() -> None:
         assert np.allclose(out, np.sin(30.0 * b) / 30.0, rtol=0, atol=1e-9), (b, out)
 
 
+def test_log_rows_use_ceil_length_over_log_panel_panels() -> None:
+    """Rows of log-length 0.5, 1 and 2.5 with unit log panels: 1, 1 and 3 panels of 14 nodes."""
+    from numerics.pole_quadrature.rules import DEFAULT_RULE
+
+    seen = []
+
+    def phi_for(rows):
+        def phi(t):
+            seen.append(t.shape)
+            return 1.0 / t
+        return phi
+
+    b = np.exp(np.array([0.5, 1.0, 2.5]))
+    out = log_rows(phi_for, np.ones(3), b, 1.0, DEFAULT_RULE)
+    assert sorted(seen) == [(1, 42), (2, 14)]
+    assert np.allclose(out, [0.5, 1.0, 2.5], rtol=0, atol=1e-14)
+
+
 def test_log_rows_without_a_live_row_is_zero() -> None:
     """log_rows integrates only rows with b > a > 0: none here, so 0 everywhere (phi never called)."""
     from numerics.pole_quadrature.rules import DEFAULT_RULE
