@@ -242,6 +242,31 @@ def test_log_rows_use_ceil_length_over_log_panel_panels() -> None:
     assert np.allclose(out, [0.5, 1.0, 2.5], rtol=0, atol=1e-14)
 
 
+def test_segment_node_counts() -> None:
+    """segment: 'plain' uses 2 panels when f has no length scale (at least 2, none longer than lam);
+    'log' uses ceil(log(b/a)) unit panels up to min(b, lam), then plain panels of length <= lam."""
+    from numerics.pole_quadrature.rules import DEFAULT_RULE
+    from numerics.pole_quadrature.slots import segment
+
+    seen = []
+
+    def phi_for(rows):
+        def phi(t):
+            seen.append(t.shape[1])
+            return 1.0 / t
+        return phi
+
+    a, b = np.array([1.0, 1.0]), np.array([math.exp(0.5), math.exp(0.25)])
+    out = segment("plain", phi_for, a, b, rule=DEFAULT_RULE)
+    assert seen == [28] and np.allclose(out, [0.5, 0.25], rtol=0, atol=1e-14)
+    seen.clear()
+    out = segment("log", phi_for, a, b, rule=DEFAULT_RULE)
+    assert seen == [14] and np.allclose(out, [0.5, 0.25], rtol=0, atol=1e-15)
+    seen.clear()
+    out = segment("log", phi_for, a, np.array([4.0, 4.0]), lam=2.0, rule=DEFAULT_RULE)  # log on [1, 2], plain on [2, 4]
+    assert seen == [14, 28] and np.allclose(out, [math.log(4.0)] * 2, rtol=0, atol=1e-14)
+
+
 def test_log_rows_without_a_live_row_is_zero() -> None:
     """log_rows integrates only rows with b > a > 0: none here, so 0 everywhere (phi never called)."""
     from numerics.pole_quadrature.rules import DEFAULT_RULE
