@@ -222,6 +222,19 @@ def test_plain_rows_panel_count_per_row() -> None:
     for b in (np.array([0.1, 3.0]), np.array([3.0, 3.0]), np.array([3.0, 0.0])):
         out = plain_rows(phi_for, np.zeros(2), b, 0.1, 8)
         assert np.allclose(out, np.sin(30.0 * b) / 30.0, rtol=0, atol=1e-9), (b, out)
+    seen = []
+
+    def spy(rows):
+        def phi(t):
+            seen.append(t.shape)
+            return np.ones_like(t)
+        return phi
+
+    plain_rows(spy, np.zeros(3), np.array([0.05, 0.1, 0.25]), 0.1, 8)  # 1, 1 and 3 panels
+    assert sorted(seen) == [(1, 24), (2, 8)]
+    seen.clear()
+    plain_rows(spy, np.zeros(2), np.array([0.05, 7.0]), math.inf, 8)  # no length scale: one panel each
+    assert seen == [(2, 8)]
 
 
 def test_log_rows_use_ceil_length_over_log_panel_panels() -> None:
