@@ -431,3 +431,14 @@ def test_newton_stops_at_a_step_of_four_ulp() -> None:
     assert (res.converged, res.message, res.iterates) == (True, "step at rounding level", (-1.25,))
     res = newton_pv(D1, -1.25, tol=1e-20, max_iter=1, grad_fn=lambda k: 5.0 * ulp, hess_fn=lambda k: 1.0)
     assert res.iterates == (-1.25, -1.25 - 5.0 * ulp) and res.message == "max_iter reached"
+
+
+def test_k_star_of_a_uniform_density_away_from_one() -> None:
+    """Uniform on [2, 3]: the PV condition (1/L) PV int b/(1 + bK) db = 0 reads K = log|(1 + 3K)/(1 + 2K)|
+    (closed form of the integral), solved by mpmath with the pole inside (2, 3)."""
+    rho = numerics.uniform(2.0, 3.0)
+    res = numerics.k_star(rho)
+    with mpmath.workdps(30):
+        ref = mpmath.findroot(lambda k: k - mpmath.log(abs((1 + 3 * k) / (1 + 2 * k))), (-0.4, -0.35), solver="anderson")
+    assert 2.0 < res.b_sing < 3.0 and res.hessian > 0
+    assert abs(res.k_star - float(ref)) <= 4e-15 * abs(float(ref))
