@@ -383,6 +383,10 @@ def test_nearest_float_root_falls_back_to_k(monkeypatch: pytest.MonkeyPatch) -> 
     ulp = float(np.spacing(1.25))
     monkeypatch.setattr(optimum, "grad", lambda rho, Ks: np.full(np.shape(Ks), 1.0))  # slope 0
     assert _nearest_float_root(D1, k) == k
+    monkeypatch.setattr(optimum, "grad", lambda rho, Ks: -(Ks - k))  # slope -1 (a maximum of J), root at k
+    assert _nearest_float_root(D1, k) == k
+    monkeypatch.setattr(optimum, "grad", lambda rho, Ks: -(Ks - k) + 2.0 * ulp)  # slope -1, root 2 ulp away: ignored
+    assert _nearest_float_root(D1, k) == k
     monkeypatch.setattr(optimum, "grad", lambda rho, Ks: (Ks - k) - 1.0)  # root one unit away
     assert _nearest_float_root(D1, k) == k
     monkeypatch.setattr(optimum, "grad", lambda rho, Ks: (Ks - k) - 3.0 * ulp)  # root 3 ulp above k
