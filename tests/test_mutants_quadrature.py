@@ -253,6 +253,10 @@ def test_log_rows_use_ceil_length_over_log_panel_panels() -> None:
     out = log_rows(phi_for, np.ones(3), b, 1.0, DEFAULT_RULE)
     assert sorted(seen) == [(1, 42), (2, 14)]
     assert np.allclose(out, [0.5, 1.0, 2.5], rtol=0, atol=1e-14)
+    seen.clear()
+    out = log_rows(phi_for, np.ones(3), b, 0.5, DEFAULT_RULE)  # half-unit panels: 1, 2 and 5
+    assert sorted(seen) == [(1, 14), (1, 28), (1, 70)]
+    assert np.allclose(out, [0.5, 1.0, 2.5], rtol=0, atol=1e-14)
 
 
 def test_segment_node_counts() -> None:
