@@ -199,6 +199,23 @@ def test_principal_value_of_a_density_with_two_kinks(poly_degree, singular) -> N
     assert np.all(err <= 1e-12 * np.maximum(np.abs(exact), 1.0))
 
 
+def test_pv_poly_coefficients_and_degree_range() -> None:
+    """piece_coefficients: a_0..a_deg of f in t = (b - m)/w; b^2 on [0, 2] is (1 + t)^2 = 1 + 2t + t^2.
+    pv_inside_poly takes degrees 0..MAX_DEGREE = 4 only."""
+    from numerics.pole_quadrature.pv_poly import piece_coefficients, pv_inside_poly
+
+    a = piece_coefficients(lambda b: b * b, 0.0, 2.0, 2)
+    assert a.shape == (3,) and np.allclose(a, [1.0, 2.0, 1.0], rtol=0, atol=1e-14)
+    assert piece_coefficients(lambda b: b * b, 0.0, 2.0, 4).shape == (5,)
+    K = np.array([-1.0 / 0.8])
+    f4 = lambda b: b**4  # noqa: E731
+    exact = _pv_reference(lambda b: b**4, float(K[0]), 0.5, 1.5, ())
+    assert abs(pv_inside_poly(f4, K, 0.5, 1.5, (), 4)[0] - exact) < 1e-13
+    for deg in (5, -1):
+        with pytest.raises(ValueError, match=r"deg must lie in \[0, 4\]"):
+            pv_inside_poly(f4, K, 0.5, 1.5, (), deg)
+
+
 # ----------------------------------------------------------------------------- near_cut
 def test_near_cut_per_kernel() -> None:
     """End of the plain panel at the pole: the whole slot for the Cauchy kernel at eps = 0, b * 1e-20
