@@ -7,14 +7,12 @@ expected value below follows from that by hand.
 
 from __future__ import annotations
 
-import math
-from fractions import Fraction
 
 import numpy as np
 import pytest
 
 import numerics
-from numerics.kde import kde, order_s_kernel
+from numerics.kde import kde
 from numerics.kde.sup_norm import sup_errors
 
 D1 = numerics.paper_density("D1")  # uniform on [0.5, 1.5]: pdf 1, pdf' 0 inside
