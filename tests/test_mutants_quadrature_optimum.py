@@ -117,6 +117,9 @@ def test_nearest_float_root_falls_back_to_k(monkeypatch: pytest.MonkeyPatch) -> 
     # -3 + 34/17 = -1 and slope 1 + 8 * 34/408 = 5/3 (sum x^2 = 408), root 0.6 ulp -> the float k + 1 ulp
     monkeypatch.setattr(optimum, "grad", lambda rho, Ks: (Ks - k) - 3.0 * ulp + 34.0 * ulp * (Ks == k + 8.0 * ulp))
     assert _nearest_float_root(D1, k) == k + ulp
+    # noise 40 ulp: intercept -3 + 40/17, slope 1 + 320/408, root 0.363 ulp -> k itself
+    monkeypatch.setattr(optimum, "grad", lambda rho, Ks: (Ks - k) - 3.0 * ulp + 40.0 * ulp * (Ks == k + 8.0 * ulp))
+    assert _nearest_float_root(D1, k) == k
 
 
 @pytest.mark.parametrize("g0, converged", [(1e-15, True), (1.2e-15, False)])
