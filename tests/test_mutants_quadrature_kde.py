@@ -80,3 +80,13 @@ def test_default_rtol_and_its_check() -> None:
     assert est.dpdf_error_bound <= 1e-6 * (est.max_abs_dpdf_nodes - est.dpdf_error_bound)
     coarse = kde(np.array([0.9, 1.0, 1.3]), 0.25, points_per_bandwidth=2)
     assert coarse.points_per_bandwidth == 2 and not coarse.meets_rtol
+
+
+def test_sup_abs_of_the_top_derivative_is_its_constant() -> None:
+    """The biweight 15/16 (1 - t^2)^2 has degree 4: kappa'''' = 15/16 * 24 = 22.5 everywhere on [-1, 1]
+    (an upper bound, tight up to its 1e-12 rounding margin), and kappa^(5) = 0."""
+    from numerics.kde import order_s_kernel
+
+    k = order_s_kernel(2)
+    assert 22.5 <= k.sup_abs(4) <= 22.5 * (1.0 + 1e-11)
+    assert k.sup_abs(5) == 0.0
