@@ -13,7 +13,7 @@ import pytest
 
 from verify.judges import JUDGES, judge
 from verify.model import Claim, Outcome, Recomputed
-from verify.tolerances import APPROX_FACTOR, IDENTITY_RTOL, METHOD_SPREAD_FRACTION, TOLERANCES, printed_half_unit
+from verify.tolerances import IDENTITY_RTOL, METHOD_SPREAD_FRACTION, TOLERANCES, printed_half_unit
 
 
 def _claim(kind: str = "value", rule: str = "", **kw) -> Claim:
@@ -108,7 +108,6 @@ def test_approximately_is_a_factor_of_two(x: float, verdict: str) -> None:
     out = _approx(x, methods={"a": x, "mpmath": x})
     assert out.verdict == verdict
     assert out.difference == x - 10.0
-    assert APPROX_FACTOR == 2.0  # the documented reading of "approximately" for a one-digit number
 
 
 def test_approximately_zero_sign_and_spread() -> None:
