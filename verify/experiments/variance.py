@@ -9,8 +9,8 @@ geometric grid:
   (numerics.estimators.paired_psi) on the SAME draws; the estimate is the mean over runs.
   One draw of shape (n_seeds, M) per density serves every eps: the eps-free parts of both
   estimators (1 + BK, the pairing weights rho(B), rho(B_bar)) are computed once per draw and every
-  eps of the grid is evaluated at once as an (eps, sample) array, in seed chunks that bound memory
-  (:func:`mc_moments`; the same values as naive_psi / paired_psi eps by eps).
+  eps of the grid is evaluated on cache-sized blocks of samples whose moments are merged exactly
+  (:func:`mc_moments`; the values of naive_psi / paired_psi eps by eps, to rounding).
 * Quadrature: the exact variances by graded Gauss-Legendre (numerics.estimators.estimator_moments),
   a deterministic second method.
 * Theory: the leading term pi rho(b_sing(K*)) / (2 |K*|^3 eps) of thm:variance-scaling-naive-estimator.
@@ -51,7 +51,7 @@ import numerics
 from numerics.estimators import estimator_moments
 from numerics.streams import DirectStream
 from verify.experiments.mp_gaps import disagreement
-from verify.experiments.variance_mc import CHUNK_ELEMENTS, mc_moments
+from verify.experiments.variance_mc import mc_moments
 from verify.experiments.variance_reference import EXACT_AGREEMENT, leading_constant, naive_variances, paired_variances
 from verify.experiments.stats import ScalarEstimate, SlopeEstimate, bootstrap_slope, bootstrap_statistic, loglog_slope, seed_sequence
 from verify.readings import ReadingFamily, judge_family, reproduced
@@ -200,8 +200,7 @@ def run_variance(mode: str = "quick", seed: int = 0, *, n_seeds: int | None = No
     g_e = np.empty((nd, eps_p.size))
     ks = np.empty(nd)
     lead = np.empty(nd)
-    per_row = m * max(eps.size, eps_p.size)
-    rows = max(1, CHUNK_ELEMENTS // per_row) if vectorized else 1
+    rows = ns if vectorized else 1
     for i, name in enumerate(densities):
         rho = numerics.paper_density(name)
         kr = numerics.k_star(rho)
@@ -209,7 +208,7 @@ def run_variance(mode: str = "quick", seed: int = 0, *, n_seeds: int | None = No
         ks[i] = k
         lead[i] = math.pi * float(rho.pdf(kr.b_sing)) / (2.0 * abs(k) ** 3)
         B = DirectStream(rho, seed_sequence(seed, EXPERIMENT_KEY, i), n_seeds=ns).draw(m)
-        for r0 in range(0, ns, rows):  # memory chunks of seeds (all seeds at once in quick mode)
+        for r0 in range(0, ns, rows):  # every seed in one call (vectorized) or one at a time
             sl = slice(r0, r0 + rows)
             mc_n[i, sl], mc_p[i, sl], mc_pm[i, sl] = mc_moments(B[sl], k, eps, eps_p, rho)
         del B
