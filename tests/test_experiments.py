@@ -200,3 +200,31 @@ def test_figures_written(ctx, tmp_path):
     for p in paths:
         head = p.read_bytes()[:8]
         assert head == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000
+
+
+# ------------------------------------------------------------------ prefetch (the full audit's background runs)
+def _fake_experiment(mode, seed=None):
+    import os
+
+    return (mode, os.getpid())
+
+
+def test_prefetch_runs_in_a_worker_and_cached_run_waits_for_it(monkeypatch):
+    import os
+
+    import verify.experiments as ex
+    from verify.model import AuditContext
+
+    monkeypatch.setitem(ex.EXPERIMENTS, "sm6", (__name__, "_fake_experiment"))
+    monkeypatch.setattr(ex, "run_all", lambda *a, **k: pytest.fail("run_all: the prefetched run was not used"))
+    ctx = AuditContext("full", seed=3)
+    try:
+        ex.prefetch(ctx, ("sm6",))
+        assert ctx.started(("verify.experiments", "sm6", "full", 3))
+        mode, pid = ex.cached_run(ctx, "sm6")
+        assert mode == "full" and pid != os.getpid()
+        assert ex.cached_run(ctx, "sm6") == (mode, pid)  # cached: one run
+    finally:
+        ctx.close()
+    with pytest.raises(ValueError, match="names must be drawn from"):
+        ex.prefetch(AuditContext("full"), ("nope",))

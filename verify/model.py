@@ -132,6 +132,10 @@ class AuditContext:
                 return
         self._futures[key] = self._executor.submit(fn, *args)
 
+    def started(self, key: Any) -> bool:
+        """Whether ``key`` is being computed by a background worker (:meth:`background`)."""
+        return key in self._futures
+
     def close(self) -> None:
         """Shut down the background worker (pending work is cancelled)."""
         if self._executor is not None:

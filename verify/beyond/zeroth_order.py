@@ -324,6 +324,11 @@ def run_comparison(mode: str = "quick", seed: int = 0, *, densities: tuple[str, 
     return ComparisonResult(st, int(seed), tuple(densities), tuple(methods), runs, consts, zcs, time.perf_counter() - t0)
 
 
+def prefetch(ctx: Any) -> None:
+    """Start :func:`run_comparison` for ``ctx.mode`` / ``ctx.seed`` in the context's background workers."""
+    ctx.background(("beyond.zeroth_order", ctx.mode, ctx.seed), run_comparison, ctx.mode, ctx.seed)
+
+
 def cached_comparison(ctx: Any) -> ComparisonResult:
     """One :func:`run_comparison` per (mode, seed) shared by every claim of an audit (AuditContext cache)."""
     return ctx.cached(("beyond.zeroth_order", ctx.mode, ctx.seed), lambda: run_comparison(ctx.mode, ctx.seed))

@@ -79,6 +79,21 @@ def _fail(msg: str) -> int:
     return 2
 
 
+def _start_paper_scale_runs(ctx: object) -> None:
+    """The whole full audit: start the paper-scale runs in the two background workers before the
+    proofs_checks suites, longest first (CPU seconds, 2-core machine: plugin 42, asymptotics 35, the
+    section 5.1 comparison 23, sm5 19, sgd 14, variance 8), so that they overlap each other and the
+    claims of the main process instead of starting, all at once, when the first of them is read."""
+    from verify.beyond import zeroth_order
+    from verify.claims._sources import prefetch as prefetch_suites
+    from verify.experiments import prefetch as prefetch_experiments
+
+    prefetch_experiments(ctx, ("plugin",))
+    prefetch_suites(ctx, ["asymptotics"])
+    zeroth_order.prefetch(ctx)
+    prefetch_experiments(ctx)  # the others (a started one is not started again)
+
+
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     """Run the audit (or ``--list``) for the parsed ``args``; returns the exit status."""
     if args.list:
@@ -103,6 +118,8 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
 
         claims, stale = anchors.resolve_all(claims, paper)
         ctx = AuditContext(mode="full" if args.full else "quick", seed=args.seed, dps=args.dps)
+        if args.full and not args.claim:
+            _start_paper_scale_runs(ctx)
         res = run_audit(claims, ctx, progress=Progress(enabled=not args.quiet), stale=stale)
         if args.quiet:
             c = res.counts()

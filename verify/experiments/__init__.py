@@ -22,12 +22,13 @@ from __future__ import annotations
 import importlib
 from typing import Any, Optional
 
-__all__ = ["EXPERIMENTS", "PARALLEL_WORKERS", "cached_run", "run_all", "covers"]
+__all__ = ["EXPERIMENTS", "PARALLEL_WORKERS", "cached_run", "prefetch", "run_all", "covers"]
 
 #: worker processes for the full-scale runs (the brief's machine has 2 cores)
 PARALLEL_WORKERS = 2
-#: longest first, so that the pool stays busy
-_ORDER = ("plugin", "sgd", "variance", "sm5", "sm6")
+#: longest first, so that the pool stays busy (full mode, 2 cores: plugin 42 s, sm5 19 s, sgd 14 s,
+#: variance 8 s, sm6 1 s of CPU)
+_ORDER = ("plugin", "sm5", "sgd", "variance", "sm6")
 
 #: experiment name -> (module, entry point)
 EXPERIMENTS: dict[str, tuple[str, str]] = {
@@ -74,15 +75,28 @@ def run_all(mode: str, seed: int = 0, workers: int = PARALLEL_WORKERS) -> dict[s
         return res
 
 
+def prefetch(ctx: Any, names: tuple[str, ...] = _ORDER) -> None:
+    """Start the experiments ``names`` (default: every one) of ``ctx.mode`` / ``ctx.seed`` in the context's background workers
+    (:meth:`~verify.model.AuditContext.background`), longest first; a later :func:`cached_run` waits
+    for its own run only.  The audit calls it in full mode before the suites start, so the
+    paper-scale runs share the two workers with the proofs_checks suites while the other claims
+    run; a no-op when the context is not parallel."""
+    for n in names:
+        if n not in EXPERIMENTS:
+            raise ValueError(f"names must be drawn from {sorted(EXPERIMENTS)}, got {n!r}")
+        ctx.background(_key(n, ctx.mode, ctx.seed), _run_one, n, ctx.mode, ctx.seed)
+
+
 def cached_run(ctx: Any, name: str) -> Any:
     """The result of experiment ``name`` for ``ctx.mode`` / ``ctx.seed``, computed once per context.
 
-    In full mode the first request runs ALL experiments in :data:`PARALLEL_WORKERS` processes
-    (the paper-scale runs take minutes each) and caches every result."""
+    Started by :func:`prefetch`: waits for that run.  Otherwise, in full mode, the first request
+    runs ALL experiments in :data:`PARALLEL_WORKERS` processes (the paper-scale runs take minutes
+    each) and caches every result."""
     if name not in EXPERIMENTS:
         raise ValueError(f"name must be one of {sorted(EXPERIMENTS)}, got {name!r}")
     key = _key(name, ctx.mode, ctx.seed)
-    if ctx.mode == "full" and key not in ctx.cache and PARALLEL_WORKERS > 1:
+    if ctx.mode == "full" and key not in ctx.cache and not ctx.started(key) and PARALLEL_WORKERS > 1:
         for n, res in run_all(ctx.mode, ctx.seed).items():
             k = _key(n, ctx.mode, ctx.seed)
             if k not in ctx.cache:
