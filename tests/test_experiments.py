@@ -228,3 +228,40 @@ def test_prefetch_runs_in_a_worker_and_cached_run_waits_for_it(monkeypatch):
         ctx.close()
     with pytest.raises(ValueError, match="names must be drawn from"):
         ex.prefetch(AuditContext("full"), ("nope",))
+
+
+# ------------------------------------------------------------------ the vectorized bootstrap statistics
+def test_batch_statistics_equal_their_one_row_definitions():
+    """batch_slopes = np.polyfit row by row (NaN points dropped; < 2 points -> NaN); resampled_median =
+    np.median over the resampled seeds (the same bits, odd and even n); _envelope_n of a batch of curves
+    = the curves one by one (both definitions of N(eta))."""
+    from verify.experiments.stats import batch_slopes, resampled_median
+
+    rng = np.random.default_rng(11)
+    lx = np.log10(np.geomspace(1, 1e3, 9))
+    ly = 0.7 * lx + rng.standard_normal((40, 9))
+    ly[rng.random(ly.shape) < 0.3] = np.nan
+    ly[0, 1:] = np.nan  # one point only
+    got = batch_slopes(lx, ly)
+    for row, g in zip(ly, got):
+        ok = np.isfinite(row)
+        if ok.sum() < 2:
+            assert np.isnan(g)
+        else:  # polyfit's scaled lstsq and the centred sums agree to rounding
+            assert g == pytest.approx(np.polyfit(lx[ok], row[ok], 1)[0], rel=1e-12, abs=1e-12)
+    for n in (7, 12):
+        Y = rng.random((n, 5))
+        idx = rng.integers(0, n, (30, n))
+        assert np.array_equal(resampled_median(Y, idx), np.median(Y[idx], axis=-2))
+    G = np.abs(rng.standard_normal((6, 50))) * np.geomspace(1, 1e-3, 50)
+    etas = np.geomspace(1e-3, 1.0, 7)
+    ns = np.arange(1, 51)
+    for env in (True, False):
+        batch = sgd_rate._envelope_n(G, etas, ns, env)
+        for g, b in zip(G, batch):
+            one = sgd_rate._envelope_n(g, etas, ns, env)
+            assert np.array_equal(one, b, equal_nan=True)
+            gs = np.maximum.accumulate(g[::-1])[::-1] if env else g
+            for e, v in zip(etas, one):  # the definition, directly
+                hit = np.nonzero(gs <= e)[0]
+                assert (np.isnan(v) and hit.size == 0) or v == ns[hit[0]]

@@ -40,7 +40,7 @@ import numpy as np
 import numerics
 from numerics.algorithms import paired_estimator, robbins_monro
 from numerics.streams import DirectStream
-from verify.experiments.stats import ScalarEstimate, SlopeEstimate, bootstrap_slope, bootstrap_statistic, loglog_slope, seed_sequence
+from verify.experiments.stats import ScalarEstimate, SlopeEstimate, batch_slopes, bootstrap_slope, resampled_median, bootstrap_statistic, loglog_slope, seed_sequence
 
 __all__ = [
     "DENSITIES",
@@ -220,15 +220,19 @@ def gap_slope(r: SGDResult, density: str, averaging: str = "tail", gap: str = "q
 
 def _envelope_n(G: np.ndarray, etas: np.ndarray, n: np.ndarray, envelope: bool = True) -> np.ndarray:
     """N(eta) = min{n: G(m) <= eta for all m >= n} (envelope) or min{n: G(n) <= eta} (first passage);
-    G[j] is the gap at n[j].  nan where never reached."""
+    G[..., j] is the gap at n[j] (leading axes: curves, e.g. bootstrap resamples).  nan where never
+    reached.  Shape (..., len(etas))."""
+    G = np.asarray(G, dtype=float)
+    p = G.shape[-1]
     if envelope:
-        env = np.maximum.accumulate(G[::-1])[::-1]  # sup_{m >= n} G(m), nonincreasing
-        idx = np.searchsorted(-env, -etas, side="left")  # first n with env <= eta
-        ok = idx < G.size
-        return np.where(ok, n[np.minimum(idx, G.size - 1)].astype(float), np.nan)
-    below = G[None, :] <= etas[:, None]
-    hit = below.any(axis=1)
-    return np.where(hit, n[below.argmax(axis=1)].astype(float), np.nan)
+        env = np.maximum.accumulate(G[..., ::-1], axis=-1)[..., ::-1]  # sup_{m >= n} G(m), nonincreasing
+        idx = np.sum(env[..., None, :] > etas[:, None], axis=-1)  # first n with env <= eta
+        ok = idx < p
+    else:
+        below = G[..., None, :] <= etas[:, None]
+        ok = below.any(axis=-1)
+        idx = below.argmax(axis=-1)
+    return np.where(ok, n[np.minimum(idx, p - 1)].astype(float), np.nan)
 
 
 def eta_grid(r: SGDResult, density: str, decades: float = ETA_DECADES, n_eta: int = N_ETA, aggregate: str = "median") -> np.ndarray:
@@ -264,14 +268,15 @@ def sample_complexity_slope(r: SGDResult, density: str, *, aggregate: str = "med
     ok = np.isfinite(Ns)
     fit = loglog_slope(etas[ok], Ns[ok])
 
-    def stat(idx: np.ndarray) -> float:
-        n = _envelope_n(_aggregate(A[idx], aggregate), etas, r.dense, envelope)
-        m = np.isfinite(n)
-        return float(np.polyfit(np.log10(etas[m]), np.log10(n[m]), 1)[0]) if m.sum() >= 2 else math.nan
+    le = np.log10(etas)
+
+    def stat(idx: np.ndarray) -> np.ndarray:  # every resample at once: idx (..., n_seeds)
+        agg = resampled_median(A, idx) if aggregate == "median" else np.mean(A[idx], axis=-2)
+        return batch_slopes(le, np.log10(_envelope_n(agg, etas, r.dense, envelope)))
 
     from verify.experiments.stats import _bootstrap_ci  # one implementation of the seed bootstrap
 
-    ci = _bootstrap_ci(A.shape[0], stat, seed_sequence(r.seed, EXPERIMENT_KEY, 200 + i), n_resamples)
+    ci = _bootstrap_ci(A.shape[0], stat, seed_sequence(r.seed, EXPERIMENT_KEY, 200 + i), n_resamples, vectorized=True)
     return SlopeEstimate(fit.slope, ci, (float(etas[ok].min()), float(etas[ok].max())), int(ok.sum()), A.shape[0], aggregate)
 
 
@@ -314,24 +319,19 @@ def gap_definition_agreement(r: SGDResult, density: str) -> dict[str, float]:
 
 # ------------------------------------------------------------------ median over densities
 def _slope_stat(r: SGDResult, density: str, which: str):
-    """idx -> slope of the resampled seeds for one density ('gap' or 'N')."""
+    """idx -> slope of the resampled seeds for one density ('gap' or 'N'); idx has shape (..., n_seeds)
+    (a batch of resamples) and the result shape (...)."""
     i = r.index(density)
     if which == "gap":
         lo, hi = r.settings.fit_range
         m = (r.checkpoints >= lo * (1 - 1e-9)) & (r.checkpoints <= hi * (1 + 1e-9))
         x = np.log10(r.checkpoints[m])
         Y = r.gap_tail[i][:, m]
-        return lambda idx: float(np.polyfit(x, np.log10(np.median(Y[idx], axis=0)), 1)[0])
+        return lambda idx: batch_slopes(x, np.log10(resampled_median(Y, idx)))
     A = r.tail_dense[i]
     etas = eta_grid(r, density)
     le = np.log10(etas)
-
-    def f(idx: np.ndarray) -> float:
-        n = _envelope_n(np.median(A[idx], axis=0), etas, r.dense, True)
-        ok = np.isfinite(n)
-        return float(np.polyfit(le[ok], np.log10(n[ok]), 1)[0]) if ok.sum() >= 2 else math.nan
-
-    return f
+    return lambda idx: batch_slopes(le, np.log10(_envelope_n(resampled_median(A, idx), etas, r.dense, True)))
 
 
 def median_over_densities(r: SGDResult, which: str, n_resamples: int = 1000) -> ScalarEstimate:
@@ -346,8 +346,12 @@ def median_over_densities(r: SGDResult, which: str, n_resamples: int = 1000) -> 
     full = np.arange(r.n_seeds)
     value = float(np.median([s(full) for s in stats]))
     rng = np.random.Generator(np.random.PCG64(seed_sequence(r.seed, EXPERIMENT_KEY, 500 + (which == "N"))))
-    res = scipy.stats.bootstrap(tuple(full for _ in stats), lambda *idx: float(np.median([s(np.asarray(j, dtype=int)) for s, j in zip(stats, idx)])),
-                                vectorized=False, paired=False, n_resamples=n_resamples, confidence_level=0.95, method="percentile", rng=rng)
+
+    def stat(*idx: np.ndarray, axis: int = -1) -> np.ndarray:  # every resample at once (the same draws as one by one)
+        return np.median(np.stack([s(np.asarray(j, dtype=int)) for s, j in zip(stats, idx)]), axis=0)
+
+    res = scipy.stats.bootstrap(tuple(full for _ in stats), stat, vectorized=True, paired=False, n_resamples=n_resamples,
+                                confidence_level=0.95, method="percentile", rng=rng)
     return ScalarEstimate(value, (float(res.confidence_interval.low), float(res.confidence_interval.high)), r.n_seeds)
 
 
