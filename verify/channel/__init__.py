@@ -44,21 +44,32 @@ Example
 
 from __future__ import annotations
 
-from verify.channel.analysis import (
-    DEFAULT_ETA,
-    DELTA_GRID_FRACTIONS,
-    DELTA_RULE,
-    MU0_FRACTION,
-    TAU_FRACTION,
-    ChannelReport,
-    DeltaChoice,
-    analyze,
-    recommend_delta,
-)
-from verify.channel.learning import learn
-from verify.channel.report import summary_text, to_json_dict, write_json, write_markdown
-from verify.channel.source import Channel, build_channel
-from verify.channel.spec import FAMILIES, ChannelSpec, SpecError, load_gains, parse_spec
+import importlib
+from typing import Any
+
+#: public name -> the submodule that defines it; imported on first use (PEP 562), so that importing
+#: verify.channel.defaults (the CLI's parser) does not import numerics and scipy.stats
+_WHERE = {
+    **dict.fromkeys(("DEFAULT_ETA", "DELTA_GRID_FRACTIONS", "DELTA_RULE", "MU0_FRACTION", "TAU_FRACTION", "ChannelReport",
+                     "DeltaChoice", "analyze", "recommend_delta"), "analysis"),
+    "learn": "learning",
+    **dict.fromkeys(("summary_text", "to_json_dict", "write_json", "write_markdown"), "report"),
+    **dict.fromkeys(("Channel", "build_channel"), "source"),
+    **dict.fromkeys(("FAMILIES", "ChannelSpec", "SpecError", "load_gains", "parse_spec"), "spec"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _WHERE:
+        value = getattr(importlib.import_module(f"verify.channel.{_WHERE[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'verify.channel' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_WHERE))
+
 
 __all__ = [
     "SpecError",

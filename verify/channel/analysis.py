@@ -19,6 +19,8 @@ Example
 
 from __future__ import annotations
 
+from verify.channel.defaults import DEFAULT_ETA
+
 import math
 import time
 from dataclasses import dataclass
@@ -44,7 +46,6 @@ DELTA_RULE = (
     "(i) mu0(delta) >= H(K*)/2, (ii) tau over N_delta >= 0.25 tau(K*) and (iii) L0(delta) finite "
     "(no pole of N_delta on a kink of rho)"
 )
-DEFAULT_ETA = 1e-2
 #: K-grid points over N_delta for the sup of Var[psi~] (as verify.experiments.guarantee_ratios)
 VARIANCE_GRID = 33
 

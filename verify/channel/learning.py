@@ -13,6 +13,8 @@ Example
 
 from __future__ import annotations
 
+from verify.channel.defaults import DEFAULT_MAX_SAMPLES
+
 import math
 import time
 from typing import Any, Optional
@@ -26,8 +28,6 @@ from verify.experiments.stats import mean_interval
 
 __all__ = ["DEFAULT_MAX_SAMPLES", "START_RULE", "start_gains", "learn"]
 
-#: default per-run sample cap for --learn (each of Algorithm 1 and 2)
-DEFAULT_MAX_SAMPLES = 10**7
 
 
 def _gap_row(rho: Any, eta: float, K: np.ndarray, j_star: float, seed: int) -> dict:

@@ -32,6 +32,8 @@ Example
 
 from __future__ import annotations
 
+from verify.channel.defaults import DEFAULT_RESAMPLES
+
 import math
 import warnings
 from dataclasses import dataclass
@@ -48,7 +50,6 @@ __all__ = ["GRID", "BCA_MAX_N", "DEFAULT_RESAMPLES", "QuantityInterval", "Uncert
 GRID = 129
 #: BCa needs a jackknife of n statistics of n - 1 gains (O(n^2) memory): percentile above this n
 BCA_MAX_N = 4000
-DEFAULT_RESAMPLES = 400
 
 
 @dataclass(frozen=True)

@@ -21,9 +21,7 @@ import sys
 import traceback
 from typing import Any, Optional
 
-from verify.channel.analysis import DEFAULT_ETA
-from verify.channel.learning import DEFAULT_MAX_SAMPLES
-from verify.channel.uncertainty import DEFAULT_RESAMPLES
+from verify.channel.defaults import DEFAULT_ETA, DEFAULT_MAX_SAMPLES, DEFAULT_RESAMPLES
 
 __all__ = ["add_parser", "run"]
 
