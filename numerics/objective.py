@@ -146,7 +146,7 @@ def grad(rho: Density, K: ArrayLike, eps: float = 0.0) -> ArrayLike:
             e = -1.0 / k[edge]
             bad = rho.pdf(np.where(np.abs(e - rho.lo) < np.abs(e - rho.hi), rho.lo, rho.hi)) != 0
             if np.any(bad):
-                kb = k[edge][bad][0]
+                kb = float(k[edge][bad][0])
                 raise ValueError(
                     f"K = {kb!r} puts the pole b_sing = -1/K on the support endpoint {-1.0 / kb!r} where rho > 0: "
                     "dJ/dK diverges there (valid range: poles strictly inside (b_min, b_max), or outside it)"
