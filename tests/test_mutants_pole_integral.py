@@ -175,11 +175,9 @@ def test_pole_on_an_endpoint_singular_far_end(at_lo) -> None:
         _bounds(got, err, ref)
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError,
-                   reason="bug: a pole just below lo whose rounded -1/K equals lo (lo = 0.8, K = -1.25: the pole is "
-                          "4.4e-17 below 0.8) is outside, but _outside tests bs < lo on the rounded pole and takes "
-                          "the distance from hi: a negative slot start, log of it, NaN, ValueError")
 def test_pole_rounding_onto_lo_from_below() -> None:
+    """A pole just below lo whose rounded -1/K equals lo (lo = 0.8, K = -1.25: the pole is 4.4e-17 below
+    0.8) is outside: its side is read from the error-free distance (it crashed with a NaN slot before)."""
     lo, hi, K = 0.8, 2.0, -1.25
     assert -1.0 / K == lo and 1 + Fraction(lo) * Fraction(K) < 0  # the float 0.8 is above 1/1.25: pole below lo
     got = pole_integral(lambda b: 1.0 + b, np.array([K]), lo, hi, (), "log")  # f not symmetric about the pole

@@ -159,10 +159,11 @@ def _inside_general(p: _Problem, K: np.ndarray, bs: np.ndarray, d_lo: np.ndarray
     return total
 
 
-def _outside_near(p: _Problem, K: np.ndarray, bs: np.ndarray, dmin: np.ndarray) -> np.ndarray:
-    """Pole outside, within one support length: logarithmic panels in the distance from the pole."""
+def _outside_near(p: _Problem, K: np.ndarray, bs: np.ndarray, dmin: np.ndarray, left: np.ndarray) -> np.ndarray:
+    """Pole outside, within one support length: logarithmic panels in the distance from the pole
+    (``left``: the pole is below lo, so the support lies on the + side)."""
     L = p.hi - p.lo
-    side = np.where(bs < p.lo, 1.0, -1.0)
+    side = np.where(left, 1.0, -1.0)
     one = p.family(False, K, bs, side)
     br = np.sort(np.stack([dmin, *p.kink_distances(K), dmin + L], axis=1), axis=1)
     acc = np.zeros_like(K)
@@ -190,10 +191,12 @@ def _outside_far(p: _Problem, K: np.ndarray) -> np.ndarray:
 def _outside(p: _Problem, K: np.ndarray, bs: np.ndarray, d_lo: np.ndarray, d_hi: np.ndarray) -> np.ndarray:
     """Pole outside [lo, hi]: near or far from the support."""
     near = np.minimum(np.abs(bs - p.lo), np.abs(bs - p.hi)) < p.hi - p.lo
+    # which side, from the error-free distances: the rounded -1/K of a pole within an ulp of lo can equal lo
+    left = d_lo < 0
     res = np.zeros_like(K)
     if np.any(near):
-        dmin = np.where(bs[near] < p.lo, -d_lo[near], -d_hi[near])
-        res[near] = _outside_near(p, K[near], bs[near], dmin)
+        dmin = np.where(left[near], -d_lo[near], -d_hi[near])
+        res[near] = _outside_near(p, K[near], bs[near], dmin, left[near])
     if np.any(~near):
         res[~near] = _outside_far(p, K[~near])
     return res
