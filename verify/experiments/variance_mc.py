@@ -5,7 +5,9 @@ every eps of the grid (one set of draws per seed serves the whole grid; the eps-
 and rho are evaluated once per draw).  Every run and every eps is evaluated at once, on blocks of
 samples sized by :data:`BLOCK` (so that a block fits in L2), and the blocks' means and centred sums of squares are
 combined exactly (Chan, Golub and LeVeque's pairwise update), so no (eps x samples) array is ever
-formed: about 15x faster than the whole-array ``np.var`` at the paper's M = 4e5.
+formed (memory ~1 MiB instead of blocks of 2^24 elements; measured side by side at the paper's
+12 x 4e5 on the 2-core machine, the four densities: 5.8 s with the earlier seed-chunked ``np.var``,
+4.4 s blocked).
 """
 
 from __future__ import annotations
