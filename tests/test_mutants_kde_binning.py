@@ -215,3 +215,33 @@ def test_choose_points_per_bandwidth_floor_and_cap():
     assert M == 40 and g.M == 40
     M, g = B.choose_points_per_bandwidth(xs, 0.4, k, 1e-3, 5, 7)  # m_cap below the pilot's 16
     assert M == 7 and g.M == 7
+
+
+def _ratio(xs, h, k, M, rtol):
+    g = B.build_grid(xs, h, k, M, 2)
+    e0, e1 = B.binning_bounds(xs, h, k, M)
+    m0, m1 = g.node_maxima()
+    return max(e0 / (rtol * (m0 - e0)), e1 / (rtol * (m1 - e1)))
+
+
+# samples (found by search) whose pilot guess fails the final grid's check: one refinement
+REFINE_CASES = [
+    (np.array([0.187, 1.902, 2.312]), 2.3259017618388182),
+    (np.array([0.112, 0.398, 1.18, 2.257]), 2.0496246213819367),
+]
+
+
+@pytest.mark.parametrize("case", range(len(REFINE_CASES)))
+def test_choose_points_per_bandwidth_refinement(case):
+    xs, rtol = REFINE_CASES[case]
+    h, k = 1.0, order_s_kernel(12)
+    Mg, _ = _pilot_M(xs, h, k, rtol)
+    rg = _ratio(xs, h, k, Mg, rtol)
+    assert rg > 1.0  # the case needs the refinement
+    M, g = B.choose_points_per_bandwidth(xs, h, k, rtol, k.degree + 1, 10**6)
+    assert g.M == M and _ratio(xs, h, k, M, rtol) <= 1.0
+    # the bounds scale as 1/M^2: the refined M is M_g sqrt(ratio) enlarged by a small safety margin (5 %)
+    assert Mg * math.sqrt(rg) <= M <= math.ceil(1.05 * Mg * math.sqrt(rg))
+    # capped: the refinement stops at m_cap (between the guess and the refined M)
+    M, g = B.choose_points_per_bandwidth(xs, h, k, rtol, k.degree + 1, Mg + 1)
+    assert M == Mg + 1 and g.M == Mg + 1
