@@ -245,3 +245,18 @@ def test_choose_points_per_bandwidth_refinement(case):
     # capped: the refinement stops at m_cap (between the guess and the refined M)
     M, g = B.choose_points_per_bandwidth(xs, h, k, rtol, k.degree + 1, Mg + 1)
     assert M == Mg + 1 and g.M == Mg + 1
+
+
+@pytest.mark.parametrize("name", sorted(SAMPLES))
+def test_exactly_zero_at_the_support_ends(name):
+    # rho_hat and rho_hat' vanish at b = min B - h and b = max B + h: the binned values there are exactly 0
+    # (not FFT round-off), also when every other query of the chunk lies inside the support
+    xs, h = SAMPLES[name], 0.23
+    k = order_s_kernel(2)
+    g = B.build_grid(xs, h, k, 16, k.degree + 1)
+    lo, hi = float(xs[0]) - h, float(xs[-1]) + h
+    mid = np.linspace(lo, hi, 9)[1:-1]
+    for q in (np.concatenate([[lo], mid]), np.concatenate([mid, [hi]]), np.array([lo, hi])):
+        for p in (g.evaluate(q, False, (lo, hi)), g.evaluate(q, True, (lo, hi)), *g.evaluate_both(q, (lo, hi))):
+            ends = (q == lo) | (q == hi)
+            assert np.all(p[ends] == 0.0)
