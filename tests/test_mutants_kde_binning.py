@@ -189,6 +189,10 @@ CHOOSE_CASES = [
     (np.sort(np.round(np.random.default_rng(5).normal(size=40), 2)), 0.3, 4, 1e-3, (False, False)),
     (np.sort(np.round(np.random.default_rng(6).normal(size=25), 2)), 0.2, 2, 3e-4, (False, False)),
     (np.array([-0.29, 0.51, 0.87, 1.6, 2.02]), 0.99122621604144, 12, 0.010179610215834679, (True, True)),
+    # a1 - p1 in (0, 0.5 a1) with a1 large (h = 0.1): the floor test compares a1 - p1 with 0.5 a1, not 0.5 / a1
+    (np.array([0.0015, 0.007, 0.0173, 0.0742, 0.0793, 0.0837, 0.1159, 0.1286, 0.147, 0.1599, 0.187, 0.1878, 0.1898,
+               0.1964, 0.2061, 0.2075, 0.208, 0.2202, 0.2281, 0.2341, 0.242, 0.2427, 0.2434, 0.2607, 0.2615, 0.2619]),
+     0.1, 8, 1e-3, (False, True)),
 ]
 
 
