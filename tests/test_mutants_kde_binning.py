@@ -264,3 +264,26 @@ def test_exactly_zero_at_the_support_ends(name):
         for p in (g.evaluate(q, False, (lo, hi)), g.evaluate(q, True, (lo, hi)), *g.evaluate_both(q, (lo, hi))):
             ends = (q == lo) | (q == hi)
             assert np.all(p[ends] == 0.0)
+
+
+@pytest.mark.parametrize("name", sorted(SAMPLES))
+def test_binned_pdf_equals_the_linearly_binned_sum(name):
+    # the module docstring: on each cell the binned estimate is *exactly* the polynomial; so rho_tilde(b) =
+    # 1/(n h) sum_j c_j kappa((b - g_j)/h) with c_j the linear-binning weights (written here), to FFT
+    # round-off: 1e-12 times the largest term 1/(n h) sum_j c_j kappa(0)
+    xs, h, M = SAMPLES[name], 0.23, 16
+    k = order_s_kernel(2)
+    g = B.build_grid(xs, h, k, M, k.degree + 1)
+    delta = h / M
+    x = (xs - g.origin) / delta
+    j = np.floor(x).astype(int)
+    u = x - j
+    c = np.zeros(g.n_cells + 2)
+    np.add.at(c, j, 1.0 - u)
+    np.add.at(c, j + 1, u)
+    nodes = g.origin + delta * np.arange(c.size)
+    lo, hi = float(xs[0]) - h, float(xs[-1]) + h
+    q = np.concatenate([np.linspace(lo, hi, 2001)[1:-1], np.random.default_rng(3).uniform(lo, hi, 300)])
+    ref = np.array([np.sum(c * _k2((b - nodes) / h)) for b in q]) / (xs.size * h)
+    p = g.evaluate(q, False, (lo, hi))
+    assert np.max(np.abs(p - ref)) <= 1e-12 * 15.0 / 16.0 / h
