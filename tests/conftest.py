@@ -41,3 +41,14 @@ def shared_results(tmp_path_factory: pytest.TempPathFactory) -> SharedResults:
     base = tmp_path_factory.getbasetemp()
     root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
     return SharedResults(root / "shared-results")
+
+
+@pytest.fixture(autouse=True)
+def _mpmath_precision_unchanged():
+    """Precision is set locally (mpmath.workdps), never globally: a test or a module imported for it that
+    leaves mpmath's global precision changed fails here (the doctests compare digits printed at the default)."""
+    import mpmath
+
+    before = mpmath.mp.prec
+    yield
+    assert mpmath.mp.prec == before == 53, f"mpmath's global precision is {mpmath.mp.prec} bits (53 expected): set it locally with mpmath.workdps"

@@ -43,7 +43,8 @@ D3 = numerics.paper_density("D3")
 #: mean 3/4 of the end points, so the left end -1/b_min of the feasible gains binds delta
 B210 = numerics.beta(2, 10, 0.5, 1.5)
 
-mp.mp.dps = 40
+#: digits of the closed-form references (set locally, mpmath.workdps: never the global mp.dps)
+REF_DPS = 40
 
 
 # ------------------------------------------------------------------ closed forms (independent of numerics)
@@ -55,11 +56,13 @@ def _pmul(a: list, b: list) -> list:
     return out
 
 
+@mp.workdps(REF_DPS)
 def _rho_d2() -> list:
     """6 (b - 1/2)(3/2 - b), coefficients of b^0, b^1, b^2."""
     return [mp.mpf(6) * c for c in _pmul([mp.mpf(-1) / 2, 1], [mp.mpf(3) / 2, -1])]
 
 
+@mp.workdps(REF_DPS)
 def _rho_b210() -> list:
     r = [mp.mpf(1)]
     for _ in range(9):
@@ -71,6 +74,11 @@ def _hessian_cf(rho_coef: list, lo: float, hi: float, K) -> mp.mpf:
     """J''(K) = -FP int_lo^hi b^2 rho(b)/(1 + bK)^2 db for a polynomial rho: with u = 1 + bK the integrand is
     q(u)/u^2 du/K, q(u) = sum_n q_n u^n, whose antiderivative is -q_0/u + q_1 log|u| + sum_{n>=2} q_n u^(n-1)/(n-1)
     (the Hadamard finite part of int du/u^2 is [-1/u], the PV of int du/u is [log|u|])."""
+    with mp.workdps(max(mp.mp.dps, REF_DPS)):  # at least REF_DPS, more inside mp.diff (which raises the precision)
+        return _hessian_cf_at(rho_coef, lo, hi, K)
+
+
+def _hessian_cf_at(rho_coef: list, lo: float, hi: float, K) -> mp.mpf:
     K, lo, hi = mp.mpf(K), mp.mpf(lo), mp.mpf(hi)
     p = _pmul([0, 0, 1], rho_coef)
     q = [mp.mpf(0)] * len(p)
@@ -84,6 +92,7 @@ def _hessian_cf(rho_coef: list, lo: float, hi: float, K) -> mp.mpf:
     return -(A(1 + hi * K) - A(1 + lo * K)) / K
 
 
+@mp.workdps(REF_DPS)
 def _hessian_argmax(rho_coef: list, lo: float, hi: float, k0: float) -> float:
     """The local maximum of the closed-form Hessian next to k0: root of its derivative (mpmath)."""
     H = lambda k: _hessian_cf(rho_coef, lo, hi, k)  # noqa: E731
