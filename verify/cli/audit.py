@@ -25,9 +25,13 @@ from __future__ import annotations
 import argparse
 import sys
 import traceback
+from typing import TYPE_CHECKING
 
 from verify.cli import listing
 from verify.cli._paths import add_output, check_outputs
+
+if TYPE_CHECKING:  # pragma: no cover
+    from verify.model import AuditContext
 
 __all__ = ["add_arguments", "run"]
 
@@ -79,7 +83,7 @@ def _fail(msg: str) -> int:
     return 2
 
 
-def _start_paper_scale_runs(ctx: object) -> None:
+def _start_paper_scale_runs(ctx: AuditContext) -> None:
     """The whole full audit: start the paper-scale runs in the two background workers before the
     proofs_checks suites, longest first (CPU seconds, 2-core machine: plugin 42, asymptotics 35, the
     section 5.1 comparison 23, sm5 19, sgd 14, variance 8), so that they overlap each other and the

@@ -40,7 +40,16 @@ import numpy as np
 import numerics
 from numerics.algorithms import paired_estimator, robbins_monro
 from numerics.streams import DirectStream
-from verify.experiments.stats import ScalarEstimate, SlopeEstimate, batch_slopes, bootstrap_slope, resampled_median, bootstrap_statistic, loglog_slope, seed_sequence
+from verify.experiments.stats import (
+    ScalarEstimate,
+    SlopeEstimate,
+    batch_slopes,
+    bootstrap_slope,
+    bootstrap_statistic,
+    loglog_slope,
+    resampled_median,
+    seed_sequence,
+)
 
 __all__ = [
     "DENSITIES",
