@@ -275,8 +275,7 @@ def bootstrap_slope(
 
         def slopes(idx: np.ndarray) -> np.ndarray:
             a = resampled_median(Ym, idx)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ly = np.where((a > 0) & np.isfinite(a), np.log10(np.where(a > 0, a, 1.0)), np.nan)
+            ly = np.where((a > 0) & np.isfinite(a), np.log10(np.where(a > 0, a, 1.0)), np.nan)  # any invalid point: NaN slope
             return (ly - np.mean(ly, axis=-1, keepdims=True)) @ lxc / (lxc @ lxc)
 
         ci = _bootstrap_ci(Y.shape[0], slopes, seed or np.random.SeedSequence(0), n_resamples, vectorized=True)
