@@ -46,6 +46,11 @@ def select_claims(patterns: Optional[list[str]] = None, claims: Optional[list[Cl
 
     Raises ValueError naming a pattern that matches nothing.
     """
+    if claims is None and patterns:  # resolve only the chosen claims (a quote's regex costs ~3 ms): the same claims
+        from verify import anchors
+
+        chosen = select_claims(patterns, all_claims(resolve=False))
+        return anchors.resolve_all(chosen)[0] if resolve else chosen
     pool = all_claims(resolve) if claims is None else claims
     if not patterns:
         return list(pool)

@@ -47,7 +47,7 @@ def selected(args: argparse.Namespace, parser: argparse.ArgumentParser, resolve:
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     """Print the selected claims; 0, or 2 on a bad glob or a failure."""
     try:
-        claims = selected(args, parser)
+        claims = selected(args, parser, resolve=False)  # id, kind and ref do not depend on the paper's numbers
         if claims is None:
             return 2
         for c in claims:
