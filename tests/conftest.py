@@ -52,3 +52,14 @@ def _mpmath_precision_unchanged():
     before = mpmath.mp.prec
     yield
     assert mpmath.mp.prec == before == 53, f"mpmath's global precision is {mpmath.mp.prec} bits (53 expected): set it locally with mpmath.workdps"
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """After collection, every imported module, the claim registry and sympy's caches live until the session
+    ends: ``gc.freeze()`` moves them to the permanent generation, so that the cyclic collector no longer walks
+    them at every full collection (measured: 11 s of the two xdist workers' CPU went to the collector, 4 s of it
+    in pytest's five final collections).  Objects made after collection are collected as usual."""
+    import gc
+
+    gc.collect()
+    gc.freeze()
