@@ -3,7 +3,8 @@
 The per-density checks of :data:`proofs_checks.suites.SUITES` are deterministic and some cost several seconds
 (K_eps* root finding, Richardson sequences at 40 digits).  The same calls are made by the tests of each suite
 (test_asymptotics, test_identities, test_exponents, test_proof_steps) and by the quick audit of
-test_independence.  :class:`SharedResults` makes each call once per session: one pickle per call in a folder that
+test_independence, whose audit also reads the quick experiments that test_experiments' module fixtures run
+(:meth:`SharedResults.experiment`).  :class:`SharedResults` makes each call once per session: one pickle per call in a folder that
 the pytest-xdist workers (and the audit's forked worker processes) share, written under a file lock -- the
 pattern of pytest-xdist's documentation ("making session-scoped fixtures execute only once").
 
@@ -30,6 +31,8 @@ import pickle
 import sys
 from pathlib import Path
 from typing import Any, Callable
+
+from verify.experiments import _run_one as _run_experiment  # the original, whatever a test patches later
 
 try:
     import fcntl
@@ -86,3 +89,8 @@ class SharedResults:
             return self.check(fn, *args)
 
         return call
+
+    def experiment(self, name: str, mode: str = "quick", seed: int = 0) -> Any:
+        """The run of experiment ``name`` of :mod:`verify.experiments` (``mode``, ``seed``), once per session:
+        the module fixtures of test_experiments and the quick audit of test_independence read the same run."""
+        return self.get(f"verify.experiments.{name}({mode!r}, {seed!r})", lambda: _run_experiment(name, mode, seed))

@@ -22,28 +22,28 @@ WRONG_SLOPE_OFFSET = 0.2
 
 
 @pytest.fixture(scope="module")
-def var_result():
-    return variance.run_variance("quick", seed=0)
+def var_result(shared_results):
+    return shared_results.experiment("variance")  # variance.run_variance("quick", seed=0), once per session
 
 
 @pytest.fixture(scope="module")
-def sgd_result():
-    return sgd_rate.run_sgd("quick", seed=0)
+def sgd_result(shared_results):
+    return shared_results.experiment("sgd")  # sgd_rate.run_sgd("quick", seed=0), once per session
 
 
 @pytest.fixture(scope="module")
-def plugin_result():
-    return plugin_rates.run_plugin("quick", seed=0)
+def plugin_result(shared_results):
+    return shared_results.experiment("plugin")  # plugin_rates.run_plugin("quick", seed=0), once per session
 
 
 @pytest.fixture(scope="module")
-def sm5_result():
-    return sm5_quadrature.run_sm5("quick")
+def sm5_result(shared_results):
+    return shared_results.experiment("sm5")  # sm5_quadrature.run_sm5("quick"), once per session
 
 
 @pytest.fixture(scope="module")
-def sm6_result():
-    return sm6_auxiliary.run_sm6("quick")
+def sm6_result(shared_results):
+    return shared_results.experiment("sm6")  # sm6_auxiliary.run_sm6("quick"), once per session
 
 
 # ------------------------------------------------------------------ stats helpers

@@ -89,6 +89,10 @@ def test_every_numeric_claim_of_a_quick_audit_has_an_independent_method(shared_r
     # each call once per session (names and signatures kept: functools.wraps; the audit's workers are forked)
     for suite, fns in list(suites.SUITES.items()):
         monkeypatch.setitem(suites.SUITES, suite, tuple(shared_results.wrapped(f) for f in fns))
+    # and the quick experiments with test_experiments' module fixtures (the same deterministic runs)
+    import verify.experiments
+
+    monkeypatch.setattr(verify.experiments, "_run_one", shared_results.experiment)
     dependent = []
     for c in _report():
         r = c.get("recomputed") or {}
