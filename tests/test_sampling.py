@@ -113,3 +113,21 @@ def test_samplers_reproducible_from_seed():
         a = rho.sample(np.random.default_rng(np.random.SeedSequence(5)), 1000)
         b = numerics.paper_density(name).sample(np.random.default_rng(np.random.SeedSequence(5)), 1000)
         assert np.array_equal(a, b)
+
+
+def test_truncnorm_blocks_are_the_draws_of_one_pass() -> None:
+    """The truncated normal is drawn block by block (numerics.channel.sampling._BLOCK); across block
+    boundaries the draws are bit for bit those of the one-pass inverse cdf mu + sigma ndtri(pa + (pb - pa) U)."""
+    import scipy.special
+
+    from numerics.channel.sampling import _BLOCK, truncnorm_sampler
+
+    for mu, n in ((1.0, 2 * _BLOCK + 3), (0.7, _BLOCK), (1.3, 5)):  # D3; mirrored sides (mass mostly above/below mu)
+        sgn = -1.0 if 0.5 + 1.5 > 2.0 * mu else 1.0
+        a, b = sorted((sgn * (0.5 - mu) / 0.3, sgn * (1.5 - mu) / 0.3))
+        pa = float(scipy.special.ndtr(a))
+        pb = pa + (float(scipy.special.ndtr(b)) - pa)
+        u = np.random.default_rng(11).uniform(pa, pb, n)
+        want = np.clip(mu + sgn * 0.3 * scipy.special.ndtri(u), 0.5, 1.5)
+        got = truncnorm_sampler(mu, 0.3, 0.5, 1.5)(np.random.default_rng(11), n)
+        assert got.shape == (n,) and np.array_equal(got, want), (mu, n)

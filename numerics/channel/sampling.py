@@ -47,6 +47,11 @@ U_RESOLUTION = 1e-12
 
 Sampler = Callable[[np.random.Generator, int], np.ndarray]
 
+#: draws per block of the inverse-cdf samplers that take several passes (the truncated normal): 2^16 doubles
+#: (512 KiB) stay in the cache between the passes; the uniforms are drawn block by block from the same stream,
+#: so the draws are those of one ``rng.random(n)``
+_BLOCK = 1 << 16
+
 
 def uniform_sampler(lo: float, hi: float) -> Sampler:
     """Draws of U[lo, hi] by the exact inverse cdf ``lo + (hi - lo) u``."""
@@ -82,13 +87,19 @@ def truncnorm_sampler(mu: float, sigma: float, lo: float, hi: float) -> Sampler:
         return pinv_sampler(lambda x: np.exp(-0.5 * ((x - mu) / sigma) ** 2), lo, hi, center=min(max(mu, lo), hi))
     scale = sgn * sigma
     pb = pa + z
+    width = pb - pa  # Generator.uniform(pa, pb)'s pa + (pb - pa) U, the same bits
 
     def draw(rng: np.random.Generator, n: int) -> np.ndarray:
-        x = rng.uniform(pa, pb, n)  # pa + (pb - pa) U in one pass
-        scipy.special.ndtri(x, out=x)
-        x *= scale
-        x += mu
-        np.clip(x, lo, hi, out=x)
+        x = np.empty(int(n))
+        for i in range(0, x.size, _BLOCK):  # block by block in cache: one pass over memory instead of five
+            blk = x[i : i + _BLOCK]
+            rng.random(out=blk)
+            blk *= width
+            blk += pa
+            scipy.special.ndtri(blk, out=blk)
+            blk *= scale
+            blk += mu
+            np.clip(blk, lo, hi, out=blk)
         return x
 
     return draw
