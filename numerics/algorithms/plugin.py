@@ -24,8 +24,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Optional
 
 import numpy as np
-import scipy.optimize
-import scipy.stats
+import scipy.optimize  # scipy.stats: loaded on first use (scipy's lazy submodules), its import costs 0.3 s
 
 from numerics.algorithms.checks import check_k0, check_L0, draw_phase, n_runs, nbhd, stream_density
 from numerics.algorithms.step_rules import projected_pg

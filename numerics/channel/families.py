@@ -20,11 +20,10 @@ Example
 from __future__ import annotations
 
 import math
-from typing import Any, Optional
+from typing import Any, Callable, Optional
 
 import numpy as np
 import scipy.special
-import scipy.stats
 
 from numerics.channel.density import SMOOTH, ArrayFn, Density, check_support
 from numerics.channel.sampling import Sampler, pinv_sampler, triangular_sampler, truncnorm_sampler, uniform_sampler
@@ -33,9 +32,19 @@ from numerics.validation import check_finite_array, check_positive
 __all__ = ["uniform", "beta", "truncated_normal", "triangular", "paper_density", "PAPER_DENSITY_NAMES"]
 
 
-def _from_scipy(dist: Any, *, name: str, lo: float, hi: float, pdf: ArrayFn, dpdf: ArrayFn, sampler: Sampler,
+def _from_scipy(dist: Callable[[Any], Any], *, name: str, lo: float, hi: float, pdf: ArrayFn, dpdf: ArrayFn, sampler: Sampler,
                 **fields: Any) -> Density:
-    """A Density whose cdf is that of the frozen ``scipy.stats`` distribution ``dist``."""
+    """A Density whose cdf is that of the frozen ``scipy.stats`` distribution ``dist(scipy.stats)``, built on the
+    first cdf call (importing scipy.stats costs 0.3 s, and most uses of a density never need its cdf)."""
+    frozen: list = []
+
+    def cdf(x):
+        if not frozen:
+            import scipy.stats
+
+            frozen.append(dist(scipy.stats))
+        return frozen[0].cdf(x)
+
     return Density(
         name=name,
         lo=lo,
@@ -43,7 +52,7 @@ def _from_scipy(dist: Any, *, name: str, lo: float, hi: float, pdf: ArrayFn, dpd
         _pdf=pdf,
         _dpdf=dpdf,
         _sampler=sampler,
-        _cdf=lambda x: dist.cdf(x),
+        _cdf=cdf,
         **fields,
     )
 
@@ -74,7 +83,7 @@ def _beta_scalar_pdf(ia: float, ib: float, lo: float, L: float):
 def uniform(lo: float, hi: float, name: Optional[str] = None) -> Density:
     """Uniform density on ``[lo, hi]`` (D1 of section 6 is ``uniform(0.5, 1.5)``)."""
     lo, hi = check_support(lo, hi)
-    dist = scipy.stats.uniform(loc=lo, scale=hi - lo)
+    dist = lambda st: st.uniform(loc=lo, scale=hi - lo)
     c = 1.0 / (hi - lo)
     return _from_scipy(
         dist,
@@ -138,7 +147,7 @@ def beta(a: float, b: float, lo: float, hi: float, name: Optional[str] = None) -
         raise ValueError(f"Beta shapes must satisfy a >= 1 and b >= 1 (a bounded density); got a = {a!r}, b = {b!r}")
     L = hi - lo
     lognorm = scipy.special.betaln(a, b) + math.log(L)
-    dist = scipy.stats.beta(a, b, loc=lo, scale=L)
+    dist = lambda st: st.beta(a, b, loc=lo, scale=L)
     ia, ib = a - 1.0, b - 1.0
     int_powers = ia.is_integer() and ib.is_integer() and ia <= 16 and ib <= 16
     pdf = _beta_pdf(ia, ib, lo, L, math.exp(-lognorm), int_powers)
@@ -176,7 +185,7 @@ def truncated_normal(mu: float, sigma: float, lo: float, hi: float, name: Option
     z = float(scipy.special.ndtr(beta_) - scipy.special.ndtr(alpha))
     if not z > 1e-300:
         raise ValueError(f"truncated normal has no mass on [{lo}, {hi}] for mu = {mu}, sigma = {sigma}")
-    dist = scipy.stats.truncnorm(alpha, beta_, loc=mu, scale=sigma)
+    dist = lambda st: st.truncnorm(alpha, beta_, loc=mu, scale=sigma)
     c = 1.0 / (sigma * z * math.sqrt(2.0 * math.pi))
 
     def pdf(x: np.ndarray) -> np.ndarray:
@@ -209,7 +218,7 @@ def triangular(lo: float, apex: float, hi: float, name: Optional[str] = None) ->
     if not lo <= apex <= hi:
         raise ValueError(f"apex must lie in [lo, hi] = [{lo}, {hi}], got {apex!r}")
     L = hi - lo
-    dist = scipy.stats.triang((apex - lo) / L, loc=lo, scale=L)
+    dist = lambda st: st.triang((apex - lo) / L, loc=lo, scale=L)
     up = 2.0 / (L * (apex - lo)) if apex > lo else 0.0
     down = 2.0 / (L * (hi - apex)) if apex < hi else 0.0
 

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scipy.stats
+import scipy  # scipy.stats: loaded on first use (scipy's lazy submodules), its import costs 0.3 s
 
 from verify.beyond.zeroth_order import (
     DENSITIES,

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 from typing import Any, Optional
 
 import numpy as np
-import scipy.stats
+import scipy  # scipy.stats: loaded on first use (scipy's lazy submodules), its import costs 0.3 s
 
 from verify.channel.kde_functionals import OneGainIntegrals, one_gain_integrals
 

@@ -12,8 +12,7 @@ from typing import Any
 
 import mpmath
 import numpy as np
-import scipy.optimize
-import scipy.stats
+import scipy.optimize  # scipy.stats: loaded on first use (scipy's lazy submodules), its import costs 0.3 s
 
 import numerics
 from numerics.closed_loop import closed_loop_from_gains, observe_gains
