@@ -57,6 +57,9 @@ def test_closed_form_cdfs_are_scipys():
            "D3": scipy.stats.truncnorm(-5.0 / 3.0, 5.0 / 3.0, loc=1.0, scale=0.3).cdf, "D4": scipy.stats.triang(0.5, loc=0.5, scale=1.0).cdf}
     for name, F in ref.items():
         assert np.max(np.abs(EXACT_CDF[name](b) - F(b))) < 1e-14, name
+        rho = numerics.paper_density(name)  # its cdf: the frozen scipy distribution, built on the first call
+        first, again = rho.cdf(b), rho.cdf(b)
+        assert np.max(np.abs(first - F(b))) < 1e-14 and np.array_equal(first, again), name
     rho = _density("callable")
     assert np.max(np.abs(EXACT_CDF["callable"](b) - rho.cdf(b))) < 1e-8  # its cdf: a 2^14-point table (~3e-9)
 
