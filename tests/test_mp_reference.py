@@ -309,3 +309,41 @@ def test_numerics_matches_mp_reference(check: CrossCheck, name: str) -> None:
         if not rel <= check.rtol:
             bad.append(f"K={K!r}: numerics {value!r}, mpmath {mpmath.nstr(ref, 20)}, rel err {rel:.3g}")
     assert not bad, f"numerics.{check.name} vs mpmath ({name}, eps={check.eps}, rtol {check.rtol}): " + "; ".join(bad)
+
+
+def test_mp_density_formulas_digit_for_digit():
+    """MpDensity keeps per-precision constants (L, the Beta exponents as ints, sigma^2, the triangle's legs):
+    pdf and rho' give the digits of the plain formulas evaluated at each call."""
+    import mpmath
+    from mpmath import mpf
+
+    from proofs_checks.references.mp.densities import mp_density_from_spec
+
+    cases = [("beta", (2, 5), "0.3", "1.8"), ("beta", ("3.5", "1.5"), "0.4", "1.2"), ("beta", (1, 3), "0.5", "2"),
+             ("truncnorm", (1, "0.3"), "0.5", "1.5"), ("triangular", ("0.8",), "0.5", "1.5")]
+    for fam, params, lo_, hi_ in cases:
+        d = mp_density_from_spec(fam, params, lo_, hi_)
+        with mpmath.workdps(41):
+            lo, hi, P = mpf(lo_), mpf(hi_), [mpf(p) for p in params]
+            c = d._const()
+            for x in [lo + (hi - lo) * mpf(k) / 7 for k in range(8)]:
+                if fam == "beta":
+                    a, bb = P
+                    t = (x - lo) / (hi - lo)
+
+                    def pw(y, e):  # y^e with 0^0 = 1 and 0^e = 0 (rho' of a shape in (1, 2) at its endpoint)
+                        return mpf(1) if e == 0 else (mpf(0) if y == 0 else y**e)
+
+                    p = c * pw(t, a - 1) * pw(1 - t, bb - 1)
+                    left = 0 if a == 1 else (a - 1) * pw(t, a - 2) * pw(1 - t, bb - 1)
+                    right = 0 if bb == 1 else (bb - 1) * pw(t, a - 1) * pw(1 - t, bb - 2)
+                    dp = c * (left - right) / (hi - lo)
+                elif fam == "truncnorm":
+                    mu, sg = P
+                    p = c * mpmath.exp(-((x - mu) / sg) ** 2 / 2)
+                    dp = -(x - mu) / sg**2 * p
+                else:
+                    (apex,) = P
+                    p = c * (x - lo) / (apex - lo) if x < apex else c * (hi - x) / (hi - apex)
+                    dp = c / (apex - lo) if x < apex else -c / (hi - apex)
+                assert (d.pdf(x), d.dpdf(x)) == (p, dp), (fam, x)

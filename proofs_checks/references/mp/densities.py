@@ -70,7 +70,8 @@ class MpDensity:
         pr = mpmath.mp.prec
         v = self._by_prec.get(pr)
         if v is None:
-            v = (to_mpf(self.lo_), to_mpf(self.hi_), self._const(), tuple(to_mpf(p) for p in self.params))
+            lo, hi, P = to_mpf(self.lo_), to_mpf(self.hi_), tuple(to_mpf(p) for p in self.params)
+            v = (lo, hi, self._const(), P, _derived(self.family, lo, hi, P))
             self._by_prec[pr] = v
         return v
 
@@ -113,52 +114,89 @@ class MpDensity:
 
     def pdf(self, b: mpf) -> mpf:
         """rho(b) (zero outside ``[lo, hi]``)."""
-        lo, hi, c, P = self._at_prec()
+        lo, hi, c, P, B = self._at_prec()
         if b < lo or b > hi:
             return mpf(0)
         f = self.family
         if f == "uniform":
             return c
         if f == "beta":
-            a, bb = P
-            t = (b - lo) / (hi - lo)
-            return c * _pow(t, a - 1) * _pow(1 - t, bb - 1)
+            L, e1, e2 = B[0], B[1], B[2]
+            t = (b - lo) / L
+            return c * _pow_term(t, e1) * _pow_term(1 - t, e2)
         if f == "truncnorm":
             mu, sg = P
-            return c * mpmath.exp(-((b - mu) / sg) ** 2 / 2)
+            z = (b - mu) / sg
+            return c * mpmath.exp(-(z * z) / 2)  # z * z: the digits of z ** 2 (one rounding of the exact square)
         if f == "triangular":
             (apex,) = P
             if b < apex:
-                return c * (b - lo) / (apex - lo)
+                return c * (b - lo) / B[0]
             if b > apex or apex == hi:
-                return c * (hi - b) / (hi - apex) if apex < hi else c
+                return c * (hi - b) / B[1] if apex < hi else c
             return c
         raise ValueError(f"unknown family {f!r}")  # pragma: no cover
 
     def dpdf(self, b: mpf) -> mpf:
         """rho'(b); the right derivative at a kink (the left one at ``hi``)."""
-        lo, hi, c, P = self._at_prec()
+        lo, hi, c, P, B = self._at_prec()
         if b < lo or b > hi:
             return mpf(0)
         f = self.family
         if f == "uniform":
             return mpf(0)
         if f == "beta":
-            a, bb = P
-            L = hi - lo
+            L, e1, e2, e3, e4 = B
             t = (b - lo) / L
-            left = 0 if a == 1 else (a - 1) * _pow(t, a - 2) * _pow(1 - t, bb - 1)
-            right = 0 if bb == 1 else (bb - 1) * _pow(t, a - 1) * _pow(1 - t, bb - 2)
+            left = 0 if e1[2] else e1[0] * _pow_term(t, e3) * _pow_term(1 - t, e2)
+            right = 0 if e2[2] else e2[0] * _pow_term(t, e1) * _pow_term(1 - t, e4)
             return c * (left - right) / L
         if f == "truncnorm":
             mu, sg = P
-            return -(b - mu) / sg**2 * self.pdf(b)
+            return -(b - mu) / B[0] * self.pdf(b)
         if f == "triangular":
             (apex,) = P
             if b < apex or (b == apex and apex == hi):
-                return c / (apex - lo)
-            return -c / (hi - apex)
+                return c / B[0]
+            return -c / B[1]
         raise ValueError(f"unknown family {f!r}")  # pragma: no cover
+
+
+def _derived(family: str, lo: mpf, hi: mpf, P: tuple) -> Optional[tuple]:
+    """The per-precision constants of the pdf and rho' formulas: Beta's :func:`_beta_terms`, the truncated normal's
+    (sigma^2,), the triangle's (apex - lo, hi - apex); the same mpf values as computed at each call."""
+    if family == "beta":
+        return _beta_terms(lo, hi, P)
+    if family == "truncnorm":
+        return (P[1] ** 2,)
+    if family == "triangular":
+        return (P[0] - lo, hi - P[0])
+    return None
+
+
+def _beta_terms(lo: mpf, hi: mpf, P: tuple) -> tuple:
+    """(L, a - 1, b - 1, a - 2, b - 2) of Beta(a, b) on [lo, hi] at the precision in force, each exponent as
+    (mpf, its int when integral else None, whether it is 0): the pdf is evaluated ~10^5 times per integral,
+    and these are the same mpf values (the same digits) as computed at each call."""
+    a, b = P
+
+    def term(e: mpf) -> tuple:
+        return (e, int(e) if e == int(e) else None, e == 0)
+
+    return (hi - lo, term(a - 1), term(b - 1), term(a - 2), term(b - 2))
+
+
+def _pow_term(x: mpf, e: tuple) -> mpf:
+    """``_pow(x, e[0])`` for an exponent term of :func:`_beta_terms`: x^1 is x itself and an integral exponent
+    goes to mpmath's integer power directly (what ``x ** mpf`` does for an integral mpf), the same digits."""
+    if e[2]:
+        return mpf(1)
+    if not x:
+        return mpf(0)
+    n = e[1]
+    if n == 1:
+        return x
+    return x**n if n is not None else x ** e[0]
 
 
 def _pow(x: mpf, e: mpf) -> mpf:
