@@ -40,6 +40,17 @@ class Rho:
             self.lo, self.hi = mpf(d.lo), mpf(d.hi)
             self.c = d._const()
             self.p = tuple(to_mpf(x) for x in d.params)
+        self._by_prec: dict = {}
+
+    def _beta_terms(self) -> tuple:
+        """(b_max - b_min, a - 1, b - 1) at the precision in force, an integral exponent as an int: the same
+        digits as computed at each call (``x ** int`` is what ``x ** mpf`` does for an integral mpf)."""
+        v = self._by_prec.get(mpmath.mp.prec)
+        if v is None:
+            e = (self.p[0] - 1, self.p[1] - 1)
+            v = (self.hi - self.lo, *(int(x) if x == int(x) else x for x in e))
+            self._by_prec[mpmath.mp.prec] = v
+        return v
 
     def _t(self, b: mpf) -> mpf:
         return (b - self.lo) / (self.hi - self.lo)
@@ -52,8 +63,9 @@ class Rho:
         if f == "uniform":
             return self.c
         if f == "beta":
-            t = self._t(b)
-            return self.c * t ** (self.p[0] - 1) * (1 - t) ** (self.p[1] - 1)
+            L, e1, e2 = self._beta_terms()
+            t = (b - self.lo) / L
+            return self.c * (t if e1 == 1 else t**e1) * ((1 - t) if e2 == 1 else (1 - t) ** e2)
         if f == "truncnorm":
             return self.c * mpmath.exp(-((b - self.p[0]) / self.p[1]) ** 2 / 2)
         apex = self.p[0]
