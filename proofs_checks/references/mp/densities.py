@@ -187,8 +187,12 @@ def _beta_terms(lo: mpf, hi: mpf, P: tuple) -> tuple:
 
 
 def _pow_term(x: mpf, e: tuple) -> mpf:
-    """``_pow(x, e[0])`` for an exponent term of :func:`_beta_terms`: x^1 is x itself and an integral exponent
-    goes to mpmath's integer power directly (what ``x ** mpf`` does for an integral mpf), the same digits."""
+    """x^e for an exponent term e of :func:`_beta_terms`, with x^0 = 1 and 0^e = 0: x^1 is x itself and an
+    integral exponent goes to mpmath's integer power directly (what ``x ** mpf`` does for an integral mpf).
+
+    0^e with e < 0 occurs only in rho' of a Beta with a or b in (1, 2): an integrable endpoint singularity.
+    The endpoint itself is never a quadrature node except by rounding (a tanh-sinh node closer than one
+    ulp), where its weight is negligible."""
     if e[2]:
         return mpf(1)
     if not x:
@@ -197,17 +201,6 @@ def _pow_term(x: mpf, e: tuple) -> mpf:
     if n == 1:
         return x
     return x**n if n is not None else x ** e[0]
-
-
-def _pow(x: mpf, e: mpf) -> mpf:
-    if e == 0:
-        return mpf(1)
-    if x == 0:
-        # e < 0 only for rho' of a Beta with a or b in (1, 2): an integrable endpoint
-        # singularity.  The endpoint itself is never a quadrature node except by
-        # rounding (a tanh-sinh node closer than one ulp), where its weight is negligible.
-        return mpf(0)
-    return x**e
 
 
 @lru_cache(maxsize=512)
