@@ -13,10 +13,14 @@ piece) and at the kinks of rho; for eps > 0 also at b_s +- 10^j eps/|K|.
 
 from __future__ import annotations
 
+from typing import Callable
+
 import mpmath
 from mpmath import mpf
+from mpmath.libmp import mpf_abs, mpf_add, mpf_div, mpf_log, mpf_mul, mpf_pow_int
 
 from proofs_checks.references.mp.densities import MpDensity
+from proofs_checks.references.mp.lowlevel import ONE, TWO, make_mpf
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
 from proofs_checks.references.mp.quadrature import (
     eps_split_points,
@@ -28,20 +32,48 @@ from proofs_checks.references.mp.quadrature import (
     working_dps,
 )
 
-__all__ = ["cost", "cost_eps", "cost_at", "cost_eps_at"]
+__all__ = ["cost", "cost_eps", "cost_at", "cost_eps_at", "cost_integrand", "cost_eps_integrand"]
+
+
+def cost_integrand(rho: MpDensity, k: mpf) -> Callable[[mpf], mpf]:
+    """b -> rho(b) * log(abs(1 + b * k)) in that order of operations (:mod:`~proofs_checks.references.mp.lowlevel`);
+    ``b`` an mpf (a quadrature node)."""
+    kv, pdf, ctx = k._mpf_, rho.pdf_raw, mpmath.mp
+
+    def f(b: mpf) -> mpf:
+        prec, rnd = ctx._prec_rounding
+        bv = b._mpf_
+        v = mpf_abs(mpf_add(mpf_mul(bv, kv, prec, rnd), ONE, prec, rnd), prec, rnd)
+        return make_mpf(mpf_mul(pdf(bv, prec, rnd), mpf_log(v, prec, rnd), prec, rnd))
+
+    return f
+
+
+def cost_eps_integrand(rho: MpDensity, k: mpf, e2: mpf) -> Callable[[mpf], mpf]:
+    """b -> rho(b) * log((1 + b * k) ** 2 + e2) / 2, e2 = eps^2, in that order of operations
+    (:mod:`~proofs_checks.references.mp.lowlevel`); ``b`` an mpf (a quadrature node)."""
+    kv, e2v, pdf, ctx = k._mpf_, e2._mpf_, rho.pdf_raw, mpmath.mp
+
+    def f(b: mpf) -> mpf:
+        prec, rnd = ctx._prec_rounding
+        bv = b._mpf_
+        v2 = mpf_pow_int(mpf_add(mpf_mul(bv, kv, prec, rnd), ONE, prec, rnd), 2, prec, rnd)
+        lg = mpf_log(mpf_add(v2, e2v, prec, rnd), prec, rnd)
+        return make_mpf(mpf_div(mpf_mul(pdf(bv, prec, rnd), lg, prec, rnd), TWO, prec, rnd))
+
+    return f
 
 
 def cost_at(rho: MpDensity, k: mpf) -> mpf:
     """J(k) at the working precision (no rounding)."""
     bs = -1 / k
-    return quad(lambda b: rho.pdf(b) * mpmath.log(abs(1 + b * k)), split_points(rho, (bs,)))
+    return quad(cost_integrand(rho, k), split_points(rho, (bs,)))
 
 
 def cost_eps_at(rho: MpDensity, k: mpf, e: mpf) -> mpf:
     """J_eps(k) at the working precision (no rounding)."""
     pts = eps_split_points(rho, k, e)
-    e2 = e * e
-    return quad(lambda b: rho.pdf(b) * mpmath.log((1 + b * k) ** 2 + e2) / 2, pts)
+    return quad(cost_eps_integrand(rho, k, e * e), pts)
 
 
 def cost(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mpf:

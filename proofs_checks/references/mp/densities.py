@@ -29,7 +29,9 @@ from typing import Optional
 
 import mpmath
 from mpmath import mpf
+from mpmath.libmp import fzero, mpf_div, mpf_exp, mpf_gt, mpf_lt, mpf_mul, mpf_neg, mpf_pow, mpf_pow_int, mpf_sub
 
+from proofs_checks.references.mp.lowlevel import ONE, TWO, make_mpf
 from proofs_checks.references.mp.precision import Exact, exact_key, to_mpf
 
 __all__ = [
@@ -75,6 +77,24 @@ class MpDensity:
             self._by_prec[pr] = v
         return v
 
+    @cached_property
+    def _raw_by_prec(self) -> dict:
+        """:meth:`_at_prec`'s constants as mpmath's raw (sign, man, exp, bc) tuples, per precision (:meth:`pdf_raw`)."""
+        return {}
+
+    def _raw_at_prec(self) -> tuple:
+        pr = mpmath.mp.prec
+        v = self._raw_by_prec.get(pr)
+        if v is None:
+            lo, hi, c, P, B = self._at_prec()
+            if self.family == "beta":
+                B = (B[0]._mpf_,) + tuple((e[0]._mpf_, e[1], e[2]) for e in B[1:])
+            elif B is not None:
+                B = tuple(x._mpf_ for x in B)
+            v = (lo._mpf_, hi._mpf_, c._mpf_, tuple(p._mpf_ for p in P), B)
+            self._raw_by_prec[pr] = v
+        return v
+
     @property
     def lo(self) -> mpf:
         return self._at_prec()[0]
@@ -113,7 +133,41 @@ class MpDensity:
         return _norm_const(self.cache_key(), mpmath.mp.prec)
 
     def pdf(self, b: mpf) -> mpf:
-        """rho(b) (zero outside ``[lo, hi]``)."""
+        """rho(b) (zero outside ``[lo, hi]``): :meth:`pdf_raw` for an mpf ``b`` (the same digits), else the formula."""
+        if type(b) is mpf:
+            prec, rnd = mpmath.mp._prec_rounding
+            return make_mpf(self.pdf_raw(b._mpf_, prec, rnd))
+        return self._pdf_formula(b)
+
+    def pdf_raw(self, b: tuple, prec: int, rnd: str) -> tuple:
+        """rho(b) for the raw value ``b`` (an mpf's ``_mpf_``) at ``(prec, rnd)``, which must be
+        ``mpmath.mp._prec_rounding``: the operations of :meth:`_pdf_formula`, in its order, in mpmath's
+        low-level arithmetic (:mod:`~proofs_checks.references.mp.lowlevel`), so the same digits.
+        A raw tuple in and out: the quadrature integrands call it ~10^6 times per audit."""
+        lo, hi, c, P, B = self._raw_at_prec()
+        if mpf_lt(b, lo) or mpf_gt(b, hi):
+            return fzero
+        f = self.family
+        if f == "uniform":
+            return c
+        if f == "beta":
+            t = mpf_div(mpf_sub(b, lo, prec, rnd), B[0], prec, rnd)
+            return mpf_mul(mpf_mul(c, _pow_raw(t, B[1], prec, rnd), prec, rnd), _pow_raw(mpf_sub(ONE, t, prec, rnd), B[2], prec, rnd), prec, rnd)
+        if f == "truncnorm":
+            mu, sg = P
+            z = mpf_div(mpf_sub(b, mu, prec, rnd), sg, prec, rnd)
+            return mpf_mul(c, mpf_exp(mpf_div(mpf_neg(mpf_mul(z, z, prec, rnd), prec, rnd), TWO, prec, rnd), prec, rnd), prec, rnd)
+        if f == "triangular":
+            (apex,) = P
+            if mpf_lt(b, apex):
+                return mpf_div(mpf_mul(c, mpf_sub(b, lo, prec, rnd), prec, rnd), B[0], prec, rnd)
+            if mpf_gt(b, apex) or apex == hi:
+                return mpf_div(mpf_mul(c, mpf_sub(hi, b, prec, rnd), prec, rnd), B[1], prec, rnd) if mpf_lt(apex, hi) else c
+            return c
+        raise ValueError(f"unknown family {f!r}")  # pragma: no cover
+
+    def _pdf_formula(self, b: mpf) -> mpf:
+        """rho(b) by mpf arithmetic (any numeric ``b``): the formulas of the module docstring."""
         lo, hi, c, P, B = self._at_prec()
         if b < lo or b > hi:
             return mpf(0)
@@ -201,6 +255,18 @@ def _pow_term(x: mpf, e: tuple) -> mpf:
     if n == 1:
         return x
     return x**n if n is not None else x ** e[0]
+
+
+def _pow_raw(x: tuple, e: tuple, prec: int, rnd: str) -> tuple:
+    """:func:`_pow_term` on raw values (``e``'s exponent raw): x ** n is mpmath's integer power, x ** e its real power."""
+    if e[2]:
+        return ONE
+    if x == fzero:
+        return fzero
+    n = e[1]
+    if n == 1:
+        return x
+    return mpf_pow_int(x, n, prec, rnd) if n is not None else mpf_pow(x, e[0], prec, rnd)
 
 
 @lru_cache(maxsize=512)

@@ -14,10 +14,14 @@ the PV by subtraction of the pole (:func:`~proofs_checks.references.mp.quadratur
 
 from __future__ import annotations
 
+from typing import Callable
+
 import mpmath
 from mpmath import mpf
+from mpmath.libmp import mpf_add, mpf_div, mpf_mul
 
 from proofs_checks.references.mp.densities import MpDensity
+from proofs_checks.references.mp.lowlevel import ONE, make_mpf
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to, to_mpf
 from proofs_checks.references.mp.quadrature import (
     SPLIT_RATIO,
@@ -30,24 +34,47 @@ from proofs_checks.references.mp.quadrature import (
     working_dps,
 )
 
-__all__ = ["grad", "grad_eps", "abs_gradient_truncated", "grad_at", "grad_eps_at"]
+__all__ = ["grad", "grad_eps", "abs_gradient_truncated", "grad_at", "grad_eps_at", "b_rho", "grad_eps_integrand"]
+
+
+def b_rho(rho: MpDensity) -> Callable[[mpf], mpf]:
+    """The numerator of the PV gradient, b -> b * rho(b) (:mod:`~proofs_checks.references.mp.lowlevel`)."""
+    pdf, ctx = rho.pdf_raw, mpmath.mp
+
+    def f(b: mpf) -> mpf:
+        if type(b) is not mpf:
+            return b * rho.pdf(b)
+        prec, rnd = ctx._prec_rounding
+        bv = b._mpf_
+        return make_mpf(mpf_mul(bv, pdf(bv, prec, rnd), prec, rnd))
+
+    return f
+
+
+def grad_eps_integrand(rho: MpDensity, k: mpf, e2: mpf) -> Callable[[mpf], mpf]:
+    """b -> rho(b) * b * v / (v * v + e2), v = 1 + b * k, e2 = eps^2 (Prop 3.2(a)), in that order of operations
+    (:mod:`~proofs_checks.references.mp.lowlevel`); ``b`` an mpf (a quadrature node)."""
+    kv, e2v, pdf, ctx = k._mpf_, e2._mpf_, rho.pdf_raw, mpmath.mp
+
+    def f(b: mpf) -> mpf:
+        prec, rnd = ctx._prec_rounding
+        bv = b._mpf_
+        v = mpf_add(mpf_mul(bv, kv, prec, rnd), ONE, prec, rnd)
+        num = mpf_mul(mpf_mul(pdf(bv, prec, rnd), bv, prec, rnd), v, prec, rnd)
+        return make_mpf(mpf_div(num, mpf_add(mpf_mul(v, v, prec, rnd), e2v, prec, rnd), prec, rnd))
+
+    return f
 
 
 def grad_at(rho: MpDensity, k: mpf) -> mpf:
     """PV dJ/dK at k, at the working precision (no rounding)."""
-    return pv_gain(rho, lambda b: b * rho.pdf(b), k)
+    return pv_gain(rho, b_rho(rho), k)
 
 
 def grad_eps_at(rho: MpDensity, k: mpf, e: mpf) -> mpf:
     """dJ_eps/dK at k, at the working precision (no rounding)."""
     pts = eps_split_points(rho, k, e)
-    e2 = e * e
-
-    def f(b: mpf) -> mpf:
-        v = 1 + b * k
-        return rho.pdf(b) * b * v / (v * v + e2)
-
-    return quad(f, pts)
+    return quad(grad_eps_integrand(rho, k, e * e), pts)
 
 
 def grad(rho: MpDensity, K: Exact, eps: Exact = 0, dps: int = DEFAULT_DPS) -> mpf:

@@ -19,12 +19,14 @@ is a second, independent route: ``mpmath.diff`` of the PV gradient, no g and no 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import Callable, Optional
 
 import mpmath
 from mpmath import mpf
+from mpmath.libmp import mpf_add, mpf_div, mpf_mul, mpf_pow_int, mpf_sub
 
 from proofs_checks.references.mp.densities import MpDensity
+from proofs_checks.references.mp.lowlevel import ONE, make_mpf
 from proofs_checks.references.mp.gradient import grad_at
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
 from proofs_checks.references.mp.quadrature import (
@@ -46,6 +48,7 @@ __all__ = [
     "integral_term",
     "hessian_by_diff",
     "hessian_at",
+    "hess_raw_integrand",
 ]
 
 
@@ -94,15 +97,24 @@ def _integral_eps(rho: MpDensity, k: mpf, e: mpf) -> mpf:
     return -quad(f, pts) / k
 
 
-def _hess_raw(rho: MpDensity, k: mpf, e: mpf) -> mpf:
-    pts = eps_split_points(rho, k, e)
-    e2 = e * e
+def hess_raw_integrand(rho: MpDensity, k: mpf, e2: mpf) -> Callable[[mpf], mpf]:
+    """b -> rho(b) * b * b * (e2 - v2) / (v2 + e2) ** 2, v2 = (1 + b * k) ** 2, e2 = eps^2 (eq. hess_raw), in that
+    order of operations (:mod:`~proofs_checks.references.mp.lowlevel`); ``b`` an mpf (a quadrature node)."""
+    kv, e2v, pdf, ctx = k._mpf_, e2._mpf_, rho.pdf_raw, mpmath.mp
 
     def f(b: mpf) -> mpf:
-        v2 = (1 + b * k) ** 2
-        return rho.pdf(b) * b * b * (e2 - v2) / (v2 + e2) ** 2
+        prec, rnd = ctx._prec_rounding
+        bv = b._mpf_
+        v2 = mpf_pow_int(mpf_add(mpf_mul(bv, kv, prec, rnd), ONE, prec, rnd), 2, prec, rnd)
+        num = mpf_mul(mpf_mul(mpf_mul(pdf(bv, prec, rnd), bv, prec, rnd), bv, prec, rnd), mpf_sub(e2v, v2, prec, rnd), prec, rnd)
+        return make_mpf(mpf_div(num, mpf_pow_int(mpf_add(v2, e2v, prec, rnd), 2, prec, rnd), prec, rnd))
 
-    return quad(f, pts)
+    return f
+
+
+def _hess_raw(rho: MpDensity, k: mpf, e: mpf) -> mpf:
+    pts = eps_split_points(rho, k, e)
+    return quad(hess_raw_integrand(rho, k, e * e), pts)
 
 
 def hessian_at(rho: MpDensity, k: mpf) -> mpf:

@@ -31,8 +31,10 @@ from typing import Callable
 
 import mpmath
 from mpmath import mpf
+from mpmath.libmp import mpf_div, mpf_sub
 
 from proofs_checks.references.mp.densities import MpDensity
+from proofs_checks.references.mp.lowlevel import make_mpf
 from proofs_checks.references.mp.precision import DEFAULT_DPS, GUARD_DPS, Exact, to_mpf
 
 __all__ = [
@@ -176,11 +178,17 @@ def pv_over_pole(rho: MpDensity, f: Callable[[mpf], mpf], c: mpf) -> mpf:
     """
     lo, hi = rho.lo, rho.hi
     fc = f(c)
+    ctx = mpmath.mp
 
     def q(b: mpf) -> mpf:
         if b == c:  # a tanh-sinh node within one ulp of c: its weight is below the working precision
             return mpf(0)
-        return (f(b) - fc) / (b - c)
+        fb = f(b)
+        if type(fb) is not mpf or type(fc) is not mpf:
+            return (fb - fc) / (b - c)
+        # (f(b) - fc) / (b - c) in mpmath's low-level arithmetic (the same digits, :mod:`.lowlevel`)
+        prec, rnd = ctx._prec_rounding
+        return make_mpf(mpf_div(mpf_sub(fb._mpf_, fc._mpf_, prec, rnd), mpf_sub(b._mpf_, c._mpf_, prec, rnd), prec, rnd))
 
     return quad(q, split_points(rho, (c,))) + fc * mpmath.log((hi - c) / (c - lo))
 

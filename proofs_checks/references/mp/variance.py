@@ -15,15 +15,34 @@ True
 
 from __future__ import annotations
 
+from typing import Callable
+
 import mpmath
 from mpmath import mpf
+from mpmath.libmp import mpf_add, mpf_div, mpf_mul, mpf_pow_int
 
 from proofs_checks.references.mp.densities import MpDensity
+from proofs_checks.references.mp.lowlevel import ONE, make_mpf
 from proofs_checks.references.mp.gradient import grad_eps_at
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
 from proofs_checks.references.mp.quadrature import eps_inputs, eps_split_points, quad
 
-__all__ = ["psi_moments", "variance_psi"]
+__all__ = ["psi_moments", "variance_psi", "psi_square_integrand"]
+
+
+def psi_square_integrand(rho: MpDensity, k: mpf, e2: mpf) -> Callable[[mpf], mpf]:
+    """b -> rho(b) * (b * v / (v * v + e2)) ** 2, v = 1 + b * k, e2 = eps^2 (rho psi^2), in that order of operations
+    (:mod:`~proofs_checks.references.mp.lowlevel`); ``b`` an mpf (a quadrature node)."""
+    kv, e2v, pdf, ctx = k._mpf_, e2._mpf_, rho.pdf_raw, mpmath.mp
+
+    def f(b: mpf) -> mpf:
+        prec, rnd = ctx._prec_rounding
+        bv = b._mpf_
+        v = mpf_add(mpf_mul(bv, kv, prec, rnd), ONE, prec, rnd)
+        psi = mpf_div(mpf_mul(bv, v, prec, rnd), mpf_add(mpf_mul(v, v, prec, rnd), e2v, prec, rnd), prec, rnd)
+        return make_mpf(mpf_mul(pdf(bv, prec, rnd), mpf_pow_int(psi, 2, prec, rnd), prec, rnd))
+
+    return f
 
 
 def psi_moments(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) -> tuple[mpf, mpf]:
@@ -33,12 +52,8 @@ def psi_moments(rho: MpDensity, K: Exact, eps: Exact, dps: int = DEFAULT_DPS) ->
         pts = eps_split_points(rho, k, e)
         e2 = e * e
 
-        def sq(b: mpf) -> mpf:
-            v = 1 + b * k
-            return rho.pdf(b) * (b * v / (v * v + e2)) ** 2
-
         m1 = grad_eps_at(rho, k, e)
-        m2 = quad(sq, pts)
+        m2 = quad(psi_square_integrand(rho, k, e2), pts)
     return round_to(m1, dps), round_to(m2, dps)
 
 
