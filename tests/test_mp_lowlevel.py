@@ -59,3 +59,23 @@ def test_pdf_of_a_non_mpf_point_is_the_formula():
     d = mpr.mp_density("D2")
     with mpmath.workdps(25):
         assert d.pdf(1) == d.pdf(mpf(1)) == mpf(3) / 2 and d.pdf(0.75) == d.pdf(mpf(0.75)) and d.pdf(2) == 0
+
+
+def test_the_quadrature_rule_gives_mpmaths_digits():
+    """``quadrature.quad`` (the rule with low-level node map and step sum) against ``mpmath.quad`` itself: the same
+    digits on fresh and repeated finite intervals, with an integrand that returns ints (mpmath's fdot path) and on an
+    infinite interval (mpmath's own node map)."""
+    from proofs_checks.references.mp.quadrature import quad
+
+    d = mpr.mp_density("D3")
+    cases = [
+        (lambda b: d.pdf(b) * mpmath.log(b), ["0.5", "0.8", "1.5"]),
+        (lambda b: d.pdf(b) * mpmath.log(b), ["0.5", "0.8", "1.5"]),  # the same pieces again: mpmath's cached nodes
+        (lambda b: 1 if b < mpf("0.7") else b * b, ["0.5", "0.7", "1.1"]),  # ints for part of the nodes
+        (lambda b: mpmath.exp(-b * b), ["0", "+inf"]),
+    ]
+    for dps in (20, 45):
+        with mpmath.workdps(dps):
+            for f, pts in cases:
+                p = [mpf(x) for x in pts]
+                assert quad(f, p) == mpmath.quad(f, p), (dps, pts)

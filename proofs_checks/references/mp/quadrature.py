@@ -31,7 +31,8 @@ from typing import Callable
 
 import mpmath
 from mpmath import mpf
-from mpmath.libmp import mpf_div, mpf_sub
+from mpmath.calculus.quadrature import TanhSinh
+from mpmath.libmp import mpf_add, mpf_div, mpf_mul, mpf_sub, mpf_sum
 
 from proofs_checks.references.mp.densities import MpDensity
 from proofs_checks.references.mp.lowlevel import make_mpf
@@ -129,9 +130,42 @@ def eps_split_points(rho: MpDensity, k: mpf, e: mpf) -> list:
     return split_points(rho, peak_points(rho, bs, e / abs(k)))
 
 
+class _TanhSinh(TanhSinh):
+    """mpmath's tanh-sinh rule with its two per-node loops in mpmath's low-level arithmetic (:mod:`.lowlevel`):
+    the map of the nodes onto a finite [a, b] (x -> D + C x, w -> C w, C = (b - a)/2, D = (b + a)/2) and the step
+    sum (fdot: the exact products w f(x), summed once at the precision in force).  The same operations, so the
+    same nodes, sums and digits as ``mpmath.quad(f, pts)``; about a tenth of a reference integral's time less."""
+
+    def transform_nodes(self, nodes: list, a, b, verbose: bool = False) -> list:
+        ctx = self.ctx
+        a, b = ctx.convert(a), ctx.convert(b)
+        if ctx.isinf(a) or ctx.isinf(b) or (a, b) == (-ctx.one, ctx.one):
+            return super().transform_nodes(nodes, a, b, verbose)
+        C, D = (b - a) / 2, (b + a) / 2
+        prec, rnd = ctx._prec_rounding
+        c, d, make = C._mpf_, D._mpf_, ctx.make_mpf
+        return [(make(mpf_add(d, mpf_mul(c, x._mpf_, prec, rnd), prec, rnd)), make(mpf_mul(c, w._mpf_, prec, rnd))) for x, w in nodes]
+
+    def sum_next(self, f, nodes: list, degree: int, prec: int, previous: list, verbose: bool = False):
+        ctx = self.ctx
+        h = ctx.mpf(2) ** (-degree)
+        S = previous[-1] / (h * 2) if previous else ctx.zero
+        ys = [f(x) for x, _ in nodes]
+        if all(type(y) is mpf for y in ys):
+            wp, rnd = ctx._prec_rounding
+            S += ctx.make_mpf(mpf_sum([mpf_mul(w._mpf_, y._mpf_) for (_, w), y in zip(nodes, ys)], wp, rnd))
+        else:  # an integrand returning ints or mpc: mpmath's own fdot
+            S += ctx.fdot((w, y) for (_, w), y in zip(nodes, ys))
+        return h * S
+
+
+_RULE = _TanhSinh(mpmath.mp)
+
+
 def quad(f: Callable[[mpf], mpf], pts: list) -> mpf:
-    """Tanh-sinh quadrature of ``f`` over the pieces between consecutive ``pts``."""
-    return mpmath.quad(f, pts)
+    """Tanh-sinh quadrature of ``f`` over the pieces between consecutive ``pts`` (``mpmath.quad(f, pts)``, the
+    same digits, with :class:`_TanhSinh`'s low-level loops)."""
+    return mpmath.quad(f, pts, method=lambda ctx: _RULE)
 
 
 def working_dps(rho: MpDensity, dps: int) -> int:
