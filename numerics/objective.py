@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from typing import Optional, Union
 
 import numpy as np
-import scipy.special
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 from numerics.channel.density import Density, check_density
 from numerics.pole_quadrature import one_plus_cK, pole_distances, pole_integral

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from typing import Callable, Optional
 
 import numpy as np
-import scipy.optimize
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 from numerics.channel.density import Density, check_density
 from numerics.objective import cost, grad, hessian

@@ -28,7 +28,7 @@ from functools import lru_cache
 from typing import Optional
 
 import numpy as np
-import scipy.optimize
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 import numerics
 from numerics.basin import pole_margin

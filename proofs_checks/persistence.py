@@ -21,7 +21,7 @@ import math
 
 import mpmath
 import numpy as np
-import scipy.integrate
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 import sympy as sp
 from mpmath import mpf
 

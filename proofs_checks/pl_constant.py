@@ -21,7 +21,7 @@ import math
 from typing import Optional
 
 import numpy as np
-import scipy.integrate
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 import numerics
 from proofs_checks.basin import (BOUND_RTOL, DELTA, EPS0, EPS_GRID, INTEGRAL_RTOL, PARITY_RTOL, QUAD_ABS, Setup, hess_g,

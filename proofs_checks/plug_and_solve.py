@@ -19,7 +19,7 @@ from functools import lru_cache
 
 import mpmath
 import numpy as np
-import scipy.optimize
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 import sympy as sp
 
 import numerics

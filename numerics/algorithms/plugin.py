@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Optional
 
 import numpy as np
-import scipy.optimize  # scipy.stats: loaded on first use (scipy's lazy submodules), its import costs 0.3 s
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 from numerics.algorithms.checks import check_k0, check_L0, draw_phase, n_runs, nbhd, stream_density
 from numerics.algorithms.step_rules import projected_pg

@@ -23,7 +23,7 @@ import math
 from typing import Any, Callable, Optional
 
 import numpy as np
-import scipy.special
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 from numerics.channel.density import SMOOTH, ArrayFn, Density, check_support
 from numerics.channel.sampling import Sampler, pinv_sampler, triangular_sampler, truncnorm_sampler, uniform_sampler

@@ -25,7 +25,7 @@ import math
 from typing import Callable, Optional
 
 import numpy as np
-import scipy.integrate
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 from numerics.channel.density import ArrayFn, Density, check_support
 from numerics.channel.sampling import pinv_sampler

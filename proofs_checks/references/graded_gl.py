@@ -19,7 +19,7 @@ import math
 from typing import Callable, Optional
 
 import numpy as np
-import scipy.integrate
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 __all__ = [
     "graded_nodes",

@@ -12,7 +12,7 @@ from typing import Any
 
 import mpmath
 import numpy as np
-import scipy.optimize  # scipy.stats: loaded on first use (scipy's lazy submodules), its import costs 0.3 s
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 import numerics
 from numerics.closed_loop import closed_loop_from_gains, observe_gains

@@ -9,7 +9,7 @@ by numerics.algorithms.preliminary.prelim_constants and by an mpmath secant root
 from __future__ import annotations
 
 import numpy as np
-import scipy.optimize
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 import numerics
 from numerics.algorithms.preliminary import prelim_constants, preliminary_phase

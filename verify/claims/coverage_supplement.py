@@ -10,7 +10,7 @@ import math
 
 import mpmath
 import numpy as np
-import scipy.optimize
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 import sympy
 
 import numerics

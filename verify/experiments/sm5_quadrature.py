@@ -40,7 +40,7 @@ from typing import Optional
 
 import mpmath
 import numpy as np
-import scipy.integrate
+import scipy  # its submodules (optimize, integrate, special, stats) load on first use: 0.3-0.6 s of every start
 
 import numerics
 from proofs_checks.references import mp as mpr
