@@ -63,3 +63,11 @@ def pytest_collection_finish(session: pytest.Session) -> None:
 
     gc.collect()
     gc.freeze()
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list) -> None:
+    """The tests marked ``slow`` first (in their collected order), then the rest: pytest-xdist's worksteal
+    scheduler hands each worker a contiguous half of this list and an idle worker steals from the back of a
+    busy worker's queue, so the last tests of the run are short ones (measured: a 10 s test ending one
+    worker's half left the other idle for 7 s)."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
