@@ -23,8 +23,8 @@ N_KS = 10_000_000
 def _ks(x_sorted: np.ndarray, F_sorted: np.ndarray) -> tuple[float, float]:
     """(D, p-value) of the one-sample Kolmogorov--Smirnov test from the sorted draws' exact cdf values."""
     n = x_sorted.size
-    i = np.arange(1, n + 1) / n
-    d = max(float(np.max(i - F_sorted)), float(np.max(F_sorted - (i - 1.0 / n))))
+    gap = np.arange(1, n + 1) / n - F_sorted  # D+ = max(i/n - F), D- = max(F - (i-1)/n) = 1/n - min(i/n - F)
+    d = max(float(np.max(gap)), 1.0 / n - float(np.min(gap)))
     return d, float(scipy.stats.kstwo.sf(d, n))
 
 
