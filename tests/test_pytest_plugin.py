@@ -61,3 +61,16 @@ def test_plain_run_collects_nothing_extra(tmp_path):
     (tmp_path / "test_one.py").write_text("def test_one():\n    assert True\n")
     r = pytest_run(tmp_path)
     assert r.returncode == 0 and "1 passed" in r.stdout and "verify-claims" not in r.stdout, r.stdout + r.stderr
+
+
+def test_the_library_is_imported_without_assertion_rewriting():
+    """pytest rewrites the asserts of test modules; the plugin keeps the library's ~200 modules out of that
+    (verify.pytest_plugin._library_asserts_plain), while this test module is still rewritten."""
+    import numerics
+    import proofs_checks.suites
+    import verify.audit
+    from _pytest.assertion.rewrite import AssertionRewritingHook
+
+    assert isinstance(sys.modules[__name__].__loader__, AssertionRewritingHook)
+    for mod in (numerics, proofs_checks.suites, verify.audit):
+        assert not isinstance(mod.__loader__, AssertionRewritingHook), mod.__name__

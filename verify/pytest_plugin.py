@@ -21,12 +21,36 @@ from typing import Any, Optional
 
 import pytest
 
-__all__ = ["pytest_addoption", "pytest_configure", "pytest_collection_modifyitems", "pytest_unconfigure", "ClaimItem", "ClaimFailure"]
+__all__ = ["LIBRARY_PACKAGES", "pytest_addoption", "pytest_configure", "pytest_collection_modifyitems", "pytest_unconfigure", "ClaimItem", "ClaimFailure"]
 
 _STATE: dict[str, Any] = {}
 
 
-def pytest_addoption(parser: Any) -> None:
+#: this distribution's top-level packages: library code, not test modules (see :func:`_library_asserts_plain`)
+LIBRARY_PACKAGES = ("numerics", "proofs_checks", "verify", "benchmarks")
+
+
+def _library_asserts_plain(pluginmanager: Any) -> None:
+    """Leave the modules of :data:`LIBRARY_PACKAGES` to Python's own import, without assertion rewriting.
+
+    pytest marks every module of a distribution that declares a ``pytest11`` entry point for assertion
+    rewriting, as if it were a test module: here the ~200 modules of numerics, proofs_checks and verify.
+    Without cached bytecode (``PYTHONDONTWRITEBYTECODE``, as on this project's machines) the rewrite is
+    redone in every pytest process: 1.5 s of each one's start, measured (collection 5.3 s -> 3.8 s).
+    Their few internal asserts need no introspection; test modules and conftest files are rewritten as
+    before.  (pytest's public switch is per module, ``PYTEST_DONT_REWRITE`` in its docstring; the set of
+    marked names is internal, so this does nothing if it is not there.)"""
+    hook = getattr(pluginmanager, "rewrite_hook", None)
+    marked = getattr(hook, "_must_rewrite", None)
+    if isinstance(marked, set):
+        marked.difference_update(LIBRARY_PACKAGES)
+        cache = getattr(hook, "_marked_for_rewrite_cache", None)
+        if isinstance(cache, dict):
+            cache.clear()
+
+
+def pytest_addoption(parser: Any, pluginmanager: Any) -> None:
+    _library_asserts_plain(pluginmanager)
     g = parser.getgroup("verify", "the paper's claims as test items (verify.pytest_plugin)")
     g.addoption("--verify-claims", action="append", default=[], metavar="GLOB",
                 help="collect the claims whose id matches GLOB as test items (repeatable; e.g. 'sec6.setup.*')")
