@@ -36,7 +36,7 @@ def _library_asserts_plain(pluginmanager: Any) -> None:
     pytest marks every module of a distribution that declares a ``pytest11`` entry point for assertion
     rewriting, as if it were a test module: here the ~200 modules of numerics, proofs_checks and verify.
     Without cached bytecode (``PYTHONDONTWRITEBYTECODE``, as on this project's machines) the rewrite is
-    redone in every pytest process: 1.5 s of each one's start, measured (collection 5.3 s -> 3.8 s).
+    redone in every pytest process: 0.4 s of each one's start, measured (this project's collection 5.3 s -> 4.9 s).
     Their few internal asserts need no introspection; test modules and conftest files are rewritten as
     before.  (pytest's public switch is per module, ``PYTEST_DONT_REWRITE`` in its docstring; the set of
     marked names is internal, so this does nothing if it is not there.)"""
