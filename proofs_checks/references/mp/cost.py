@@ -20,7 +20,7 @@ from mpmath import mpf
 from mpmath.libmp import mpf_abs, mpf_add, mpf_div, mpf_log, mpf_mul, mpf_pow_int
 
 from proofs_checks.references.mp.densities import MpDensity
-from proofs_checks.references.mp.lowlevel import ONE, TWO, make_mpf
+from proofs_checks.references.mp.lowlevel import TWO, make_mpf, one_plus_product
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
 from proofs_checks.references.mp.quadrature import (
     eps_split_points,
@@ -43,7 +43,7 @@ def cost_integrand(rho: MpDensity, k: mpf) -> Callable[[mpf], mpf]:
     def f(b: mpf) -> mpf:
         prec, rnd = ctx._prec_rounding
         bv = b._mpf_
-        v = mpf_abs(mpf_add(mpf_mul(bv, kv, prec, rnd), ONE, prec, rnd), prec, rnd)
+        v = mpf_abs(one_plus_product(bv, kv, prec, rnd), prec, rnd)
         return make_mpf(mpf_mul(pdf(bv, prec, rnd), mpf_log(v, prec, rnd), prec, rnd))
 
     return f
@@ -57,7 +57,7 @@ def cost_eps_integrand(rho: MpDensity, k: mpf, e2: mpf) -> Callable[[mpf], mpf]:
     def f(b: mpf) -> mpf:
         prec, rnd = ctx._prec_rounding
         bv = b._mpf_
-        v2 = mpf_pow_int(mpf_add(mpf_mul(bv, kv, prec, rnd), ONE, prec, rnd), 2, prec, rnd)
+        v2 = mpf_pow_int(one_plus_product(bv, kv, prec, rnd), 2, prec, rnd)
         lg = mpf_log(mpf_add(v2, e2v, prec, rnd), prec, rnd)
         return make_mpf(mpf_div(mpf_mul(pdf(bv, prec, rnd), lg, prec, rnd), TWO, prec, rnd))
 

@@ -21,7 +21,7 @@ from mpmath import mpf
 from mpmath.libmp import mpf_add, mpf_div, mpf_mul
 
 from proofs_checks.references.mp.densities import MpDensity
-from proofs_checks.references.mp.lowlevel import ONE, make_mpf
+from proofs_checks.references.mp.lowlevel import make_mpf, one_plus_product
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to, to_mpf
 from proofs_checks.references.mp.quadrature import (
     SPLIT_RATIO,
@@ -59,7 +59,7 @@ def grad_eps_integrand(rho: MpDensity, k: mpf, e2: mpf) -> Callable[[mpf], mpf]:
     def f(b: mpf) -> mpf:
         prec, rnd = ctx._prec_rounding
         bv = b._mpf_
-        v = mpf_add(mpf_mul(bv, kv, prec, rnd), ONE, prec, rnd)
+        v = one_plus_product(bv, kv, prec, rnd)
         num = mpf_mul(mpf_mul(pdf(bv, prec, rnd), bv, prec, rnd), v, prec, rnd)
         return make_mpf(mpf_div(num, mpf_add(mpf_mul(v, v, prec, rnd), e2v, prec, rnd), prec, rnd))
 

@@ -26,7 +26,7 @@ from mpmath import mpf
 from mpmath.libmp import mpf_add, mpf_div, mpf_mul, mpf_pow_int, mpf_sub
 
 from proofs_checks.references.mp.densities import MpDensity
-from proofs_checks.references.mp.lowlevel import ONE, make_mpf
+from proofs_checks.references.mp.lowlevel import make_mpf, one_plus_product
 from proofs_checks.references.mp.gradient import grad_at
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
 from proofs_checks.references.mp.quadrature import (
@@ -105,7 +105,7 @@ def hess_raw_integrand(rho: MpDensity, k: mpf, e2: mpf) -> Callable[[mpf], mpf]:
     def f(b: mpf) -> mpf:
         prec, rnd = ctx._prec_rounding
         bv = b._mpf_
-        v2 = mpf_pow_int(mpf_add(mpf_mul(bv, kv, prec, rnd), ONE, prec, rnd), 2, prec, rnd)
+        v2 = mpf_pow_int(one_plus_product(bv, kv, prec, rnd), 2, prec, rnd)
         num = mpf_mul(mpf_mul(mpf_mul(pdf(bv, prec, rnd), bv, prec, rnd), bv, prec, rnd), mpf_sub(e2v, v2, prec, rnd), prec, rnd)
         return make_mpf(mpf_div(num, mpf_pow_int(mpf_add(v2, e2v, prec, rnd), 2, prec, rnd), prec, rnd))
 

@@ -22,9 +22,9 @@ True
 from __future__ import annotations
 
 import mpmath
-from mpmath.libmp import from_int
+from mpmath.libmp import from_int, mpf_add, mpf_mul
 
-__all__ = ["ONE", "TWO", "make_mpf"]
+__all__ = ["ONE", "TWO", "make_mpf", "one_plus_product"]
 
 #: the raw values of the integers 1 and 2 (what mpf arithmetic converts an int operand to)
 ONE = from_int(1)
@@ -34,3 +34,9 @@ TWO = from_int(2)
 def make_mpf(v: tuple) -> mpmath.mpf:
     """The mpf of the raw value ``v`` (of mpmath's default context ``mpmath.mp``)."""
     return mpmath.mp.make_mpf(v)
+
+
+def one_plus_product(b: tuple, k: tuple, prec: int, rnd: str) -> tuple:
+    """``1 + b * k`` on raw values as mpf arithmetic evaluates it: the product rounded, then 1 added (the
+    factor v = 1 + bK of every integrand)."""
+    return mpf_add(mpf_mul(b, k, prec, rnd), ONE, prec, rnd)

@@ -22,7 +22,7 @@ from mpmath import mpf
 from mpmath.libmp import mpf_add, mpf_div, mpf_mul, mpf_pow_int
 
 from proofs_checks.references.mp.densities import MpDensity
-from proofs_checks.references.mp.lowlevel import ONE, make_mpf
+from proofs_checks.references.mp.lowlevel import make_mpf, one_plus_product
 from proofs_checks.references.mp.gradient import grad_eps_at
 from proofs_checks.references.mp.precision import DEFAULT_DPS, Exact, round_to
 from proofs_checks.references.mp.quadrature import eps_inputs, eps_split_points, quad
@@ -38,7 +38,7 @@ def psi_square_integrand(rho: MpDensity, k: mpf, e2: mpf) -> Callable[[mpf], mpf
     def f(b: mpf) -> mpf:
         prec, rnd = ctx._prec_rounding
         bv = b._mpf_
-        v = mpf_add(mpf_mul(bv, kv, prec, rnd), ONE, prec, rnd)
+        v = one_plus_product(bv, kv, prec, rnd)
         psi = mpf_div(mpf_mul(bv, v, prec, rnd), mpf_add(mpf_mul(v, v, prec, rnd), e2v, prec, rnd), prec, rnd)
         return make_mpf(mpf_mul(pdf(bv, prec, rnd), mpf_pow_int(psi, 2, prec, rnd), prec, rnd))
 
