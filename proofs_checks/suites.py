@@ -13,8 +13,8 @@ Example
 -------
 >>> len(SUITES["asymptotics"]), SUITES["exponents"][2].__name__
 (18, 'check_step6_optimal_R')
->>> run_suite("exponents")[2].passed
-True
+>>> [all(r.passed for r in res) for res in run_suite("arb_enclosures")]   # one entry per check, each a list here
+[True, True, True, True]
 """
 
 from __future__ import annotations
