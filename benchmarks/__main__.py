@@ -52,11 +52,14 @@ KDE_RTOL = 6e-8
 def _pv() -> float:
     print("== principal-value gradient / Hessian vs QUADPACK weight='cauchy' (bench_core)")
     rows = bench_core.run(gains=10_000, baseline_gains=1_000, repeat=(9, 2))
-    for name, qty, per_v, per_b, ratio, diff in rows:
+    for name, qty, per_v, per_b, ratio, diff, refereed in rows:
         print(f"   {name} {qty:8s} {per_v:8.3f} us/gain vs {per_b:8.2f} us/gain  ratio {ratio:7.1f}  max rel diff {diff:.1e}")
-    bad = [r for r in rows if not r[5] <= 1e-13]
+        for line in bench_core.referee_lines(refereed):
+            print(f"      refereed: {line}")
+    bad = [r for r in rows if not r[5] <= bench_core.AGREEMENT]
     if bad:
-        print(f"   WARNING: agreement worse than 1e-13: {[(r[0], r[1], r[5]) for r in bad]}")
+        print(f"   WARNING: agreement worse than {bench_core.AGREEMENT:g}: {[(r[0], r[1], r[5]) for r in bad]}"
+              " (the refereed lines say which method is off)")
     return min(r[4] for r in rows)
 
 

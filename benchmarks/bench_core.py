@@ -11,6 +11,11 @@ epsabs = 1e-14, epsrel = 1e-13; the printed max difference between the two shows
 at that accuracy.  The ratio is (baseline time per gain) / (vectorized time per gain), measured
 in the same run; each side is the best of several repetitions (15 vectorized, 3 baseline), so
 that another process on the machine cannot decide the ratio.
+
+Where the two differ by more than :data:`AGREEMENT`, a third method decides which one is off: the
+mpmath reference of proofs_checks (``proofs_checks.references.mp.grad`` / ``.hessian``, 30 digits) at
+the :data:`REFEREED` gains of largest difference (:func:`referee`; measured on D4, whose kink is
+within 3e-5 of the worst poles: numerics within 4e-15 of mpmath there, QUADPACK 1.2e-13 and 2.3e-13 off).
 """
 
 from __future__ import annotations
@@ -21,6 +26,11 @@ import time
 
 import numpy as np
 import scipy.integrate
+
+#: the agreement the two methods are held to (relative to max(1, |value|)), and how many of the
+#: gains of largest difference the mpmath reference referees when they miss it
+AGREEMENT = 1e-13
+REFEREED = 3
 
 import numerics
 
@@ -97,9 +107,35 @@ def run(gains: int = 10_000, baseline_gains: int = 2_000, seed: int = 0, repeat:
             tb, yb = timed(base, rho, name, Kb, repeat=repeat[1])
             per_v = tv / K.size * 1e6
             per_b = tb / Kb.size * 1e6
-            diff = float(np.max(np.abs(yv[: Kb.size] - yb) / np.maximum(1.0, np.abs(yb))))
-            rows.append((name, qty, per_v, per_b, per_b / per_v, diff))
+            rel = np.abs(yv[: Kb.size] - yb) / np.maximum(1.0, np.abs(yb))
+            diff = float(np.max(rel))
+            worst = np.argsort(rel)[::-1][:REFEREED]
+            refereed = referee(name, qty, Kb[worst], yv[worst], yb[worst]) if diff > AGREEMENT else ()
+            rows.append((name, qty, per_v, per_b, per_b / per_v, diff, refereed))
     return rows
+
+
+def referee(name: str, qty: str, K: np.ndarray, numerics_values: np.ndarray, quadpack_values: np.ndarray,
+            dps: int = 30) -> tuple[tuple[float, float, float], ...]:
+    """((pole, |numerics - mp|, |QUADPACK - mp|) relative to max(1, |mp|), ...) at the gains ``K``, mp the mpmath
+    reference of proofs_checks at ``dps`` digits (an independent third method: tanh-sinh with the PV by subtraction).
+
+    >>> r = referee("D1", "grad", np.array([-1.0]), np.array([1.0]), np.array([1.0]))
+    >>> r[0][0], r[0][1] == r[0][2]
+    (1.0, True)
+    """
+    import mpmath
+
+    from proofs_checks.references import mp as mpr
+
+    md = mpr.mp_density(name)
+    fn = mpr.grad if qty == "grad" else mpr.hessian
+    out = []
+    for k, a, b in zip(K, numerics_values, quadpack_values):
+        ref = float(fn(md, mpmath.mpf(float(k)), 0, dps))
+        scale = max(1.0, abs(ref))
+        out.append((float(-1.0 / k), abs(float(a) - ref) / scale, abs(float(b) - ref) / scale))
+    return tuple(out)
 
 
 def main(argv=None) -> int:
@@ -110,10 +146,17 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     rows = run(args.gains, args.baseline_gains, args.seed)
     print(f"{'density':8s} {'quantity':9s} {'vectorized us/gain':>19s} {'quad loop us/gain':>18s} {'ratio':>7s} {'max |diff|':>11s}")
-    for name, qty, per_v, per_b, ratio, diff in rows:
+    for name, qty, per_v, per_b, ratio, diff, refereed in rows:
         print(f"{name:8s} {qty:9s} {per_v:19.3f} {per_b:18.3f} {ratio:7.1f} {diff:11.2e}")
+        for line in referee_lines(refereed):
+            print("    " + line)
     print(f"minimum ratio over D1-D4: {min(r[4] for r in rows):.1f} (target >= 50)")
     return 0
+
+
+def referee_lines(refereed: tuple[tuple[float, float, float], ...]) -> list[str]:
+    """One line per refereed gain (:func:`referee`)."""
+    return [f"pole {pole:.12g}: numerics {e_num:.1e}, QUADPACK {e_quad:.1e} from mpmath (30 digits)" for pole, e_num, e_quad in refereed]
 
 
 if __name__ == "__main__":
