@@ -13,7 +13,7 @@ in the same run; each side is the best of several repetitions (15 vectorized, 3 
 that another process on the machine cannot decide the ratio.
 
 Where the two differ by more than :data:`AGREEMENT`, a third method decides which one is off: the
-mpmath reference of proofs_checks (``proofs_checks.references.mp.grad`` / ``.hessian``, 30 digits) at
+mpmath reference of proofs_checks (``proofs_checks.references.mp.grad`` / ``.hessian``, :data:`REFEREE_DPS` digits) at
 the :data:`REFEREED` gains of largest difference (:func:`referee`; measured on D4, whose kink is
 within 3e-5 of the worst poles: numerics within 4e-15 of mpmath there, QUADPACK 1.2e-13 and 2.3e-13 off).
 """
@@ -27,12 +27,13 @@ import time
 import numpy as np
 import scipy.integrate
 
-#: the agreement the two methods are held to (relative to max(1, |value|)), and how many of the
-#: gains of largest difference the mpmath reference referees when they miss it
+import numerics
+
+#: the agreement the two methods are held to (relative to max(1, |value|)), how many of the gains of
+#: largest difference the mpmath reference referees when they miss it, and its digits
 AGREEMENT = 1e-13
 REFEREED = 3
-
-import numerics
+REFEREE_DPS = 30
 
 C3 = 1.0 / (0.3 * math.sqrt(2 * math.pi) * (math.erf(0.5 / (0.3 * math.sqrt(2))) ))
 
@@ -115,10 +116,11 @@ def run(gains: int = 10_000, baseline_gains: int = 2_000, seed: int = 0, repeat:
     return rows
 
 
-def referee(name: str, qty: str, K: np.ndarray, numerics_values: np.ndarray, quadpack_values: np.ndarray,
-            dps: int = 30) -> tuple[tuple[float, float, float], ...]:
+def referee(name: str, qty: str, K: np.ndarray, numerics_values: np.ndarray,
+            quadpack_values: np.ndarray) -> tuple[tuple[float, float, float], ...]:
     """((pole, |numerics - mp|, |QUADPACK - mp|) relative to max(1, |mp|), ...) at the gains ``K``, mp the mpmath
-    reference of proofs_checks at ``dps`` digits (an independent third method: tanh-sinh with the PV by subtraction).
+    reference of proofs_checks at :data:`REFEREE_DPS` digits (an independent third method: tanh-sinh with the PV
+    by subtraction).
 
     >>> r = referee("D1", "grad", np.array([-1.0]), np.array([1.0]), np.array([1.0]))
     >>> r[0][0], r[0][1] == r[0][2]
@@ -132,7 +134,7 @@ def referee(name: str, qty: str, K: np.ndarray, numerics_values: np.ndarray, qua
     fn = mpr.grad if qty == "grad" else mpr.hessian
     out = []
     for k, a, b in zip(K, numerics_values, quadpack_values):
-        ref = float(fn(md, mpmath.mpf(float(k)), 0, dps))
+        ref = float(fn(md, mpmath.mpf(float(k)), 0, REFEREE_DPS))
         scale = max(1.0, abs(ref))
         out.append((float(-1.0 / k), abs(float(a) - ref) / scale, abs(float(b) - ref) / scale))
     return tuple(out)
@@ -156,7 +158,8 @@ def main(argv=None) -> int:
 
 def referee_lines(refereed: tuple[tuple[float, float, float], ...]) -> list[str]:
     """One line per refereed gain (:func:`referee`)."""
-    return [f"pole {pole:.12g}: numerics {e_num:.1e}, QUADPACK {e_quad:.1e} from mpmath (30 digits)" for pole, e_num, e_quad in refereed]
+    return [f"pole {pole:.12g}: numerics {e_num:.1e}, QUADPACK {e_quad:.1e} from mpmath ({REFEREE_DPS} digits)"
+            for pole, e_num, e_quad in refereed]
 
 
 if __name__ == "__main__":

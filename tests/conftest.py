@@ -66,10 +66,11 @@ def pytest_configure(config: pytest.Config) -> None:
     glibc's default maps every block above its mmap threshold (128 KiB, raised only as larger mapped blocks
     are freed) and unmaps it at free, and trims the heap once twice that lies free at its top; numpy's
     temporaries of 0.1-30 MB (samples, quadrature grids, KDE tables) then page-fault afresh at many an
-    allocation.  With a fixed 32 MiB mmap threshold, a
-    64 MiB top pad and no trimming below 4 GiB, the heap keeps those pages (measured side by side: the
-    test run's system time 14.2 -> 9.8 s and 13.8 -> 9.8 s; tests/test_sampling.py with tests/test_kde.py
-    17.2 -> 14.4 s and 16.8 -> 14.2 s).  Other C libraries ignore the variable; no result depends on it."""
+    allocation.  With a fixed 32 MiB mmap threshold (glibc's largest), a 64 MiB top pad and no trimming
+    below 4 GiB, the heap keeps those pages (measured side by side: the test run's system time 14.2 -> 9.8 s
+    and 13.8 -> 9.8 s, its wall time 126.6 -> 114.3 s and 120.1 -> 118.4 s; tests/test_sampling.py with
+    tests/test_kde.py 17.2 -> 14.4 s and 16.8 -> 14.2 s).  Other C libraries ignore the variable; no result
+    depends on it."""
     if os.environ.get("PYTEST_XDIST_WORKER"):
         return
     current = os.environ.get("GLIBC_TUNABLES", "")
